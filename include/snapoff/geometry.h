@@ -1,0 +1,31 @@
+#pragma once
+/* Indenter geometry: the rigid tip's profile h(x) [length] above its lowest
+ * point, centred in the periodic cell (x in [-L/2, L/2)). The gap is
+ * g = h(x) + z - u(x). Implementations are registered by name and chosen with
+ * -geometry NAME; a later 2-D scene (sphere) adds dim = 2 types. */
+#include <petscsys.h>
+
+typedef struct _p_SnapGeometry *SnapGeometry;
+
+typedef struct {
+  PetscErrorCode (*height)(SnapGeometry geo, PetscInt n, const PetscReal *x, PetscReal *h);
+  /* Continuum static pull-off force of this tip (spec section 7), or NAN. */
+  PetscErrorCode (*pulloff_theory)(SnapGeometry geo, PetscReal Estar, PetscReal dgamma, PetscReal *Fp, PetscReal *half_width);
+  PetscErrorCode (*destroy)(SnapGeometry geo);
+} SnapGeometryOps;
+
+struct _p_SnapGeometry {
+  char            type[64];
+  SnapGeometryOps ops;
+  PetscInt        dim; /* interface dimension: 1 for line contacts */
+  PetscReal       R0;  /* radius of curvature [length] */
+  void           *data;
+};
+
+PetscErrorCode SnapGeometryRegisterAll(void);
+PetscErrorCode SnapGeometryRegister(const char name[], PetscErrorCode (*create)(SnapGeometry));
+PetscErrorCode SnapGeometryCreate(const char type[], PetscReal R0, SnapGeometry *geo);
+PetscErrorCode SnapGeometryDestroy(SnapGeometry *geo);
+PetscErrorCode SnapGeometryTypes(char *buf, size_t len);
+
+PetscErrorCode SnapGeometryCreate_Cylinder(SnapGeometry);

@@ -1,0 +1,52 @@
+#pragma once
+/* Linear viscoelastic rheologies in internal-variable form.
+ *
+ * Every rheology of the project is written, per Fourier mode q != 0, as
+ *   sigma~ = (|q|/2) [ a u~ + sum_i b_i w~_i ]          (stress on the surface)
+ *   tau_i dw~_i/dt = c_i u~ + d_i w~_i                   (i = 1..m)
+ * with real coefficients that do not depend on q. Because they do not, the
+ * internal variables w_i can be held in real space, and one FFT pair applies
+ * the whole stress: sigma = K[a u + sum_i b_i w_i], K = |q|/2.
+ *   elastic      m = 0, a = E0                         (no internal variables)
+ *   sls_maxwell  m = 1, a = E1, b = -(E1-E0), c = 1, d = -1, tau = tau E0/E1
+ *   sls_kelvin   m = 1, a = E1, b = -E1, c = E1/E2, d = -(1 + E1/E2), tau = tau,
+ *                with 1/E2 = 1/E0 - 1/E1 (w = u2, the Kelvin-Voigt strain)
+ *   prony        m arms: a = E0 + sum E_i, b_i = -E_i, c_i = 1, d_i = -1
+ * For an implicit step with shift alpha (d/dt -> alpha), eliminating w_i gives
+ * the effective modulus E_eff(alpha) = a + sum_i b_i c_i / (alpha tau_i - d_i);
+ * E_eff(0) is the relaxed modulus, E_eff(inf) = a the instantaneous one. */
+#include <petscsys.h>
+
+#define SNAP_MAX_ARMS 16
+
+typedef struct _p_SnapRheology *SnapRheology;
+
+struct _p_SnapRheology {
+  char      type[64];
+  PetscInt  m; /* number of internal variables */
+  PetscReal a;
+  PetscReal b[SNAP_MAX_ARMS], c[SNAP_MAX_ARMS], d[SNAP_MAX_ARMS], tau[SNAP_MAX_ARMS];
+  PetscReal w_eq[SNAP_MAX_ARMS]; /* relaxed equilibrium: w_i = w_eq[i] u */
+  PetscReal E_relaxed, E_instant; /* [stress] */
+};
+
+/* Scene-level parameters the constructors read (spec section 3). */
+typedef struct {
+  PetscReal E0, E1, tau;
+} SnapRheologyParams;
+
+PetscErrorCode SnapRheologyRegisterAll(void);
+PetscErrorCode SnapRheologyRegister(const char name[], PetscErrorCode (*create)(SnapRheology, const SnapRheologyParams *));
+PetscErrorCode SnapRheologyCreate(const char type[], const SnapRheologyParams *p, SnapRheology *rh);
+PetscErrorCode SnapRheologyDestroy(SnapRheology *rh);
+PetscErrorCode SnapRheologyTypes(char *buf, size_t len);
+/* Effective modulus at shift alpha [1/time]: see above. */
+PetscReal SnapRheologyEffectiveModulus(SnapRheology rh, PetscReal alpha);
+/* Complex modulus E(omega) = E'(omega) + i E''(omega) (omega [1/time]) from
+ * the coefficients (exact for all types; used by the theory module). */
+void SnapRheologyComplexModulus(SnapRheology rh, PetscReal omega, PetscReal *Ere, PetscReal *Eim);
+
+PetscErrorCode SnapRheologyCreate_Elastic(SnapRheology, const SnapRheologyParams *);
+PetscErrorCode SnapRheologyCreate_SLSMaxwell(SnapRheology, const SnapRheologyParams *);
+PetscErrorCode SnapRheologyCreate_SLSKelvin(SnapRheology, const SnapRheologyParams *);
+PetscErrorCode SnapRheologyCreate_Prony(SnapRheology, const SnapRheologyParams *);

@@ -1,0 +1,44 @@
+#pragma once
+/* Scene: the validated parameters of one run (spec section 1), in the units of
+ * the spec: stress in E0*, time in tau (creep time of the Kelvin form), length
+ * in the smallest tip radius. Every field is read from the PETSc options
+ * database by SnapSceneFromOptions(), which also validates it: a bad value is a
+ * PETSC_ERR_USER error whose message names the option, the value and what is
+ * allowed, raised before any output file is opened. */
+#include <petscsys.h>
+
+#define SNAP_NAME_LEN 64
+
+typedef struct {
+  /* geometry and grid */
+  PetscReal R0;  /* tip radius of curvature [length] */
+  PetscReal L;   /* periodic cell length [length] */
+  PetscReal dx;  /* grid spacing [length] */
+  PetscInt  N;   /* number of grid points, L/dx */
+  /* rheology (contact moduli, i.e. E/(1-nu^2)) */
+  PetscReal E0;  /* relaxed modulus [stress] */
+  PetscReal E1;  /* instantaneous modulus [stress] */
+  PetscReal tau; /* creep (retardation) time of the Kelvin form [time] */
+  /* cohesive zone */
+  PetscReal dgamma; /* work of adhesion [stress*length] */
+  PetscReal gc;     /* range of the cohesive law [length] */
+  /* protocol */
+  PetscReal vp; /* pull-off velocity [length/time] */
+  /* component choices (names registered in each concept's PetscFunctionList) */
+  char geometry[SNAP_NAME_LEN];
+  char czm[SNAP_NAME_LEN];
+  char rheology[SNAP_NAME_LEN];
+  char integrator[SNAP_NAME_LEN];
+  char mode[SNAP_NAME_LEN];
+  /* output */
+  char      summary[PETSC_MAX_PATH_LEN]; /* JSON summary file, "" for none */
+  char      output[PETSC_MAX_PATH_LEN];  /* CSV series file, "" for none */
+  PetscBool quiet;
+} SnapScene;
+
+/* Reads and validates every scene option (see -help). */
+PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *scene);
+/* Checks that a file can be created in the folder of path (does not create it). */
+PetscErrorCode SnapCheckWritable(const char *option, const char *path);
+/* Derived quantity: peak tensile stress of the cohesive law (spec section 1). */
+PetscReal SnapSceneSigmaC(const SnapScene *scene);

@@ -1,0 +1,53 @@
+#pragma once
+/* Quasi-static (adiabatic) solver: equilibrium of the relaxed solid (modulus
+ * E_relaxed of the scene's rheology) at a given indenter height z,
+ *   R(u; z) = K_E0 u - V'(g) + <V'(g)> = 0   (q = 0 row: k0 <u> = 0),
+ * by Newton-Krylov (PETSc SNES, options prefix -static_): the Jacobian
+ *   J v = K_E0 v + V''(g) v - <V''(g) v>
+ * is applied matrix-free with one FFT pair, and preconditioned by the inverse
+ * of the Fourier-diagonal operator with the cohesive curvature replaced by its
+ * grid mean (exact when the curvature is uniform). Where Newton alone fails
+ * (first contact, snaps between equilibria) the solver falls back to
+ * pseudo-transient continuation, i.e. implicit steps of the damped dynamics
+ *   eta du/dt = -R(u; z), which follow the physical jump to the next minimum.
+ *
+ * On top of it: the force-free state z0 (spec section 5), and the quasi-static
+ * pull-off: continuation in z from z0 to separation with the maximum of F(z)
+ * located by golden-section search on the continuation branch. */
+#include <snapoff/model.h>
+#include <snapoff/output.h>
+
+typedef struct {
+  PetscReal dz;       /* continuation step [length] (0: automatic) */
+  PetscReal ztol;     /* tolerance in z of the located maximum [length] (0: automatic) */
+  PetscReal dmax;     /* give up past this pulled distance [length] (0: automatic) */
+  PetscInt  maxsteps; /* continuation steps at most */
+  PetscReal rtol;     /* residual tolerance relative to sigma_c */
+} SnapStaticParams;
+
+PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p);
+
+typedef struct _p_SnapStatic *SnapStatic;
+
+PetscErrorCode SnapStaticCreate(SnapModel model, const SnapStaticParams *p, SnapStatic *st);
+PetscErrorCode SnapStaticDestroy(SnapStatic *st);
+/* Equilibrium at height z; u holds the initial guess and receives the
+ * solution. converged is false only if even the pseudo-transient fallback
+ * failed. */
+PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *converged);
+/* Force-free state: brings the tip into contact and adjusts z until F = 0. */
+PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0);
+
+typedef struct {
+  PetscReal Fp, z_at_Fp, d_max, b_at_Fp, w_at_Fp;
+  PetscReal z0, d_sep; /* force-free height, pulled distance at separation */
+  PetscReal W;         /* work of separation: integral of F dd to separation (trapezoid) */
+  PetscInt  steps, newton_its, krylov_its, snaps;
+  PetscBool separated;
+} SnapStaticResult;
+
+/* Quasi-static pull-off from the force-free state u (at z0) to separation;
+ * writes one CSV row per continuation point if csv is not NULL. */
+PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res);
+/* Counters. */
+PetscErrorCode SnapStaticCounters(SnapStatic st, PetscInt *newton, PetscInt *krylov);

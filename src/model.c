@@ -1,0 +1,195 @@
+/* Model: discrete equations of one scene (see include/snapoff/model.h). */
+#include <snapoff/model.h>
+
+PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
+{
+  SnapModel          m;
+  PetscScalar       *xa;
+  SnapRheologyParams rp;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&m));
+  m->scene = *scene;
+  m->N     = scene->N;
+  m->dx    = scene->dx;
+  m->L     = scene->L;
+  PetscCall(SnapSpectralCreate(PETSC_COMM_WORLD, m->N, m->L, &m->sp));
+  PetscCall(SnapGeometryCreate(scene->geometry, scene->R0, &m->geo));
+  PetscCall(SnapCZMCreate(scene->czm, scene->dgamma, scene->gc, &m->czm));
+  rp.E0 = scene->E0;
+  rp.E1 = scene->E1;
+  rp.tau = scene->tau;
+  PetscCall(SnapRheologyCreate(scene->rheology, &rp, &m->rheo));
+  m->k0 = 0.5 * scene->E0 * SnapSpectralAbsQ(m->sp)[1];
+
+  PetscCall(SnapSpectralCreateVec(m->sp, &m->x));
+  PetscCall(VecGetLocalSize(m->x, &m->nlocal));
+  PetscCall(VecGetOwnershipRange(m->x, &m->rstart, NULL));
+  /* Grid x_i = -L/2 + i dx: the tip's lowest point x = 0 sits on grid point N/2. */
+  PetscCall(VecGetArray(m->x, &xa));
+  for (PetscInt i = 0; i < m->nlocal; i++) xa[i] = -0.5 * m->L + (PetscReal)(m->rstart + i) * m->dx;
+  PetscCall(VecDuplicate(m->x, &m->h));
+  {
+    PetscScalar *ha;
+    PetscCall(VecGetArray(m->h, &ha));
+    PetscCall(m->geo->ops.height(m->geo, m->nlocal, xa, ha));
+    PetscCall(VecRestoreArray(m->h, &ha));
+  }
+  PetscCall(VecRestoreArray(m->x, &xa));
+  PetscCall(VecDuplicate(m->x, &m->g));
+  PetscCall(VecDuplicate(m->x, &m->s));
+  PetscCall(VecDuplicate(m->x, &m->c));
+  PetscCall(VecDuplicate(m->x, &m->w));
+  PetscCall(PetscMalloc1(SnapSpectralNumModes(m->sp), &m->mult));
+  PetscCall(PetscMalloc1(m->N, &m->full));
+  *out = m;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelDestroy(SnapModel *model)
+{
+  SnapModel m = *model;
+
+  PetscFunctionBegin;
+  if (!m) PetscFunctionReturn(0);
+  PetscCall(VecDestroy(&m->x));
+  PetscCall(VecDestroy(&m->h));
+  PetscCall(VecDestroy(&m->g));
+  PetscCall(VecDestroy(&m->s));
+  PetscCall(VecDestroy(&m->c));
+  PetscCall(VecDestroy(&m->w));
+  PetscCall(PetscFree(m->mult));
+  PetscCall(PetscFree(m->full));
+  PetscCall(SnapSpectralDestroy(&m->sp));
+  PetscCall(SnapGeometryDestroy(&m->geo));
+  PetscCall(SnapCZMDestroy(&m->czm));
+  PetscCall(SnapRheologyDestroy(&m->rheo));
+  PetscCall(PetscFree(*model));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelCreateVec(SnapModel model, Vec *v)
+{
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(model->x, v));
+  PetscCall(VecSet(*v, 0.0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelStiffnessMultiplier(SnapModel m, PetscReal E, PetscReal shift, PetscReal *mult)
+{
+  const PetscReal *q = SnapSpectralAbsQ(m->sp);
+  const PetscInt   n = SnapSpectralNumModes(m->sp);
+
+  PetscFunctionBegin;
+  mult[0] = m->k0 + shift;
+  for (PetscInt k = 1; k < n; k++) mult[k] = 0.5 * E * q[k] + shift;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelElasticStress(SnapModel m, PetscReal E, Vec u, Vec sigma)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapModelStiffnessMultiplier(m, E, 0.0, m->mult));
+  PetscCall(SnapSpectralApply(m->sp, m->mult, u, sigma));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelGap(SnapModel m, PetscReal z, Vec u, Vec g)
+{
+  PetscFunctionBegin;
+  PetscCall(VecWAXPY(g, -1.0, u, m->h));
+  PetscCall(VecShift(g, z));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelInterface(SnapModel m, PetscReal z, Vec u)
+{
+  const PetscScalar *ga;
+  PetscScalar       *sa, *ca;
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelGap(m, z, u, m->g));
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(m->s, &sa));
+  PetscCall(VecGetArray(m->c, &ca));
+  SnapCZMEval(m->czm, m->nlocal, ga, NULL, sa, ca);
+  PetscCall(VecRestoreArray(m->c, &ca));
+  PetscCall(VecRestoreArray(m->s, &sa));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModelForce(SnapModel m, PetscReal z, Vec u, PetscReal *F)
+{
+  PetscScalar sum;
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelInterface(m, z, u));
+  PetscCall(VecSum(m->s, &sum));
+  *F = m->dx * PetscRealPart(sum);
+  PetscFunctionReturn(0);
+}
+
+/* Crack tips: outermost crossings of g = g_peak (the tensile-stress peak),
+ * by linear interpolation between grid points, scanning the gathered gap
+ * from both ends of the cell. The tip sits at the cell centre, so the contact
+ * never wraps around the periodic boundary. */
+static void CrackTips(const PetscReal *g, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, PetscReal *xl, PetscReal *xr, PetscBool *contact)
+{
+  PetscInt il = -1, ir = -1;
+  for (PetscInt i = 0; i < N; i++)
+    if (g[i] < gp) {
+      il = i;
+      break;
+    }
+  for (PetscInt i = N - 1; i >= 0; i--)
+    if (g[i] < gp) {
+      ir = i;
+      break;
+    }
+  if (il < 0) {
+    *contact = PETSC_FALSE;
+    *xl = *xr = 0.0;
+    return;
+  }
+  *contact = PETSC_TRUE;
+  /* left: g[il-1] >= gp > g[il] */
+  if (il > 0) {
+    const PetscReal t = (g[il - 1] - gp) / (g[il - 1] - g[il]);
+    *xl               = -0.5 * L + ((PetscReal)(il - 1) + t) * dx;
+  } else *xl = -0.5 * L;
+  if (ir < N - 1) {
+    const PetscReal t = (gp - g[ir]) / (g[ir + 1] - g[ir]);
+    *xr               = -0.5 * L + ((PetscReal)ir + t) * dx;
+  } else *xr = 0.5 * L - dx;
+}
+
+PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables *obs)
+{
+  const PetscScalar *ga;
+  PetscScalar       *va;
+  PetscScalar        sum, uKu;
+  PetscReal          gmin;
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelForce(m, z, u, &obs->F));
+  /* interfacial energy: V(g) into the scratch vector */
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(m->w, &va));
+  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
+  PetscCall(VecRestoreArray(m->w, &va));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscCall(VecSum(m->w, &sum));
+  obs->E_int = m->dx * PetscRealPart(sum);
+  PetscCall(VecMin(m->g, NULL, &gmin));
+  obs->gmin      = gmin;
+  obs->separated = (gmin >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(SnapSpectralGather(m->sp, m->g, m->full));
+  CrackTips(m->full, m->N, m->dx, m->L, m->czm->g_peak, &obs->x_lc, &obs->x_rc, &obs->contact);
+  obs->w = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
+  PetscCall(SnapModelElasticStress(m, m->scene.E0, u, m->w));
+  PetscCall(VecDot(m->w, u, &uKu));
+  obs->E_el = 0.5 * m->dx * PetscRealPart(uKu);
+  PetscFunctionReturn(0);
+}

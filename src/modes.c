@@ -1,0 +1,42 @@
+/* Registry of run modes (-mode NAME). */
+#include <snapoff/modes.h>
+#include <snapoff/registry.h>
+#include <snapoff/static.h>
+
+static PetscFunctionList SnapModeList       = NULL;
+static PetscBool         SnapModeRegistered = PETSC_FALSE;
+
+PetscErrorCode SnapModesRegisterAll(void)
+{
+  PetscFunctionBegin;
+  if (SnapModeRegistered) PetscFunctionReturn(0);
+  SnapModeRegistered = PETSC_TRUE;
+  PetscCall(PetscFunctionListAdd(&SnapModeList, "static", SnapModeRun_Static));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModeFind(const char name[], SnapModeFn *fn)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapModesRegisterAll());
+  PetscCall(SnapRegistryFind(SnapModeList, "-mode", name, fn));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModeTypes(char *buf, size_t len)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapModesRegisterAll());
+  PetscCall(SnapRegistryNames(SnapModeList, buf, len));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
+{
+  SnapStaticParams sp;
+
+  PetscFunctionBegin;
+  (void)scene;
+  PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,183 @@
+/* CSV series and JSON summary (see include/snapoff/output.h). */
+#include <snapoff/output.h>
+#include <snapoff/version.h>
+#include <stdio.h>
+#include <string.h>
+#include <math.h>
+
+static char SnapCmdLine[8192] = "";
+
+void SnapSetCommandLine(int argc, char **argv)
+{
+  size_t len = 0;
+  SnapCmdLine[0] = 0;
+  for (int i = 0; i < argc; i++) {
+    size_t n = strlen(argv[i]);
+    if (len + n + 2 >= sizeof(SnapCmdLine)) break;
+    if (i) SnapCmdLine[len++] = ' ';
+    memcpy(SnapCmdLine + len, argv[i], n);
+    len += n;
+    SnapCmdLine[len] = 0;
+  }
+}
+const char *SnapCommandLine(void) { return SnapCmdLine; }
+
+struct _p_SnapCSV {
+  FILE    *fp;
+  PetscInt ncol;
+  char   **names;
+};
+
+PetscErrorCode SnapCSVOpen(MPI_Comm comm, const char path[], const char *columns[], PetscInt ncol, SnapCSV *out)
+{
+  SnapCSV     csv;
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&csv));
+  csv->ncol = ncol;
+  PetscCall(PetscMalloc1(ncol, &csv->names));
+  for (PetscInt i = 0; i < ncol; i++) PetscCall(PetscStrallocpy(columns[i], &csv->names[i]));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    csv->fp = fopen(path, "w");
+    PetscCheck(csv->fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option -output: cannot create '%s'", path);
+    fprintf(csv->fp, "# snapoff %s (git %s)\n# command: %s\n", SNAPOFF_VERSION, SNAPOFF_GIT_HASH, SnapCmdLine);
+    for (PetscInt i = 0; i < ncol; i++) fprintf(csv->fp, "%s%s", i ? "," : "", columns[i]);
+    fprintf(csv->fp, "\n");
+  }
+  *out = csv;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCSVRow(SnapCSV csv, const PetscReal *v)
+{
+  PetscFunctionBegin;
+  if (!csv) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < csv->ncol; i++)
+    PetscCheck(isfinite(v[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value in CSV column '%s'", csv->names[i]);
+  if (csv->fp) {
+    for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->fp, "%s%.17g", i ? "," : "", (double)v[i]);
+    fprintf(csv->fp, "\n");
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCSVClose(SnapCSV *csv)
+{
+  PetscFunctionBegin;
+  if (!*csv) PetscFunctionReturn(0);
+  if ((*csv)->fp) {
+    PetscCheck(fclose((*csv)->fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "error closing the CSV output");
+  }
+  for (PetscInt i = 0; i < (*csv)->ncol; i++) PetscCall(PetscFree((*csv)->names[i]));
+  PetscCall(PetscFree((*csv)->names));
+  PetscCall(PetscFree(*csv));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------------ JSON */
+#define SNAP_SUMMARY_MAX 128
+typedef struct {
+  char key[64];
+  char val[320];
+} SnapKV;
+
+struct _p_SnapSummary {
+  SnapKV   kv[SNAP_SUMMARY_MAX];
+  PetscInt n;
+};
+
+PetscErrorCode SnapSummaryCreate(SnapSummary *s)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscNew(s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryDestroy(SnapSummary *s)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(*s));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SummarySlot(SnapSummary s, const char key[], SnapKV **kv)
+{
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < s->n; i++)
+    if (!strcmp(s->kv[i].key, key)) {
+      *kv = &s->kv[i];
+      PetscFunctionReturn(0);
+    }
+  PetscCheck(s->n < SNAP_SUMMARY_MAX, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "summary holds at most %d entries", SNAP_SUMMARY_MAX);
+  *kv = &s->kv[s->n++];
+  PetscCall(PetscStrncpy((*kv)->key, key, sizeof((*kv)->key)));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryReal(SnapSummary s, const char key[], PetscReal v)
+{
+  SnapKV *kv;
+
+  PetscFunctionBegin;
+  PetscCheck(isfinite(v), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s'", key);
+  PetscCall(SummarySlot(s, key, &kv));
+  snprintf(kv->val, sizeof(kv->val), "%.17g", (double)v);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryInt(SnapSummary s, const char key[], PetscInt64 v)
+{
+  SnapKV *kv;
+
+  PetscFunctionBegin;
+  PetscCall(SummarySlot(s, key, &kv));
+  snprintf(kv->val, sizeof(kv->val), "%lld", (long long)v);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryString(SnapSummary s, const char key[], const char v[])
+{
+  SnapKV *kv;
+  size_t  j = 0;
+
+  PetscFunctionBegin;
+  PetscCall(SummarySlot(s, key, &kv));
+  kv->val[j++] = '"';
+  for (const char *p = v; *p && j < sizeof(kv->val) - 3; p++) {
+    if (*p == '"' || *p == '\\') kv->val[j++] = '\\';
+    kv->val[j++] = (*p == '\n' || *p == '\t') ? ' ' : *p;
+  }
+  kv->val[j++] = '"';
+  kv->val[j]   = 0;
+  PetscFunctionReturn(0);
+}
+
+static void SummaryPrint(SnapSummary s, FILE *fp)
+{
+  fprintf(fp, "{\n");
+  for (PetscInt i = 0; i < s->n; i++) fprintf(fp, "  \"%s\": %s%s\n", s->kv[i].key, s->kv[i].val, i + 1 < s->n ? "," : "");
+  fprintf(fp, "}\n");
+}
+
+PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[], PetscBool print)
+{
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank) PetscFunctionReturn(0);
+  if (print) SummaryPrint(s, stdout);
+  if (path && path[0]) {
+    char  tmp[PETSC_MAX_PATH_LEN + 8];
+    FILE *fp;
+    snprintf(tmp, sizeof(tmp), "%s.tmp", path);
+    fp = fopen(tmp, "w");
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option -summary: cannot create '%s'", tmp);
+    SummaryPrint(s, fp);
+    PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: error writing '%s'", tmp);
+    PetscCheck(rename(tmp, path) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: cannot rename '%s' to '%s'", tmp, path);
+  }
+  PetscFunctionReturn(0);
+}
