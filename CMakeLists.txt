@@ -54,6 +54,10 @@ endforeach()
 if(NOT SUNDIALS_INCLUDE_DIR OR NOT EXISTS ${SUNDIALS_INCLUDE_DIR}/nvector/nvector_petsc.h)
   message(FATAL_ERROR "SUNDIALS headers (ida/ida.h, nvector/nvector_petsc.h) not found: install the Debian package 'libsundials-dev'")
 endif()
+find_library(LAPACK_LIB lapack)
+if(NOT LAPACK_LIB)
+  message(FATAL_ERROR "LAPACK not found: install the Debian package 'liblapack-dev' (pulled in by 'petsc-dev')")
+endif()
 find_library(MATH_LIB m)
 
 # ---------------------------------------------------------------- provenance
@@ -76,7 +80,7 @@ add_library(snapoffcore STATIC ${SNAPOFF_LIB_SOURCES})
 target_include_directories(snapoffcore PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
                            ${SUNDIALS_INCLUDE_DIR})
 target_compile_options(snapoffcore PRIVATE ${SNAPOFF_WARN})
-target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${MATH_LIB})
+target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${MATH_LIB})
 
 add_executable(snapoff src/main.c)
 target_compile_options(snapoff PRIVATE ${SNAPOFF_WARN})

@@ -1,1 +1,10 @@
+# Benchmarks (not tests). `make bench` builds and runs them.
+add_executable(bench_spectral bench_spectral.c)
+target_compile_options(bench_spectral PRIVATE ${SNAPOFF_WARN})
+target_link_libraries(bench_spectral PRIVATE snapoffcore)
 
+add_custom_target(bench
+                  COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 $<TARGET_FILE:bench_spectral>
+                  DEPENDS bench_spectral
+                  COMMENT "Running bench_spectral"
+                  USES_TERMINAL)

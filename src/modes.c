@@ -2,6 +2,8 @@
 #include <snapoff/modes.h>
 #include <snapoff/registry.h>
 #include <snapoff/static.h>
+#include <snapoff/pull.h>
+#include <snapoff/theory.h>
 
 static PetscFunctionList SnapModeList       = NULL;
 static PetscBool         SnapModeRegistered = PETSC_FALSE;
@@ -12,6 +14,8 @@ PetscErrorCode SnapModesRegisterAll(void)
   if (SnapModeRegistered) PetscFunctionReturn(0);
   SnapModeRegistered = PETSC_TRUE;
   PetscCall(PetscFunctionListAdd(&SnapModeList, "static", SnapModeRun_Static));
+  PetscCall(PetscFunctionListAdd(&SnapModeList, "pull", SnapModeRun_Pull));
+  PetscCall(PetscFunctionListAdd(&SnapModeList, "theory", SnapModeRun_Theory));
   PetscFunctionReturn(0);
 }
 
@@ -38,5 +42,7 @@ PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
   PetscFunctionBegin;
   (void)scene;
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
+  PetscCall(SnapPullOptionsHelp(scene));
+  PetscCall(SnapTheoryOptionsHelp(scene));
   PetscFunctionReturn(0);
 }

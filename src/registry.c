@@ -10,8 +10,10 @@ PetscErrorCode SnapRegistryNames(PetscFunctionList list, char *buf, size_t len)
   PetscCheck(len > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "empty buffer");
   buf[0] = 0;
   PetscCall(PetscFunctionListGet(list, &names, &n));
-  for (int i = 0; i < n; i++) {
-    if (i) PetscCall(PetscStrlcat(buf, ", ", len));
+  /* PETSc 3.18's PetscFunctionListGet() may report a trailing NULL entry */
+  for (int i = 0, k = 0; i < n; i++) {
+    if (!names[i]) continue;
+    if (k++) PetscCall(PetscStrlcat(buf, ", ", len));
     PetscCall(PetscStrlcat(buf, names[i], len));
   }
   PetscCall(PetscFree(names));

@@ -66,7 +66,7 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCall(PetscOptionsString("-czm", "Cohesive zone model", types, s->czm, s->czm, sizeof(s->czm), NULL));
   PetscCall(SnapRheologyTypes(types, sizeof(types)));
   PetscCall(PetscOptionsString("-rheology", "Rheology of the half-space", types, s->rheology, s->rheology, sizeof(s->rheology), NULL));
-  PetscCall(PetscOptionsString("-mode", "What to run", "static", s->mode, s->mode, sizeof(s->mode), NULL));
+  PetscCall(PetscOptionsString("-mode", "What to run: static (quasi-static pull-off), pull (viscoelastic pull-off), theory (Persson-Brener)", NULL, s->mode, s->mode, sizeof(s->mode), NULL));
   PetscCall(PetscOptionsString("-summary", "Write the run's scalar results as a flat JSON object to this file", NULL, s->summary, s->summary, sizeof(s->summary), NULL));
   PetscCall(PetscOptionsString("-output", "Write the time (or continuation) series as CSV to this file", NULL, s->output, s->output, sizeof(s->output), NULL));
   PetscCall(PetscOptionsBool("-quiet", "No progress or summary on stdout/stderr", NULL, s->quiet, &s->quiet, &set));

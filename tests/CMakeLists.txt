@@ -1,1 +1,91 @@
+# snapoff tests. Labels:
+#   fast   short tests: the default of scripts/test.sh's Sanitize stage (ctest -L fast)
+#   unit   C unit tests of the library (tests/unit/*.c, linking snapoffcore)
+#   integration  shell tests of the snapoff executable (tests/integration/*.sh)
+#   mpi    tests that start several MPI ranks
+#   long, matrix  excluded from the default suite (ctest -LE 'long|matrix')
+#
+# Helpers, so that a further test is one line:
+#   snapoff_unit_test(NAME [NP n] [LABELS l...] [TIMEOUT s])   (LABELS default: fast; TIMEOUT 120)
+#       builds tests/unit/NAME.c against snapoffcore (once) and runs it, on n
+#       MPI ranks if NP > 1 (test name NAME_npN, label mpi added).
+#   snapoff_integration_test(NAME SCRIPT [LABELS l...] [NP n] [TIMEOUT s] [ARGS a...])  (same defaults; NP: cores it occupies)
+#       runs bash tests/integration/SCRIPT <snapoff binary> <source dir> [a...].
 
+# OpenMPI refuses to run as root (CI containers) and to start more ranks than
+# cores unless told; every test gets this environment.
+set(SNAPOFF_TEST_ENV
+    "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1"
+    "MPIEXEC=${MPIEXEC_EXECUTABLE}")
+set(SNAPOFF_MPIEXEC_OVERSUBSCRIBE)
+if(MPIEXEC_EXECUTABLE)
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _mpiv ERROR_VARIABLE _mpiv RESULT_VARIABLE _r)
+  if(_mpiv MATCHES "Open MPI|OpenRTE")
+    set(SNAPOFF_MPIEXEC_OVERSUBSCRIBE --oversubscribe)
+  endif()
+endif()
+
+function(snapoff_unit_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "NP;TIMEOUT" "LABELS")
+  if(NOT T_NP)
+    set(T_NP 1)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS fast)
+  endif()
+  if(NOT TARGET ${name})
+    add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.c)
+    target_compile_options(${name} PRIVATE ${SNAPOFF_WARN})
+    target_link_libraries(${name} PRIVATE snapoffcore)
+  endif()
+  if(T_NP GREATER 1)
+    set(tname ${name}_np${T_NP})
+    add_test(NAME ${tname}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${T_NP} ${SNAPOFF_MPIEXEC_OVERSUBSCRIBE} ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
+    list(APPEND T_LABELS mpi)
+  else()
+    set(tname ${name})
+    add_test(NAME ${tname} COMMAND ${name})
+  endif()
+  list(APPEND T_LABELS unit)
+  set_tests_properties(${tname} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
+                                           ENVIRONMENT "${SNAPOFF_TEST_ENV}")
+endfunction()
+
+function(snapoff_integration_test name script)
+  cmake_parse_arguments(PARSE_ARGV 2 T "" "TIMEOUT;NP" "LABELS;ARGS")
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_NP)
+    set(T_NP 1)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS fast)
+  endif()
+  list(APPEND T_LABELS integration)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script} $<TARGET_FILE:snapoff> ${CMAKE_SOURCE_DIR} ${T_ARGS})
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
+                                          ENVIRONMENT "${SNAPOFF_TEST_ENV}")
+endfunction()
+
+# ---------------------------------------------------------------- unit tests
+snapoff_unit_test(test_czm)        # Wang CZM: FD of V, V'; continuity at 0; closed-form values
+snapoff_unit_test(test_spectral)   # spectral operator on single modes, linearity, counter; model stress
+snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, gathered transform)
+snapoff_unit_test(test_rheology)   # complex/effective moduli against the spec's closed form
+
+# ---------------------------------------------------------------- integration tests
+snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, one stderr line, no files touched
+snapoff_integration_test(help help.sh)            # -help lists every option with its unit
+# 1 vs 2 ranks, static pull-off on a coarse grid (dx = 1/256): about 30 s in
+# total, Release or Sanitize (2 ranks on 2 cores), so also "fast". Was 20 s +
+# 90 s before the static solver was sped up: if it grows past 60 s again, drop
+# the label fast here.
+snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
+
+# --- static solver tests (owned by the lead)

@@ -13,3 +13,5 @@ PetscErrorCode SnapModeTypes(char *buf, size_t len);
 PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene);
 
 PetscErrorCode SnapModeRun_Static(const SnapScene *scene);
+PetscErrorCode SnapModeRun_Pull(const SnapScene *scene);
+PetscErrorCode SnapModeRun_Theory(const SnapScene *scene);

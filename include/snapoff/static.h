@@ -23,6 +23,9 @@ typedef struct {
   PetscReal dmax;     /* give up past this pulled distance [length] (0: automatic) */
   PetscInt  maxsteps; /* continuation steps at most */
   PetscReal rtol;     /* residual tolerance relative to sigma_c */
+  PetscInt  coarse_p;   /* coarse hat half-width [grid spacings], 0: none */
+  PetscReal ptc_shift0; /* first pseudo-transient shift / kmax */
+  PetscBool snap_tao;   /* snaps by TAO energy minimisation (else pseudo-transient) */
 } SnapStaticParams;
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p);

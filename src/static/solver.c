@@ -1,13 +1,19 @@
 /* Quasi-static solver (see include/snapoff/static.h for the equations). */
 #include <petscsnes.h>
+#include <petsctao.h>
 #include <snapoff/static.h>
+#include <snapoff/deflation.h>
 
 struct _p_SnapStatic {
   SnapModel        m;
   SnapStaticParams p;
   SNES             snes;
   Mat              J;
-  Vec              r, uprev, cJ, tmp;
+  Vec              r, uprev, cJ, tmp, y1, r1;
+  SnapDeflation    dfl; /* coarse-space correction (NULL: Fourier-diagonal only) */
+  Tao              tao; /* trust-region energy minimiser for snaps */
+  Mat              H;   /* its Hessian (shell) */
+  Vec              Pv;
   PetscReal        z, shift, cbar, E, atol;
   PetscReal       *kmult, *pcmult;
   PetscInt         newton, krylov, ptc_steps;
@@ -23,13 +29,21 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->dmax     = 0;
   p->maxsteps = 100000;
   p->rtol     = 1e-10;
+  p->coarse_p = 0;
+  p->ptc_shift0 = 0.1;
+  p->snap_tao   = PETSC_TRUE;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
-  PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/100, d_scale = 2.3 b_c^2/R0", NULL, p->dz, &p->dz, NULL));
+  PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)", NULL, p->dz, &p->dz, NULL));
   PetscCall(PetscOptionsReal("-static_ztol", "Tolerance in z of the located force maximum [length]; 0: 1e-6 d_scale", NULL, p->ztol, &p->ztol, NULL));
   PetscCall(PetscOptionsReal("-static_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 20 d_scale", NULL, p->dmax, &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-static_maxsteps", "Maximum number of continuation steps", NULL, p->maxsteps, &p->maxsteps, NULL));
   PetscCall(PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c [dimensionless]", NULL, p->rtol, &p->rtol, NULL));
+  PetscCall(PetscOptionsInt("-static_coarse_p", "Half-width of the coarse hat functions of the contact preconditioner [grid spacings]; 0: Fourier-diagonal preconditioner only", NULL, p->coarse_p, &p->coarse_p, NULL));
+  PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]", NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
+  PetscCall(PetscOptionsBool("-static_snap_tao", "Follow snaps by trust-region energy minimisation (TAO, prefix -static_tao_); false: pseudo-transient continuation", NULL, p->snap_tao, &p->snap_tao, NULL));
   PetscOptionsEnd();
+  PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
+  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -static_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0", p->coarse_p);
   PetscCheck(p->dz >= 0, comm, PETSC_ERR_USER, "option -static_dz: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dz);
   PetscCheck(p->ztol >= 0, comm, PETSC_ERR_USER, "option -static_ztol: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->ztol);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -static_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
@@ -94,17 +108,134 @@ static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
   st->cbar = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
   st->pcmult[0] = 1.0 / (st->kmult[0] + st->shift);
   for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar + st->shift);
+  if (st->dfl) PetscCall(SnapDeflationSetup(st->dfl, m->g, st->cJ, st->kmult, st->shift));
   PetscFunctionReturn(0);
 }
 
-/* Preconditioner: inverse of the Fourier-diagonal part, K + mean(V'') + shift. */
+/* Preconditioner: inverse of the Fourier-diagonal part, K + mean(V'') + shift,
+ * after a coarse-space correction on the interacting zone (deflation.h):
+ * y1 = Z E^-1 Z^T r, y = y1 + M^-1 (r - J y1). */
 static PetscErrorCode PCApplySpectral(PC pc, Vec r, Vec y)
 {
   SnapStatic st;
 
   PetscFunctionBegin;
   PetscCall(PCShellGetContext(pc, &st));
+  if (st->dfl && SnapDeflationSize(st->dfl) > 0) {
+    PetscCall(SnapDeflationApply(st->dfl, r, st->y1));
+    PetscCall(MatMult(st->J, st->y1, st->r1));
+    PetscCall(VecAYPX(st->r1, -1.0, r));
+    PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, st->r1, y));
+    PetscCall(VecAXPY(y, 1.0, st->y1));
+  } else PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, r, y));
+  PetscFunctionReturn(0);
+}
+
+
+/* ---- energy minimisation (TAO): used where Newton on the force balance finds
+ * no nearby root, i.e. after a fold (a lattice-trapping snap or the final
+ * snap). Objective per grid point (multiply by dx for energy per length):
+ *   f(u) = 1/2 u.K u + sum_i V(h_i + z - (P u)_i),  P = I - <.>,
+ * with K including the k0 row, so that f is minimal at <u> = 0; its gradient
+ * K u - P V'(g) is the residual R above and its Hessian K + P diag(V'') P is
+ * symmetric, as the trust-region Krylov method (STCG) needs. */
+static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
+{
+  SnapStatic         st = (SnapStatic)ctx;
+  SnapModel          m  = st->m;
+  PetscScalar        sum, mean, uKu;
+  const PetscScalar *ga;
+  PetscScalar       *va;
+
+  PetscFunctionBegin;
+  (void)tao;
+  PetscCall(VecSum(u, &mean));
+  PetscCall(VecCopy(u, st->Pv));
+  PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
+  PetscCall(SnapModelInterface(m, st->z, st->Pv));
+  PetscCall(SnapSpectralApply(m->sp, st->kmult, u, grad));
+  PetscCall(VecDot(grad, u, &uKu));
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(st->tmp, &va));
+  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
+  PetscCall(VecRestoreArray(st->tmp, &va));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscCall(VecSum(st->tmp, &sum));
+  *f = 0.5 * PetscRealPart(uKu) + PetscRealPart(sum);
+  PetscCall(VecSum(m->s, &sum));
+  PetscCall(VecAXPY(grad, -1.0, m->s));
+  PetscCall(VecShift(grad, PetscRealPart(sum) / (PetscReal)m->N));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoHessMult(Mat H, Vec v, Vec y)
+{
+  SnapStatic  st;
+  SnapModel   m;
+  PetscScalar mean;
+
+  PetscFunctionBegin;
+  PetscCall(MatShellGetContext(H, &st));
+  m = st->m;
+  PetscCall(SnapSpectralApply(m->sp, st->kmult, v, y));
+  PetscCall(VecSum(v, &mean));
+  PetscCall(VecCopy(v, st->Pv));
+  PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
+  PetscCall(VecPointwiseMult(st->Pv, st->cJ, st->Pv));
+  PetscCall(VecSum(st->Pv, &mean));
+  PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
+  PetscCall(VecAXPY(y, 1.0, st->Pv));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoHessian(Tao tao, Vec u, Mat H, Mat P, void *ctx)
+{
+  SnapStatic  st = (SnapStatic)ctx;
+  SnapModel   m  = st->m;
+  PetscScalar sum;
+  PetscInt    n = SnapSpectralNumModes(m->sp);
+
+  PetscFunctionBegin;
+  (void)tao;
+  (void)H;
+  (void)P;
+  PetscCall(VecSum(u, &sum));
+  PetscCall(VecCopy(u, st->Pv));
+  PetscCall(VecShift(st->Pv, -PetscRealPart(sum) / (PetscReal)m->N));
+  PetscCall(SnapModelInterface(m, st->z, st->Pv));
+  PetscCall(VecCopy(m->c, st->cJ));
+  PetscCall(VecSum(st->cJ, &sum));
+  st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
+  st->pcmult[0] = 1.0 / st->kmult[0];
+  for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoPCApply(PC pc, Vec r, Vec y)
+{
+  SnapStatic st;
+
+  PetscFunctionBegin;
+  PetscCall(PCShellGetContext(pc, &st));
   PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, r, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
+{
+  TaoConvergedReason reason;
+  PetscInt           its, lits;
+
+  PetscFunctionBegin;
+  PetscCall(TaoSetSolution(st->tao, u));
+  PetscCall(TaoSolve(st->tao));
+  PetscCall(TaoGetConvergedReason(st->tao, &reason));
+  PetscCall(TaoGetIterationNumber(st->tao, &its));
+  PetscCall(TaoGetLinearSolveIterations(st->tao, &lits));
+  st->newton += its;
+  st->krylov += lits;
+  st->ptc_steps += its;
+  *ok = (reason > 0) ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -129,6 +260,9 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(SnapModelCreateVec(m, &st->uprev));
   PetscCall(SnapModelCreateVec(m, &st->cJ));
   PetscCall(SnapModelCreateVec(m, &st->tmp));
+  PetscCall(SnapModelCreateVec(m, &st->y1));
+  PetscCall(SnapModelCreateVec(m, &st->r1));
+  if (p->coarse_p > 0) PetscCall(SnapDeflationCreate(m, p->coarse_p, &st->dfl));
   PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->J));
   PetscCall(MatShellSetOperation(st->J, MATOP_MULT, (void (*)(void))JacobianMult));
   PetscCall(SNESCreate(PETSC_COMM_WORLD, &st->snes));
@@ -152,6 +286,29 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     st->maxit       = mx;
     st->maxit_probe = PetscMin(mx, 8);
   }
+  {
+    KSP tksp;
+    PC  tpc;
+    PetscCall(SnapModelCreateVec(m, &st->Pv));
+    PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->H));
+    PetscCall(MatShellSetOperation(st->H, MATOP_MULT, (void (*)(void))TaoHessMult));
+    PetscCall(MatSetOption(st->H, MAT_SYMMETRIC, PETSC_TRUE));
+    PetscCall(TaoCreate(PETSC_COMM_WORLD, &st->tao));
+    PetscCall(TaoSetType(st->tao, TAONTR));
+    PetscCall(TaoSetOptionsPrefix(st->tao, "static_"));
+    PetscCall(TaoSetObjectiveAndGradient(st->tao, NULL, TaoFG, st));
+    PetscCall(TaoSetHessian(st->tao, st->H, st->H, TaoHessian, st));
+    PetscCall(TaoSetTolerances(st->tao, st->atol, 0.0, 0.0));
+    PetscCall(TaoSetMaximumIterations(st->tao, 5000));
+    PetscCall(TaoGetKSP(st->tao, &tksp));
+    PetscCall(KSPSetType(tksp, KSPSTCG));
+    PetscCall(KSPGetPC(tksp, &tpc));
+    PetscCall(PCSetType(tpc, PCSHELL));
+    PetscCall(PCShellSetContext(tpc, st));
+    PetscCall(PCShellSetApply(tpc, TaoPCApply));
+    PetscCall(PCShellSetName(tpc, "snapoff spectral (K + mean V'')^-1"));
+    PetscCall(TaoSetFromOptions(st->tao));
+  }
   PetscCall(PetscClassIdRegister("SnapStatic", &cid));
   PetscCall(PetscLogEventRegister("SnapStaticSolve", cid, &st->ev_solve));
   *out = st;
@@ -163,11 +320,17 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscFunctionBegin;
   if (!*st) PetscFunctionReturn(0);
   PetscCall(SNESDestroy(&(*st)->snes));
+  PetscCall(TaoDestroy(&(*st)->tao));
+  PetscCall(MatDestroy(&(*st)->H));
+  PetscCall(VecDestroy(&(*st)->Pv));
   PetscCall(MatDestroy(&(*st)->J));
   PetscCall(VecDestroy(&(*st)->r));
   PetscCall(VecDestroy(&(*st)->uprev));
   PetscCall(VecDestroy(&(*st)->cJ));
   PetscCall(VecDestroy(&(*st)->tmp));
+  PetscCall(VecDestroy(&(*st)->y1));
+  PetscCall(VecDestroy(&(*st)->r1));
+  PetscCall(SnapDeflationDestroy(&(*st)->dfl));
   PetscCall(PetscFree2((*st)->kmult, (*st)->pcmult));
   PetscCall(PetscFree(*st));
   PetscFunctionReturn(0);
@@ -206,26 +369,30 @@ static PetscErrorCode NewtonSolve(SnapStatic st, Vec u, PetscInt maxit, PetscBoo
  * path to the next stable equilibrium, e.g. through a snap. */
 static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
 {
-  PetscReal shift = st->m->czm->kmax;
+  PetscReal shift = st->p.ptc_shift0 * st->m->czm->kmax, dumax;
   Vec       ubak;
   PetscBool conv;
 
   PetscFunctionBegin;
   *ok = PETSC_FALSE;
   PetscCall(VecDuplicate(u, &ubak));
-  for (PetscInt it = 0; it < 400; it++) {
+  for (PetscInt it = 0; it < 2000; it++) {
     PetscCall(VecCopy(u, st->uprev));
-    PetscCall(VecCopy(u, ubak));
     st->shift = shift;
-    PetscCall(NewtonSolve(st, u, st->maxit, &conv));
+    PetscCall(NewtonSolve(st, u, st->maxit_probe, &conv));
     st->ptc_steps++;
     if (!conv) {
-      PetscCall(VecCopy(ubak, u));
-      shift *= 10.0;
+      PetscCall(VecCopy(st->uprev, u));
+      shift *= 4.0;
       PetscCheck(shift < 1e12 * st->m->czm->kmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: pseudo-transient continuation stalled at z = %g", (double)st->z);
       continue;
     }
-    /* try plain Newton from here once the damping is weaker than the cohesion */
+    /* the pseudo-time step grows while the motion slows down; plain Newton is
+     * tried once the state moves by less than 1% of gc per step */
+    PetscCall(VecWAXPY(ubak, -1.0, st->uprev, u));
+    PetscCall(VecNorm(ubak, NORM_INFINITY, &dumax));
+    shift *= 0.6;
+    if (dumax > 1e-2 * st->m->czm->gc) continue;
     st->shift = 0;
     PetscCall(VecCopy(u, ubak));
     PetscCall(NewtonSolve(st, u, st->maxit_probe, &conv));
@@ -234,7 +401,6 @@ static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
       break;
     }
     PetscCall(VecCopy(ubak, u));
-    shift *= 0.5;
   }
   st->shift = 0;
   PetscCall(VecDestroy(&ubak));
@@ -254,7 +420,10 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
   PetscCall(NewtonSolve(st, u, st->maxit, converged));
   if (!*converged) {
     PetscCall(VecCopy(ubak, u));
-    PetscCall(PseudoTransient(st, u, converged));
+    if (st->p.snap_tao) {
+      PetscCall(TaoMinimise(st, u, converged));
+      if (*converged) PetscCall(NewtonSolve(st, u, st->maxit, converged)); /* polish to the SNES tolerance */
+    } else PetscCall(PseudoTransient(st, u, converged));
   }
   PetscCall(VecDestroy(&ubak));
   PetscCall(PetscLogEventEnd(st->ev_solve, 0, 0, 0, 0));
@@ -270,11 +439,28 @@ PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
   PetscFunctionBegin;
   PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bb));
   Fscale = Fb;
-  /* first contact: the tip touches the mean surface; the damped dynamics pull
-   * the surface into adhesive contact */
-  PetscCall(VecSet(u, 0.0));
-  st->z = z;
-  PetscCall(PseudoTransient(st, u, &ok));
+  /* First contact. Starting from a flat surface, the contact would zip open
+   * one grid point (one lattice snap) at a time; instead start from the
+   * surface conforming to the tip, u = h, over the continuum zero-load contact
+   * half-width b with F(b) = 0: b^3 = 32 dgamma R0^2/(pi E) (spec section 7's
+   * F(b)), the rest flat, mean removed; the solve then only adjusts the edges. */
+  {
+    const PetscReal    b = PetscCbrtReal(32.0 * m->scene.dgamma * m->scene.R0 * m->scene.R0 / (PETSC_PI * st->E));
+    const PetscScalar *xa, *ha;
+    PetscScalar       *ua, mean;
+    PetscReal          hb = 0.5 * b * b / m->scene.R0;
+    PetscCall(VecGetArrayRead(m->x, &xa));
+    PetscCall(VecGetArrayRead(m->h, &ha));
+    PetscCall(VecGetArray(u, &ua));
+    for (PetscInt i = 0; i < m->nlocal; i++) ua[i] = (PetscAbsReal(xa[i]) < b) ? ha[i] - hb : 0.0;
+    PetscCall(VecRestoreArray(u, &ua));
+    PetscCall(VecRestoreArrayRead(m->h, &ha));
+    PetscCall(VecRestoreArrayRead(m->x, &xa));
+    PetscCall(VecSum(u, &mean));
+    PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
+    z = -hb - PetscRealPart(mean) / (PetscReal)m->N;
+  }
+  PetscCall(SnapStaticSolve(st, z, u, &ok));
   PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no adhesive contact found at z = 0");
   PetscCall(SnapModelForce(m, z, u, &F));
   /* secant iteration on F(z) = 0, each solve continued from the last */
@@ -375,7 +561,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscCall(PetscMemzero(res, sizeof(*res)));
   PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bb));
   dscale = 2.3 * bb * bb / m->scene.R0;
-  dz     = st->p.dz > 0 ? st->p.dz : dscale / 100.0;
+  dz     = st->p.dz > 0 ? st->p.dz : dscale / 40.0;
   ztol   = st->p.ztol > 0 ? st->p.ztol : 1e-6 * dscale;
   dmax   = st->p.dmax > 0 ? st->p.dmax : 20.0 * dscale;
   PetscCall(VecDuplicate(u, &uold));

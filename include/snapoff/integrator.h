@@ -1,0 +1,69 @@
+#pragma once
+/* Time integrators of the pull-off DAE (include/snapoff/dae.h), registered by
+ * name in a PetscFunctionList and chosen with -integrator NAME (ida; later ts,
+ * gfmd). An integrator sees only the SnapDAE interface (residual, shifted
+ * Jacobian action, preconditioner, differential ids): it never knows which
+ * rheology or cohesive law it integrates.
+ *
+ * Life cycle: SnapIntegratorCreate (reads the integrator's own options, needs
+ * no DAE, so -help can list them) -> SnapIntegratorSetUp (consistent initial
+ * values, far stop time) -> SnapIntegratorStep repeatedly (one accepted step
+ * each; the caller observes the state and decides when to stop; dense output
+ * on the last step by SnapIntegratorInterpolate) -> SnapIntegratorDestroy. */
+#include <snapoff/dae.h>
+
+typedef struct _p_SnapIntegrator *SnapIntegrator;
+
+/* Result of one call of SnapIntegratorStep. */
+typedef struct {
+  PetscReal t_prev, t; /* the accepted step covers [t_prev, t] [time] */
+  PetscReal h;         /* its size [time] */
+  PetscInt  order;     /* method order used on it */
+  PetscBool failed;    /* the integrator cannot proceed; reason says why */
+  char      reason[1024];
+} SnapStepInfo;
+
+typedef struct {
+  PetscInt64 steps;          /* accepted steps */
+  PetscInt64 err_test_fails; /* rejected by the local error test */
+  PetscInt64 conv_fails;     /* rejected because the nonlinear solve failed */
+  PetscInt64 newton_iters;
+  PetscInt64 krylov_iters;
+  PetscInt64 lin_conv_fails;
+  PetscInt64 res_evals; /* residual evaluations made by the integrator */
+  PetscInt64 jac_vecs;
+  PetscInt64 pc_setups, pc_solves;
+} SnapIntegratorStats;
+
+typedef struct {
+  PetscErrorCode (*setup)(SnapIntegrator, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop);
+  PetscErrorCode (*step)(SnapIntegrator, SnapStepInfo *info);
+  /* out = d^k Y/dt^k at t in the last accepted step (k = 0, 1) */
+  PetscErrorCode (*interpolate)(SnapIntegrator, PetscReal t, PetscInt k, Vec out);
+  PetscErrorCode (*getstats)(SnapIntegrator, SnapIntegratorStats *);
+  PetscErrorCode (*destroy)(SnapIntegrator);
+} SnapIntegratorOps;
+
+struct _p_SnapIntegrator {
+  char              type[64];
+  SnapIntegratorOps ops;
+  SnapDAE           dae;
+  PetscReal         rtol; /* relative tolerance in use (for the summary) */
+  void             *data;
+};
+
+PetscErrorCode SnapIntegratorRegisterAll(void);
+PetscErrorCode SnapIntegratorRegister(const char name[], PetscErrorCode (*create)(SnapIntegrator));
+PetscErrorCode SnapIntegratorTypes(char *buf, size_t len);
+/* Creates the integrator and reads its options (a bad value is a PETSC_ERR_USER error). */
+PetscErrorCode SnapIntegratorCreate(const char type[], SnapIntegrator *intg);
+PetscErrorCode SnapIntegratorSetUp(SnapIntegrator intg, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop);
+PetscErrorCode SnapIntegratorStep(SnapIntegrator intg, SnapStepInfo *info);
+PetscErrorCode SnapIntegratorInterpolate(SnapIntegrator intg, PetscReal t, PetscInt k, Vec out);
+PetscErrorCode SnapIntegratorGetStats(SnapIntegrator intg, SnapIntegratorStats *stats);
+PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *intg);
+/* Reads the option blocks of every registered integrator (for -help). */
+PetscErrorCode SnapIntegratorOptionsHelp(void);
+
+/* Implementations */
+PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator);

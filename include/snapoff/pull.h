@@ -1,0 +1,19 @@
+#pragma once
+/* -mode pull: the viscoelastic pull-off (spec sections 5, 6) as the DAE of
+ * include/snapoff/dae.h, integrated by a registered integrator
+ * (-integrator NAME, include/snapoff/integrator.h) from the relaxed
+ * force-free static state until complete separation. */
+#include <snapoff/scene.h>
+
+typedef struct {
+  PetscReal eta;       /* snap-off regularisation: surface dashpot [stress*time/length]; < 0: automatic */
+  PetscReal output_dd; /* CSV row interval in pulled distance [length]; 0: every accepted step */
+  PetscReal dmax;      /* give up if not separated after this pulled distance [length]; 0: automatic */
+  PetscInt  max_steps; /* accepted steps at most */
+  PetscReal progress;  /* seconds between progress lines on stderr; 0: none */
+  char      integrator[SNAP_NAME_LEN];
+} SnapPullParams;
+
+PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p);
+/* Reads the option blocks of the pull mode and of every integrator (for -help). */
+PetscErrorCode SnapPullOptionsHelp(const SnapScene *scene);

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages snapoff needs to build and test (see
+# CMakeLists.txt): a C toolchain, CMake, PETSc 3.18 (which brings OpenMPI),
+# SUNDIALS 6.4, FFTW 3.3 (serial and MPI), and python3 for the test scripts.
+# Idempotent: when every package is installed it prints nothing and does not
+# touch apt. Otherwise it runs apt-get update and installs the missing ones
+# (needs root, or sudo when available).
+set -euo pipefail
+
+# (libc6-dev is only a Recommends of gcc, and recommends are not installed.)
+PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  if [[ "$status" != "install ok installed" ]]; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+
+SUDO=()
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then
+    SUDO=(sudo)
+  else
+    echo "install-deps.sh: missing packages (${missing[*]}) and not root (no sudo): install them as root" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+"${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,551 @@
+/* The pull-off DAE F(t, Y, Ydot) = 0: residual, shifted Jacobian,
+ * preconditioner and consistent initial values (equations in
+ * include/snapoff/dae.h and docs/numerics.md). */
+#include <petscksp.h>
+#include <snapoff/dae.h>
+
+/* A set of views of the 1+m blocks of one state Vec. */
+typedef struct {
+  Vec                b[SNAP_MAX_ARMS + 1];
+  Vec                owner;
+  const PetscScalar *ra;
+  PetscScalar       *wa;
+} Blocks;
+
+struct _p_SnapDAE {
+  SnapModel       m;
+  SnapRheology    rh;
+  PetscInt        nb, nl, N; /* blocks (1+m), local and global grid size */
+  PetscReal       z0, vp, eta;
+  Blocks          A, B, C, U;
+  Vec             S, T, cJ, tmp;
+  PetscReal      *kmult; /* |q|/2, 0 at q = 0 */
+  PetscReal      *dinv;  /* preconditioner multiplier at (pc_alpha, cbar) */
+  PetscReal       cbar, pc_alpha;
+  PetscBool       dinv_valid;
+  SnapDAECounters cnt;
+};
+
+static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(bl, sizeof(*bl)));
+  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecCreateMPIWithArray(PETSC_COMM_WORLD, 1, d->nl, d->N, NULL, &bl->b[j]));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BlocksDestroy(SnapDAE d, Blocks *bl)
+{
+  PetscFunctionBegin;
+  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecDestroy(&bl->b[j]));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BlocksGetRead(SnapDAE d, Vec Y, Blocks *bl)
+{
+  PetscFunctionBegin;
+  PetscCheck(!bl->owner, PETSC_COMM_SELF, PETSC_ERR_PLIB, "DAE block views already in use");
+  PetscCall(VecGetArrayRead(Y, &bl->ra));
+  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecPlaceArray(bl->b[j], bl->ra + j * d->nl));
+  bl->owner = Y;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BlocksGetWrite(SnapDAE d, Vec Y, Blocks *bl)
+{
+  PetscFunctionBegin;
+  PetscCheck(!bl->owner, PETSC_COMM_SELF, PETSC_ERR_PLIB, "DAE block views already in use");
+  PetscCall(VecGetArray(Y, &bl->wa));
+  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecPlaceArray(bl->b[j], bl->wa + j * d->nl));
+  bl->owner = Y;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BlocksRestore(SnapDAE d, Blocks *bl)
+{
+  PetscFunctionBegin;
+  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecResetArray(bl->b[j]));
+  if (bl->ra) PetscCall(VecRestoreArrayRead(bl->owner, &bl->ra));
+  if (bl->wa) {
+    PetscCall(VecRestoreArray(bl->owner, &bl->wa));
+  }
+  bl->ra    = NULL;
+  bl->wa    = NULL;
+  bl->owner = NULL;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal eta, SnapDAE *out)
+{
+  SnapDAE          d;
+  const PetscReal *q  = SnapSpectralAbsQ(m->sp);
+  PetscInt         nm = SnapSpectralNumModes(m->sp);
+
+  PetscFunctionBegin;
+  PetscCheck(eta >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -reg_eta: value %g is not allowed; the surface dashpot must be >= 0", (double)eta);
+  PetscCheck(m->rheo->m <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_SUP, "rheology with %" PetscInt_FMT " internal variables: at most %d supported", m->rheo->m, SNAP_MAX_ARMS);
+  for (PetscInt i = 0; i < m->rheo->m; i++)
+    PetscCheck(m->rheo->tau[i] > 0 && m->rheo->d[i] < 0, PETSC_COMM_WORLD, PETSC_ERR_SUP, "rheology '%s': internal variable %" PetscInt_FMT " needs tau > 0 and d < 0 (stable relaxation)", m->rheo->type, i);
+  PetscCall(PetscNew(&d));
+  d->m   = m;
+  d->rh  = m->rheo;
+  d->nb  = 1 + m->rheo->m;
+  d->nl  = m->nlocal;
+  d->N   = m->N;
+  d->z0  = z0;
+  d->vp  = vp;
+  d->eta = eta;
+  PetscCall(BlocksCreate(d, &d->A));
+  PetscCall(BlocksCreate(d, &d->B));
+  PetscCall(BlocksCreate(d, &d->C));
+  PetscCall(BlocksCreate(d, &d->U));
+  PetscCall(SnapModelCreateVec(m, &d->S));
+  PetscCall(SnapModelCreateVec(m, &d->T));
+  PetscCall(SnapModelCreateVec(m, &d->cJ));
+  PetscCall(SnapModelCreateVec(m, &d->tmp));
+  PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->dinv));
+  d->kmult[0] = 0.0;
+  for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
+  *out = d;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
+{
+  SnapDAE d = *dae;
+
+  PetscFunctionBegin;
+  if (!d) PetscFunctionReturn(0);
+  PetscCall(BlocksDestroy(d, &d->A));
+  PetscCall(BlocksDestroy(d, &d->B));
+  PetscCall(BlocksDestroy(d, &d->C));
+  PetscCall(BlocksDestroy(d, &d->U));
+  PetscCall(VecDestroy(&d->S));
+  PetscCall(VecDestroy(&d->T));
+  PetscCall(VecDestroy(&d->cJ));
+  PetscCall(VecDestroy(&d->tmp));
+  PetscCall(PetscFree2(d->kmult, d->dinv));
+  PetscCall(PetscFree(*dae));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAECreateState(SnapDAE d, Vec *Y)
+{
+  PetscFunctionBegin;
+  PetscCall(VecCreateMPI(PETSC_COMM_WORLD, d->nb * d->nl, d->nb * d->N, Y));
+  PetscCall(VecSet(*Y, 0.0));
+  PetscFunctionReturn(0);
+}
+
+PetscInt  SnapDAENumInternal(SnapDAE d) { return d->nb - 1; }
+PetscReal SnapDAEEta(SnapDAE d) { return d->eta; }
+PetscReal SnapDAEHeight(SnapDAE d, PetscReal t) { return d->z0 + d->vp * t; }
+SnapModel SnapDAEModel(SnapDAE d) { return d->m; }
+PetscReal SnapDAEStateScale(SnapDAE d) { return d->m->czm->gc; }
+PetscReal SnapDAETimeScale(SnapDAE d) { return SnapModelPhysicalTimeScale(d->m, d->vp); }
+
+PetscReal SnapModelPhysicalTimeScale(SnapModel m, PetscReal vp)
+{
+  PetscReal tr = m->czm->gc / vp;
+  for (PetscInt i = 0; i < m->rheo->m; i++) tr = PetscMin(tr, m->rheo->tau[i] / (-m->rheo->d[i]));
+  return tr;
+}
+
+PetscErrorCode SnapDAEGetCounters(SnapDAE d, SnapDAECounters *c)
+{
+  PetscFunctionBegin;
+  *c = d->cnt;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Mean(Vec v, PetscReal N, PetscReal *mean)
+{
+  PetscScalar s;
+
+  PetscFunctionBegin;
+  PetscCall(VecSum(v, &s));
+  *mean = PetscRealPart(s) / N;
+  PetscFunctionReturn(0);
+}
+
+/* S = a x_u + sum_i b_i x_wi over the blocks of bl */
+static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S)
+{
+  PetscFunctionBegin;
+  PetscCall(VecCopy(bl->b[0], S));
+  PetscCall(VecScale(S, d->rh->a));
+  for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(S, d->rh->b[i], bl->b[1 + i]));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
+{
+  SnapModel    m = d->m;
+  SnapRheology rh = d->rh;
+  PetscReal    umean = 0, smean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Y, &d->A));
+  PetscCall(BlocksGetRead(d, Ydot, &d->B));
+  PetscCall(BlocksGetWrite(d, F, &d->C));
+  /* F_u */
+  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
+  d->cnt.fft_pairs++;
+  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &umean));
+  PetscCall(SnapModelInterface(m, SnapDAEHeight(d, t), d->A.b[0]));
+  PetscCall(Mean(m->s, (PetscReal)d->N, &smean));
+  PetscCall(VecAXPY(d->C.b[0], -1.0, m->s));
+  PetscCall(VecShift(d->C.b[0], m->k0 * umean + smean));
+  if (d->eta > 0) PetscCall(VecAXPY(d->C.b[0], d->eta, d->B.b[0]));
+  /* F_wi = tau_i dw_i/dt - c_i u - d_i w_i */
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    Vec Fw = d->C.b[1 + i];
+    PetscCall(VecCopy(d->B.b[1 + i], Fw));
+    PetscCall(VecScale(Fw, rh->tau[i]));
+    PetscCall(VecAXPBYPCZ(Fw, -rh->c[i], -rh->d[i], 1.0, d->A.b[0], d->A.b[1 + i]));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->B));
+  PetscCall(BlocksRestore(d, &d->A));
+  d->cnt.residual_evals++;
+  PetscFunctionReturn(0);
+}
+
+/* cJ = V''(g(Y)) at time t */
+static PetscErrorCode Curvature(SnapDAE d, PetscReal t, Vec Y)
+{
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Y, &d->A));
+  PetscCall(SnapModelInterface(d->m, SnapDAEHeight(d, t), d->A.b[0]));
+  PetscCall(BlocksRestore(d, &d->A));
+  PetscCall(VecCopy(d->m->c, d->cJ));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha, Vec v, Vec Jv)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  PetscReal    vmean = 0, cmean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(Curvature(d, t, Y));
+  PetscCall(BlocksGetRead(d, v, &d->A));
+  PetscCall(BlocksGetWrite(d, Jv, &d->C));
+  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
+  d->cnt.fft_pairs++;
+  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &vmean));
+  PetscCall(VecPointwiseMult(d->tmp, d->cJ, d->A.b[0]));
+  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
+  PetscCall(VecAXPBYPCZ(d->C.b[0], 1.0, alpha * d->eta, 1.0, d->tmp, d->A.b[0]));
+  PetscCall(VecShift(d->C.b[0], m->k0 * vmean - cmean));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    Vec Jw = d->C.b[1 + i];
+    PetscCall(VecCopy(d->A.b[1 + i], Jw));
+    PetscCall(VecScale(Jw, alpha * rh->tau[i] - rh->d[i]));
+    PetscCall(VecAXPY(Jw, -rh->c[i], d->A.b[0]));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->A));
+  d->cnt.jac_vecs++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
+{
+  PetscReal cmean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(Curvature(d, t, Y));
+  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
+  d->cbar       = PetscMax(cmean, 0.0);
+  d->pc_alpha   = alpha;
+  d->dinv_valid = PETSC_FALSE;
+  d->cnt.pc_setups++;
+  PetscFunctionReturn(0);
+}
+
+static void PCMultiplier(SnapDAE d, PetscReal alpha)
+{
+  const PetscReal *q    = SnapSpectralAbsQ(d->m->sp);
+  const PetscInt   nm   = SnapSpectralNumModes(d->m->sp);
+  const PetscReal  Eeff = SnapRheologyEffectiveModulus(d->rh, alpha);
+
+  d->dinv[0] = 1.0 / (alpha * d->eta + d->m->k0);
+  for (PetscInt k = 1; k < nm; k++) d->dinv[k] = 1.0 / (alpha * d->eta + 0.5 * q[k] * Eeff + d->cbar);
+  d->pc_alpha   = alpha;
+  d->dinv_valid = PETSC_TRUE;
+}
+
+PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  Vec          rhs;
+
+  PetscFunctionBegin;
+  PetscCheck(r != z, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapDAEPCApply: r and z must differ");
+  if (!d->dinv_valid || alpha != d->pc_alpha) PCMultiplier(d, alpha);
+  PetscCall(BlocksGetRead(d, r, &d->A));
+  PetscCall(BlocksGetWrite(d, z, &d->C));
+  if (d->nb > 1) {
+    /* rhs = r_u - K sum_i b_i r_i/(alpha tau_i - d_i) */
+    PetscCall(VecSet(d->T, 0.0));
+    for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->T, rh->b[i] / (alpha * rh->tau[i] - rh->d[i]), d->A.b[1 + i]));
+    PetscCall(SnapSpectralApply(m->sp, d->kmult, d->T, d->S));
+    d->cnt.fft_pairs++;
+    PetscCall(VecAYPX(d->S, -1.0, d->A.b[0]));
+    rhs = d->S;
+  } else rhs = d->A.b[0];
+  PetscCall(SnapSpectralApply(m->sp, d->dinv, rhs, d->C.b[0]));
+  d->cnt.fft_pairs++;
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    Vec zw = d->C.b[1 + i];
+    PetscCall(VecWAXPY(zw, rh->c[i], d->C.b[0], d->A.b[1 + i]));
+    PetscCall(VecScale(zw, 1.0 / (alpha * rh->tau[i] - rh->d[i])));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->A));
+  d->cnt.pc_solves++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEDifferentialIds(SnapDAE d, Vec id)
+{
+  PetscFunctionBegin;
+  PetscCall(BlocksGetWrite(d, id, &d->C));
+  PetscCall(VecSet(d->C.b[0], d->eta > 0 ? 1.0 : 0.0));
+  for (PetscInt i = 1; i < d->nb; i++) PetscCall(VecSet(d->C.b[i], 1.0));
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEGetU(SnapDAE d, Vec Y, Vec *u)
+{
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Y, &d->U));
+  *u = d->U.b[0];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAERestoreU(SnapDAE d, Vec Y, Vec *u)
+{
+  PetscFunctionBegin;
+  PetscCheck(d->U.owner == Y, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "SnapDAERestoreU: not the Vec given to SnapDAEGetU");
+  PetscCall(BlocksRestore(d, &d->U));
+  *u = NULL;
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------ consistent initial values */
+
+/* Operator of the differentiated force balance (eta = 0):
+ *   A v = K a v + k0 <v> + V'' v - <V'' v>,
+ * and its Fourier-diagonal preconditioner 1/(a|q|/2 + cbar) (q = 0: 1/k0). */
+typedef struct {
+  SnapDAE    d;
+  PetscReal *amult, *ainv;
+} ICCtx;
+
+static PetscErrorCode ICMult(Mat A, Vec v, Vec y)
+{
+  ICCtx    *ic;
+  SnapDAE   d;
+  PetscReal cmean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(MatShellGetContext(A, &ic));
+  d = ic->d;
+  PetscCall(SnapSpectralApply(d->m->sp, ic->amult, v, y));
+  PetscCall(VecPointwiseMult(d->tmp, d->cJ, v));
+  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
+  PetscCall(VecAXPY(y, 1.0, d->tmp));
+  PetscCall(VecShift(y, -cmean));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ICPC(PC pc, Vec r, Vec y)
+{
+  ICCtx *ic;
+
+  PetscFunctionBegin;
+  PetscCall(PCShellGetContext(pc, &ic));
+  PetscCall(SnapSpectralApply(ic->d->m->sp, ic->ainv, r, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
+{
+  SnapModel          m  = d->m;
+  PetscInt           nm = SnapSpectralNumModes(m->sp);
+  const PetscReal   *q  = SnapSpectralAbsQ(m->sp);
+  ICCtx              ic;
+  Mat                A;
+  KSP                ksp;
+  PC                 pc;
+  Vec                rhs;
+  PetscReal          cmean = 0, cbar;
+  KSPConvergedReason reason;
+
+  PetscFunctionBegin;
+  ic.d = d;
+  PetscCall(PetscMalloc2(nm, &ic.amult, nm, &ic.ainv));
+  PetscCall(SnapModelStiffnessMultiplier(m, d->rh->a, 0.0, ic.amult));
+  PetscCall(Curvature(d, 0.0, Y));
+  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
+  cbar       = PetscMax(cmean, 0.0);
+  ic.ainv[0] = 1.0 / m->k0;
+  for (PetscInt k = 1; k < nm; k++) ic.ainv[k] = 1.0 / (0.5 * d->rh->a * q[k] + cbar);
+  /* rhs = vp (V'' - <V''>) - K sum_i b_i dw_i/dt */
+  PetscCall(SnapModelCreateVec(m, &rhs));
+  PetscCall(BlocksGetRead(d, Ydot, &d->B));
+  PetscCall(VecSet(d->T, 0.0));
+  for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->T, d->rh->b[i], d->B.b[1 + i]));
+  PetscCall(BlocksRestore(d, &d->B));
+  PetscCall(SnapSpectralApply(m->sp, d->kmult, d->T, rhs));
+  PetscCall(VecScale(rhs, -1.0));
+  PetscCall(VecAXPY(rhs, d->vp, d->cJ));
+  PetscCall(VecShift(rhs, -d->vp * cmean));
+  PetscCall(MatCreateShell(PETSC_COMM_WORLD, d->nl, d->nl, d->N, d->N, &ic, &A));
+  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))ICMult));
+  PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
+  PetscCall(KSPSetOptionsPrefix(ksp, "dae_ic_"));
+  PetscCall(KSPSetOperators(ksp, A, A));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 200));
+  PetscCall(KSPSetTolerances(ksp, 1e-12, 1e-300, PETSC_DEFAULT, 2000));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, &ic));
+  PetscCall(PCShellSetApply(pc, ICPC));
+  PetscCall(KSPSetFromOptions(ksp));
+  PetscCall(BlocksGetWrite(d, Ydot, &d->C));
+  PetscCall(KSPSolve(ksp, rhs, d->C.b[0]));
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCheck(reason > 0, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "consistent initial rate du/dt(0) (-reg_eta 0): KSP did not converge (%s); try -reg_eta > 0", KSPConvergedReasons[reason]);
+  PetscCall(KSPDestroy(&ksp));
+  PetscCall(MatDestroy(&A));
+  PetscCall(VecDestroy(&rhs));
+  PetscCall(PetscFree2(ic.amult, ic.ainv));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEInitialState(SnapDAE d, Vec u0, Vec Y, Vec Ydot, PetscReal *rms)
+{
+  SnapRheology rh = d->rh;
+  Vec          F;
+  PetscReal    nrm;
+
+  PetscFunctionBegin;
+  PetscCall(BlocksGetWrite(d, Y, &d->C));
+  PetscCall(VecCopy(u0, d->C.b[0]));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscCall(VecCopy(u0, d->C.b[1 + i]));
+    PetscCall(VecScale(d->C.b[1 + i], rh->w_eq[i]));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  /* dw_i/dt = (c_i u + d_i w_i)/tau_i (zero up to rounding at the relaxed
+   * equilibrium); du/dt = 0 for eta > 0: the state is an equilibrium at z0 and
+   * dz/dt enters only through g */
+  PetscCall(BlocksGetRead(d, Y, &d->A));
+  PetscCall(BlocksGetWrite(d, Ydot, &d->C));
+  PetscCall(VecSet(d->C.b[0], 0.0));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscCall(VecSet(d->C.b[1 + i], 0.0));
+    PetscCall(VecAXPBYPCZ(d->C.b[1 + i], rh->c[i] / rh->tau[i], rh->d[i] / rh->tau[i], 1.0, d->A.b[0], d->A.b[1 + i]));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->A));
+  if (d->eta == 0) PetscCall(InitialRateAlgebraic(d, Y, Ydot));
+  PetscCall(VecDuplicate(Y, &F));
+  PetscCall(SnapDAEResidual(d, 0.0, Y, Ydot, F));
+  PetscCall(BlocksGetRead(d, F, &d->A));
+  PetscCall(VecNorm(d->A.b[0], NORM_2, &nrm));
+  PetscCall(BlocksRestore(d, &d->A));
+  *rms = nrm / PetscSqrtReal((PetscReal)d->N);
+  PetscCall(VecDestroy(&F));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------ energies */
+
+/* Coefficients of the free energy and of the arm viscosities (dae.h):
+ * C_i = b_i d_i / c_i, mu_i = -b_i / c_i; both 0 for a decoupled arm (c_i = 0). */
+static void ArmEnergyCoefficients(SnapRheology rh, PetscInt i, PetscReal *C, PetscReal *mu)
+{
+  if (rh->c[i] == 0) {
+    *C  = 0;
+    *mu = 0;
+  } else {
+    *C  = rh->b[i] * rh->d[i] / rh->c[i];
+    *mu = -rh->b[i] / rh->c[i];
+  }
+}
+
+PetscErrorCode SnapDAEStoredEnergy(SnapDAE d, Vec Y, PetscReal *E)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  PetscScalar  dot;
+  PetscReal    e;
+
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Y, &d->A));
+  /* <u, K(a u + 2 sum b_i w_i)> */
+  PetscCall(VecCopy(d->A.b[0], d->S));
+  PetscCall(VecScale(d->S, rh->a));
+  for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->S, 2.0 * rh->b[i], d->A.b[1 + i]));
+  PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->T));
+  PetscCall(VecDot(d->T, d->A.b[0], &dot));
+  e = PetscRealPart(dot);
+  /* + sum C_i <w_i, K w_i> */
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscReal C, mu;
+    ArmEnergyCoefficients(rh, i, &C, &mu);
+    if (C == 0) continue;
+    PetscCall(SnapSpectralApply(m->sp, d->kmult, d->A.b[1 + i], d->T));
+    PetscCall(VecDot(d->T, d->A.b[1 + i], &dot));
+    e += C * PetscRealPart(dot);
+  }
+  PetscCall(BlocksRestore(d, &d->A));
+  *E = 0.5 * m->dx * e;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *visc, PetscReal *reg)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  PetscScalar  dot;
+  PetscReal    dv = 0, nrm = 0;
+
+  PetscFunctionBegin;
+  (void)Y; /* the rates depend on Ydot only; Y kept in the interface for rheologies that may need it */
+  PetscCall(BlocksGetRead(d, Ydot, &d->B));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscReal C, mu;
+    ArmEnergyCoefficients(rh, i, &C, &mu);
+    if (mu == 0) continue;
+    PetscCall(SnapSpectralApply(m->sp, d->kmult, d->B.b[1 + i], d->T));
+    PetscCall(VecDot(d->T, d->B.b[1 + i], &dot));
+    dv += mu * rh->tau[i] * PetscRealPart(dot);
+  }
+  if (d->eta > 0) PetscCall(VecNorm(d->B.b[0], NORM_2, &nrm));
+  PetscCall(BlocksRestore(d, &d->B));
+  *visc = m->dx * dv;
+  *reg  = m->dx * d->eta * nrm * nrm;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEStress(SnapDAE d, Vec Y, Vec sigma)
+{
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Y, &d->A));
+  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(SnapSpectralApply(d->m->sp, d->kmult, d->S, sigma));
+  PetscCall(BlocksRestore(d, &d->A));
+  PetscFunctionReturn(0);
+}

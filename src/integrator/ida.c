@@ -1,0 +1,305 @@
+/* -integrator ida: the pull-off DAE by SUNDIALS IDA (variable-order,
+ * variable-step BDF), Newton with a matrix-free Krylov solver (SPGMR or
+ * SPFGMR), the DAE's exact Jacobian action (IDASetJacTimes) and its
+ * Fourier-diagonal preconditioner (IDASetPreconditioner, left).
+ *
+ * The state lives in PETSc Vecs wrapped by nvecpetsc (N_VMake_Petsc); IDA's
+ * own vectors are VecDuplicate'd from it, so every callback sees Vecs of the
+ * DAE's block layout. Consistent initial values come from the caller (no
+ * IDACalcIC). IDA runs in IDA_ONE_STEP mode towards a far stop time
+ * (IDASetStopTime), so the caller observes every accepted step and uses
+ * IDAGetDky for dense output inside it.
+ *
+ * Every SUNDIALS return value is checked: a negative one becomes a PETSc
+ * error (PETSC_ERR_LIB) naming the call and IDAGetReturnFlagName's text;
+ * a failure of IDASolve itself is returned to the caller as a failed step
+ * (SnapStepInfo.failed), so that what was reached can still be written. */
+#include <ida/ida.h>
+#include <nvector/nvector_petsc.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunlinsol/sunlinsol_spfgmr.h>
+#include <snapoff/integrator.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct {
+  /* options */
+  PetscReal rtol, atol, init_step, max_step, eplifac;
+  PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
+  PetscBool suppress_alg;
+  char      linsol[16];
+  /* objects */
+  SUNContext      ctx;
+  void           *mem;
+  SUNLinearSolver LS;
+  Vec             Yv, Ypv, idv, dkyv;
+  N_Vector        y, yp, id, dky;
+  SnapDAE         dae;
+  PetscErrorCode  perr;      /* PETSc error raised inside a callback */
+  char            errmsg[768]; /* last error message of IDA's error handler */
+} IDAData;
+
+#define SnapIDACall(call) \
+  do { \
+    int _flag = (call); \
+    PetscCheck(_flag >= 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call %s failed: %s (flag %d)%s%s", #call, IDAGetReturnFlagName(_flag), _flag, d->errmsg[0] ? ": " : "", d->errmsg); \
+  } while (0)
+
+static void ErrHandler(int code, const char *module, const char *function, char *msg, void *ud)
+{
+  IDAData *d = (IDAData *)ud;
+  if (code < 0) snprintf(d->errmsg, sizeof(d->errmsg), "%s in %s: %s", module ? module : "IDA", function ? function : "?", msg ? msg : "");
+  else PetscInfo(NULL, "IDA warning in %s: %s\n", function ? function : "?", msg ? msg : "");
+}
+
+/* ---------------------------------------------------------------- callbacks */
+static int Res(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *ud)
+{
+  IDAData *d = (IDAData *)ud;
+  d->perr    = SnapDAEResidual(d->dae, t, N_VGetVector_Petsc(yy), N_VGetVector_Petsc(yp), N_VGetVector_Petsc(rr));
+  return d->perr ? -1 : 0;
+}
+
+static int JacTimes(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector v, N_Vector Jv, realtype cj, void *ud, N_Vector t1, N_Vector t2)
+{
+  IDAData *d = (IDAData *)ud;
+  (void)yp;
+  (void)rr;
+  (void)t1;
+  (void)t2;
+  d->perr = SnapDAEJacobianApply(d->dae, t, N_VGetVector_Petsc(yy), cj, N_VGetVector_Petsc(v), N_VGetVector_Petsc(Jv));
+  return d->perr ? -1 : 0;
+}
+
+static int PSetup(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, realtype cj, void *ud)
+{
+  IDAData *d = (IDAData *)ud;
+  (void)yp;
+  (void)rr;
+  d->perr = SnapDAEPCSetup(d->dae, t, N_VGetVector_Petsc(yy), cj);
+  return d->perr ? -1 : 0;
+}
+
+static int PSolve(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector rvec, N_Vector zvec, realtype cj, realtype delta, void *ud)
+{
+  IDAData *d = (IDAData *)ud;
+  Vec      r = N_VGetVector_Petsc(rvec), z = N_VGetVector_Petsc(zvec);
+  (void)t;
+  (void)yy;
+  (void)yp;
+  (void)rr;
+  (void)delta;
+  if (r == z) { /* not done by IDA's Krylov solvers, but allowed by the interface */
+    d->perr = VecCopy(r, d->dkyv);
+    if (!d->perr) d->perr = SnapDAEPCApply(d->dae, cj, d->dkyv, z);
+  } else d->perr = SnapDAEPCApply(d->dae, cj, r, z);
+  return d->perr ? -1 : 0;
+}
+
+/* ---------------------------------------------------------------- ops */
+static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop)
+{
+  IDAData *d    = (IDAData *)in->data;
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscReal atol;
+
+  PetscFunctionBegin;
+  d->dae = dae;
+  atol   = d->atol > 0 ? d->atol : d->rtol * SnapDAEStateScale(dae);
+  {
+    int flag = SUNContext_Create((void *)&comm, &d->ctx);
+    PetscCheck(flag == 0, comm, PETSC_ERR_LIB, "SUNDIALS call SUNContext_Create failed (flag %d)", flag);
+  }
+  PetscCall(VecDuplicate(Y0, &d->Yv));
+  PetscCall(VecDuplicate(Y0, &d->Ypv));
+  PetscCall(VecDuplicate(Y0, &d->idv));
+  PetscCall(VecDuplicate(Y0, &d->dkyv));
+  PetscCall(VecCopy(Y0, d->Yv));
+  PetscCall(VecCopy(Ydot0, d->Ypv));
+  PetscCall(SnapDAEDifferentialIds(dae, d->idv));
+  d->y   = N_VMake_Petsc(d->Yv, d->ctx);
+  d->yp  = N_VMake_Petsc(d->Ypv, d->ctx);
+  d->id  = N_VMake_Petsc(d->idv, d->ctx);
+  d->dky = N_VMake_Petsc(d->dkyv, d->ctx);
+  PetscCheck(d->y && d->yp && d->id && d->dky, comm, PETSC_ERR_LIB, "SUNDIALS call N_VMake_Petsc failed");
+  d->mem = IDACreate(d->ctx);
+  PetscCheck(d->mem, comm, PETSC_ERR_LIB, "SUNDIALS call IDACreate failed");
+  SnapIDACall(IDASetErrHandlerFn(d->mem, ErrHandler, d));
+  SnapIDACall(IDASetUserData(d->mem, d));
+  SnapIDACall(IDAInit(d->mem, Res, t0, d->y, d->yp));
+  SnapIDACall(IDASStolerances(d->mem, d->rtol, atol));
+  SnapIDACall(IDASetId(d->mem, d->id));
+  SnapIDACall(IDASetSuppressAlg(d->mem, d->suppress_alg ? SUNTRUE : SUNFALSE));
+  SnapIDACall(IDASetMaxOrd(d->mem, (int)d->maxord));
+  SnapIDACall(IDASetMaxNumSteps(d->mem, 100000));
+  /* IDA's own estimate of the first step assumes yp carries the time scale;
+   * here Ydot(0) = 0 (an equilibrium) and it would try the whole interval */
+  SnapIDACall(IDASetInitStep(d->mem, d->init_step > 0 ? d->init_step : 1e-3 * SnapDAETimeScale(dae)));
+  if (d->max_step > 0) SnapIDACall(IDASetMaxStep(d->mem, d->max_step));
+  SnapIDACall(IDASetMaxNonlinIters(d->mem, (int)d->max_nonlin_iters));
+  SnapIDACall(IDASetMaxErrTestFails(d->mem, (int)d->max_err_test_fails));
+  SnapIDACall(IDASetMaxConvFails(d->mem, (int)d->max_conv_fails));
+  SnapIDACall(IDASetStopTime(d->mem, tstop));
+  if (!strcmp(d->linsol, "spfgmr")) d->LS = SUNLinSol_SPFGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
+  else d->LS = SUNLinSol_SPGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
+  PetscCheck(d->LS, comm, PETSC_ERR_LIB, "SUNDIALS call SUNLinSol_%s failed", d->linsol);
+  SnapIDACall(IDASetLinearSolver(d->mem, d->LS, NULL));
+  SnapIDACall(IDASetJacTimes(d->mem, NULL, JacTimes));
+  SnapIDACall(IDASetPreconditioner(d->mem, PSetup, PSolve));
+  SnapIDACall(IDASetEpsLin(d->mem, d->eplifac));
+  in->rtol = d->rtol;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
+{
+  IDAData  *d = (IDAData *)in->data;
+  realtype  tret = 0, h = 0, tcur = 0;
+  int       flag, k = 0;
+
+  PetscFunctionBegin;
+  d->perr      = 0;
+  d->errmsg[0] = 0;
+  SnapIDACall(IDAGetCurrentTime(d->mem, &tcur));
+  flag = IDASolve(d->mem, tcur + 1e300, &tret, d->y, d->yp, IDA_ONE_STEP);
+  if (flag < 0) {
+    PetscCall(d->perr); /* a PETSc error inside a callback is a bug or a resource problem, not a failed step */
+    info->failed = PETSC_TRUE;
+    info->t      = tcur;
+    info->t_prev = tcur;
+    snprintf(info->reason, sizeof(info->reason), "IDASolve returned %s (flag %d)%s%s", IDAGetReturnFlagName(flag), flag, d->errmsg[0] ? ": " : "", d->errmsg);
+    PetscFunctionReturn(0);
+  }
+  SnapIDACall(IDAGetLastStep(d->mem, &h));
+  SnapIDACall(IDAGetLastOrder(d->mem, &k));
+  info->t      = tret;
+  info->h      = h;
+  info->t_prev = tret - h;
+  info->order  = k;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Interpolate_IDA(SnapIntegrator in, PetscReal t, PetscInt k, Vec out)
+{
+  IDAData *d = (IDAData *)in->data;
+
+  PetscFunctionBegin;
+  d->errmsg[0] = 0;
+  SnapIDACall(IDAGetDky(d->mem, t, (int)k, d->dky));
+  PetscCall(VecCopy(d->dkyv, out));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
+{
+  IDAData *d = (IDAData *)in->data;
+  long int v;
+
+  PetscFunctionBegin;
+  if (!d->mem) PetscFunctionReturn(0);
+  SnapIDACall(IDAGetNumSteps(d->mem, &v));
+  s->steps = v;
+  SnapIDACall(IDAGetNumErrTestFails(d->mem, &v));
+  s->err_test_fails = v;
+  SnapIDACall(IDAGetNumNonlinSolvConvFails(d->mem, &v));
+  s->conv_fails = v;
+  SnapIDACall(IDAGetNumNonlinSolvIters(d->mem, &v));
+  s->newton_iters = v;
+  SnapIDACall(IDAGetNumLinIters(d->mem, &v));
+  s->krylov_iters = v;
+  SnapIDACall(IDAGetNumLinConvFails(d->mem, &v));
+  s->lin_conv_fails = v;
+  SnapIDACall(IDAGetNumResEvals(d->mem, &v));
+  s->res_evals = v;
+  SnapIDACall(IDAGetNumLinResEvals(d->mem, &v));
+  s->res_evals += v;
+  SnapIDACall(IDAGetNumJtimesEvals(d->mem, &v));
+  s->jac_vecs = v;
+  SnapIDACall(IDAGetNumPrecEvals(d->mem, &v));
+  s->pc_setups = v;
+  SnapIDACall(IDAGetNumPrecSolves(d->mem, &v));
+  s->pc_solves = v;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Destroy_IDA(SnapIntegrator in)
+{
+  IDAData *d = (IDAData *)in->data;
+
+  PetscFunctionBegin;
+  if (d->mem) IDAFree(&d->mem);
+  if (d->LS) {
+    int flag = SUNLinSolFree(d->LS);
+    PetscCheck(flag == 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call SUNLinSolFree failed (flag %d)", flag);
+  }
+  if (d->y) N_VDestroy(d->y);
+  if (d->yp) N_VDestroy(d->yp);
+  if (d->id) N_VDestroy(d->id);
+  if (d->dky) N_VDestroy(d->dky);
+  PetscCall(VecDestroy(&d->Yv));
+  PetscCall(VecDestroy(&d->Ypv));
+  PetscCall(VecDestroy(&d->idv));
+  PetscCall(VecDestroy(&d->dkyv));
+  if (d->ctx) {
+    int flag = SUNContext_Free(&d->ctx);
+    PetscCheck(flag == 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call SUNContext_Free failed (flag %d)", flag);
+  }
+  PetscCall(PetscFree(in->data));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
+{
+  IDAData  *d;
+  MPI_Comm  comm = PETSC_COMM_WORLD;
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&d));
+  d->rtol               = 1e-6;
+  d->atol               = 0;
+  d->maxord             = 5;
+  d->init_step          = 0;
+  d->max_step           = 0;
+  d->maxl               = 30;
+  d->eplifac            = 0.05;
+  d->max_nonlin_iters   = 4;
+  d->max_err_test_fails = 20;
+  d->max_conv_fails     = 20;
+  d->suppress_alg       = PETSC_FALSE;
+  PetscCall(PetscStrncpy(d->linsol, "spgmr", sizeof(d->linsol)));
+  PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
+  PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
+  PetscCall(PetscOptionsReal("-ida_atol", "Absolute tolerance of the local error test [length; internal variables in their own unit, length for all types]; 0: rtol * gc", "IDASStolerances", d->atol, &d->atol, NULL));
+  PetscCall(PetscOptionsInt("-ida_maxord", "Maximum BDF order (1 to 5)", "IDASetMaxOrd", d->maxord, &d->maxord, NULL));
+  PetscCall(PetscOptionsReal("-ida_init_step", "Initial step size [time]; 0: 1e-3 of the shortest physical time scale min(gc/vp, relaxation times)", "IDASetInitStep", d->init_step, &d->init_step, NULL));
+  PetscCall(PetscOptionsReal("-ida_max_step", "Largest step size [time]; 0: no limit", "IDASetMaxStep", d->max_step, &d->max_step, NULL));
+  PetscCall(PetscOptionsInt("-ida_maxl", "Krylov subspace dimension of SPGMR/SPFGMR (>= 1)", "SUNLinSol_SPGMR", d->maxl, &d->maxl, NULL));
+  PetscCall(PetscOptionsReal("-ida_eplifac", "Krylov tolerance factor: linear tolerance = eplifac * Newton tolerance [dimensionless]", "IDASetEpsLin", d->eplifac, &d->eplifac, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_nonlin_iters", "Newton iterations per step at most", "IDASetMaxNonlinIters", d->max_nonlin_iters, &d->max_nonlin_iters, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_err_test_fails", "Error-test failures per step at most before giving up", "IDASetMaxErrTestFails", d->max_err_test_fails, &d->max_err_test_fails, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails", d->max_conv_fails, &d->max_conv_fails, NULL));
+  PetscCall(PetscOptionsString("-ida_linsol", "Krylov solver of the Newton systems: spgmr or spfgmr", "SUNLinSol_SPGMR", d->linsol, d->linsol, sizeof(d->linsol), &flg));
+  PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test", "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
+  PetscOptionsEnd();
+  PetscCheck(d->rtol > 0 && d->rtol < 0.1, comm, PETSC_ERR_USER, "option -ida_rtol: value %g is not allowed; must be in (0, 0.1)", (double)d->rtol);
+  PetscCheck(d->atol >= 0, comm, PETSC_ERR_USER, "option -ida_atol: value %g is not allowed; must be >= 0 (0 = rtol * gc)", (double)d->atol);
+  PetscCheck(d->maxord >= 1 && d->maxord <= 5, comm, PETSC_ERR_USER, "option -ida_maxord: value %" PetscInt_FMT " is not allowed; must be 1 to 5", d->maxord);
+  PetscCheck(d->init_step >= 0, comm, PETSC_ERR_USER, "option -ida_init_step: value %g is not allowed; must be >= 0 (0 = automatic)", (double)d->init_step);
+  PetscCheck(d->max_step >= 0, comm, PETSC_ERR_USER, "option -ida_max_step: value %g is not allowed; must be >= 0 (0 = no limit)", (double)d->max_step);
+  PetscCheck(d->maxl >= 1 && d->maxl <= 1000, comm, PETSC_ERR_USER, "option -ida_maxl: value %" PetscInt_FMT " is not allowed; must be 1 to 1000", d->maxl);
+  PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]", (double)d->eplifac);
+  PetscCheck(d->max_nonlin_iters >= 1, comm, PETSC_ERR_USER, "option -ida_max_nonlin_iters: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_nonlin_iters);
+  PetscCheck(d->max_err_test_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_err_test_fails: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_err_test_fails);
+  PetscCheck(d->max_conv_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_conv_fails: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_conv_fails);
+  PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER, "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
+  (void)flg;
+  in->data            = d;
+  in->rtol            = d->rtol;
+  in->ops.setup       = SetUp_IDA;
+  in->ops.step        = Step_IDA;
+  in->ops.interpolate = Interpolate_IDA;
+  in->ops.getstats    = GetStats_IDA;
+  in->ops.destroy     = Destroy_IDA;
+  PetscFunctionReturn(0);
+}

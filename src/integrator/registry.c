@@ -1,0 +1,103 @@
+/* Registry of time integrators (-integrator NAME); see include/snapoff/integrator.h. */
+#include <snapoff/integrator.h>
+#include <snapoff/registry.h>
+
+static PetscFunctionList SnapIntegratorList       = NULL;
+static PetscBool         SnapIntegratorRegistered = PETSC_FALSE;
+
+PetscErrorCode SnapIntegratorRegister(const char name[], PetscErrorCode (*create)(SnapIntegrator))
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListAdd(&SnapIntegratorList, name, create));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorRegisterAll(void)
+{
+  PetscFunctionBegin;
+  if (SnapIntegratorRegistered) PetscFunctionReturn(0);
+  SnapIntegratorRegistered = PETSC_TRUE;
+  PetscCall(SnapIntegratorRegister("ida", SnapIntegratorCreate_IDA));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorTypes(char *buf, size_t len)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorRegisterAll());
+  PetscCall(SnapRegistryNames(SnapIntegratorList, buf, len));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorCreate(const char type[], SnapIntegrator *out)
+{
+  PetscErrorCode (*create)(SnapIntegrator) = NULL;
+  SnapIntegrator in;
+
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorRegisterAll());
+  PetscCall(SnapRegistryFind(SnapIntegratorList, "-integrator", type, &create));
+  PetscCall(PetscNew(&in));
+  PetscCall(PetscStrncpy(in->type, type, sizeof(in->type)));
+  PetscCall((*create)(in));
+  *out = in;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorSetUp(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop)
+{
+  PetscFunctionBegin;
+  in->dae = dae;
+  PetscCall(in->ops.setup(in, dae, t0, Y0, Ydot0, tstop));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorStep(SnapIntegrator in, SnapStepInfo *info)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(info, sizeof(*info)));
+  PetscCall(in->ops.step(in, info));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorInterpolate(SnapIntegrator in, PetscReal t, PetscInt k, Vec out)
+{
+  PetscFunctionBegin;
+  PetscCall(in->ops.interpolate(in, t, k, out));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorGetStats(SnapIntegrator in, SnapIntegratorStats *s)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(s, sizeof(*s)));
+  PetscCall(in->ops.getstats(in, s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *in)
+{
+  PetscFunctionBegin;
+  if (!*in) PetscFunctionReturn(0);
+  if ((*in)->ops.destroy) PetscCall((*in)->ops.destroy(*in));
+  PetscCall(PetscFree(*in));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorOptionsHelp(void)
+{
+  const char **names = NULL;
+  int          n     = 0;
+
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorRegisterAll());
+  PetscCall(PetscFunctionListGet(SnapIntegratorList, &names, &n));
+  for (int i = 0; i < n; i++) {
+    SnapIntegrator in;
+    if (!names[i]) continue; /* PETSc 3.18's PetscFunctionListGet counts one name too many */
+    PetscCall(SnapIntegratorCreate(names[i], &in));
+    PetscCall(SnapIntegratorDestroy(&in));
+  }
+  PetscCall(PetscFree(names));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,525 @@
+/* -mode pull: the dynamic pull-off (spec sections 5 and 6).
+ *
+ * 1. The relaxed force-free static state (u0, z0) from the static solver
+ *    (include/snapoff/static.h); internal variables in equilibrium.
+ * 2. The DAE F(t, Y, Ydot) = 0 of include/snapoff/dae.h with z(t) = z0 + vp t,
+ *    integrated by the integrator chosen with -integrator, one accepted step
+ *    at a time, until complete separation (every g >= gc: F = 0 exactly).
+ * 3. After every accepted step [t_prev, t], from the integrator's dense output:
+ *    - CSV rows at every step or at fixed intervals -pull_output_dd in d;
+ *    - W += vp * integral of F dt over the step (3-point Gauss-Legendre on the
+ *      interpolant; the separation step only up to the separation time);
+ *    - the force maximum: where dF/dt changes sign inside a step, golden-
+ *      section search on the interpolated F(t);
+ *    - final rupture: the most negative dF/dd at the step points and the
+ *      Gauss nodes, dF/dt = dx sum V''(g) (vp - du/dt) (exact, no
+ *      differencing);
+ *    - crack tips x_lc, x_rc (outermost g = g_peak, linear interpolation
+ *      between grid points) and their speeds from the time derivative of that
+ *      interpolation formula, dg/dt = vp - du/dt: v = -(dx_rc/dt - dx_lc/dt)/2.
+ * If the integrator cannot proceed, the rows and a summary of what was reached
+ * ("status": "failed") are still written, then the run stops with an error
+ * that says where (t, d, F) and why. */
+#include <snapoff/modes.h>
+#include <snapoff/pull.h>
+#include <snapoff/static.h>
+#include <snapoff/integrator.h>
+#include <snapoff/version.h>
+#include <stdio.h>
+
+PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
+{
+  char types[256];
+
+  PetscFunctionBegin;
+  p->eta       = -1;
+  p->output_dd = 0;
+  p->dmax      = 0;
+  p->max_steps = 1000000;
+  p->progress  = 5;
+  PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
+  PetscCall(SnapIntegratorTypes(types, sizeof(types)));
+  PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
+  PetscCall(PetscOptionsString("-integrator", "Time integrator of the pull-off DAE", types, p->integrator, p->integrator, sizeof(p->integrator), NULL));
+  PetscCall(PetscOptionsReal("-reg_eta", "Snap-off regularisation: surface dashpot eta in F_u = eta du/dt + ... [stress*time/length]; 0: none (u algebraic); default 1e-4 k0 min(tau_R, gc/vp), k0 = pi E0/L the stiffness of the slowest mode, tau_R = shortest relaxation time min tau_i/(-d_i) of the internal variables", NULL, p->eta, &p->eta, NULL));
+  PetscCall(PetscOptionsReal("-pull_output_dd", "CSV row interval in pulled distance d [length]; 0: one row per accepted step", NULL, p->output_dd, &p->output_dd, NULL));
+  PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc", NULL, p->dmax, &p->dmax, NULL));
+  PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
+  PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress, &p->progress, NULL));
+  PetscOptionsEnd();
+  {
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-reg_eta", &set));
+    PetscCheck(!set || p->eta >= 0, comm, PETSC_ERR_USER, "option -reg_eta: value %g is not allowed; the surface dashpot must be >= 0", (double)p->eta);
+  }
+  PetscCheck(p->output_dd >= 0, comm, PETSC_ERR_USER, "option -pull_output_dd: value %g is not allowed; must be >= 0 (0 = every step)", (double)p->output_dd);
+  PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
+  PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
+  PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapPullOptionsHelp(const SnapScene *scene)
+{
+  SnapPullParams p;
+
+  PetscFunctionBegin;
+  PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &p));
+  PetscCall(SnapIntegratorOptionsHelp());
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------ observation */
+
+typedef struct {
+  PetscReal t, d, F, dFdt, xl, xr, w, v, gmin;
+  PetscBool contact, separated;
+} Rec;
+
+typedef struct {
+  SnapModel      m;
+  SnapDAE        dae;
+  SnapIntegrator in;
+  Vec            Y, Yd, u, ud, gd;
+  PetscReal     *gfull, *gdfull;
+  PetscReal      vp;
+} Ctx;
+
+/* Outermost crossings of g = gp and their rates (see model.c's CrackTips for
+ * the position formula; the rate is its exact time derivative with the
+ * crossing cell held fixed). */
+static void Tips(const PetscReal *g, const PetscReal *gd, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, Rec *r)
+{
+  PetscInt  il = -1, ir = -1;
+  PetscReal vl = 0, vr = 0;
+
+  for (PetscInt i = 0; i < N; i++)
+    if (g[i] < gp) {
+      il = i;
+      break;
+    }
+  for (PetscInt i = N - 1; i >= 0; i--)
+    if (g[i] < gp) {
+      ir = i;
+      break;
+    }
+  if (il < 0) {
+    r->contact = PETSC_FALSE;
+    r->xl = r->xr = r->w = r->v = 0;
+    return;
+  }
+  r->contact = PETSC_TRUE;
+  if (il > 0) {
+    const PetscReal a = g[il - 1] - gp, b = g[il - 1] - g[il], ad = gd[il - 1], bd = gd[il - 1] - gd[il];
+    r->xl = -0.5 * L + ((PetscReal)(il - 1) + a / b) * dx;
+    vl    = dx * (ad * b - a * bd) / (b * b);
+  } else r->xl = -0.5 * L;
+  if (ir < N - 1) {
+    const PetscReal a = gp - g[ir], b = g[ir + 1] - g[ir], ad = -gd[ir], bd = gd[ir + 1] - gd[ir];
+    r->xr = -0.5 * L + ((PetscReal)ir + a / b) * dx;
+    vr    = dx * (ad * b - a * bd) / (b * b);
+  } else r->xr = 0.5 * L - dx;
+  r->w = r->xr - r->xl;
+  r->v = -0.5 * (vr - vl);
+}
+
+/* Everything observed at time t inside the last accepted step; with tips
+ * false only F, dF/dt and gmin. */
+static PetscErrorCode EvalAt(Ctx *c, PetscReal t, PetscBool tips, Rec *r)
+{
+  SnapModel   m = c->m;
+  Vec         v;
+  PetscScalar s, cd;
+
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
+  PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
+  PetscCall(SnapDAEGetU(c->dae, c->Y, &v));
+  PetscCall(VecCopy(v, c->u));
+  PetscCall(SnapDAERestoreU(c->dae, c->Y, &v));
+  PetscCall(SnapDAEGetU(c->dae, c->Yd, &v));
+  PetscCall(VecCopy(v, c->ud));
+  PetscCall(SnapDAERestoreU(c->dae, c->Yd, &v));
+  PetscCall(SnapModelInterface(m, SnapDAEHeight(c->dae, t), c->u));
+  /* dg/dt = vp - du/dt */
+  PetscCall(VecCopy(c->ud, c->gd));
+  PetscCall(VecScale(c->gd, -1.0));
+  PetscCall(VecShift(c->gd, c->vp));
+  PetscCall(VecSum(m->s, &s));
+  PetscCall(VecDot(m->c, c->gd, &cd));
+  PetscCall(VecMin(m->g, NULL, &r->gmin));
+  r->t         = t;
+  r->d         = c->vp * t;
+  r->F         = m->dx * PetscRealPart(s);
+  r->dFdt      = m->dx * PetscRealPart(cd);
+  r->separated = r->gmin >= m->czm->gc ? PETSC_TRUE : PETSC_FALSE;
+  r->contact   = PETSC_FALSE;
+  r->xl = r->xr = r->w = r->v = 0;
+  if (tips) {
+    PetscCall(SnapSpectralGather(m->sp, m->g, c->gfull));
+    PetscCall(SnapSpectralGather(m->sp, c->gd, c->gdfull));
+    Tips(c->gfull, c->gdfull, m->N, m->dx, m->L, m->czm->g_peak, r);
+  }
+  PetscFunctionReturn(0);
+}
+
+#define NCOL 12
+static PetscErrorCode WriteRow(SnapCSV csv, const Rec *r, PetscReal z0, PetscReal vp, const SnapStepInfo *si)
+{
+  PetscReal row[NCOL];
+
+  PetscFunctionBegin;
+  if (!csv) PetscFunctionReturn(0);
+  row[0]  = r->t;
+  row[1]  = r->d;
+  row[2]  = z0 + r->d;
+  row[3]  = r->F;
+  row[4]  = r->xl;
+  row[5]  = r->xr;
+  row[6]  = r->w;
+  row[7]  = r->v;
+  row[8]  = r->dFdt / vp;
+  row[9]  = r->gmin;
+  row[10] = si ? si->h : 0.0;
+  row[11] = si ? (PetscReal)si->order : 0.0;
+  PetscCall(SnapCSVRow(csv, row));
+  PetscFunctionReturn(0);
+}
+
+/* Golden-section search for the maximum of F(t) on [a, b]. */
+static PetscErrorCode GoldenMax(Ctx *c, PetscReal a, PetscReal b, Rec *best)
+{
+  const PetscReal gr = 0.6180339887498949;
+  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), tol = 1e-7 * (b - a);
+  Rec             r1, r2;
+
+  PetscFunctionBegin;
+  PetscCall(EvalAt(c, x1, PETSC_FALSE, &r1));
+  PetscCall(EvalAt(c, x2, PETSC_FALSE, &r2));
+  while (b - a > tol) {
+    if (r1.F >= r2.F) {
+      b  = x2;
+      x2 = x1;
+      r2 = r1;
+      x1 = b - gr * (b - a);
+      PetscCall(EvalAt(c, x1, PETSC_FALSE, &r1));
+    } else {
+      a  = x1;
+      x1 = x2;
+      r1 = r2;
+      x2 = a + gr * (b - a);
+      PetscCall(EvalAt(c, x2, PETSC_FALSE, &r2));
+    }
+  }
+  PetscCall(EvalAt(c, 0.5 * (a + b), PETSC_TRUE, best));
+  PetscFunctionReturn(0);
+}
+
+/* Separation time inside [a, b] (separated at b, not at a): bisection on gmin(t) >= gc. */
+static PetscErrorCode SeparationTime(Ctx *c, PetscReal a, PetscReal b, PetscReal *ts)
+{
+  Rec r;
+
+  PetscFunctionBegin;
+  for (PetscInt it = 0; it < 60 && b - a > 1e-14 * PetscMax(1.0, b); it++) {
+    const PetscReal x = 0.5 * (a + b);
+    PetscCall(EvalAt(c, x, PETSC_FALSE, &r));
+    if (r.separated) b = x;
+    else a = x;
+  }
+  *ts = b;
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  Rec       max, rup, last;
+  PetscReal W, dFdd_rup, t_sep;
+  PetscBool have_max, separated;
+} Results;
+
+static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, Ctx *c, const Results *res, PetscReal z0, PetscReal ic_rms, PetscReal wall_static, PetscReal wall, const char *failure)
+{
+  SnapSummary         s;
+  SnapIntegratorStats is;
+  SnapDAECounters     dc;
+  PetscReal           Fth, bth;
+  PetscInt64          pairs = SnapSpectralPairs(c->m->sp);
+
+  PetscFunctionBegin;
+  (void)pp;
+  PetscCall(SnapIntegratorGetStats(c->in, &is));
+  PetscCall(SnapDAEGetCounters(c->dae, &dc));
+  PetscCall(c->m->geo->ops.pulloff_theory(c->m->geo, c->m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
+  PetscCall(SnapSummaryCreate(&s));
+  PetscCall(SnapSummaryString(s, "program", "snapoff " SNAPOFF_VERSION " (git " SNAPOFF_GIT_HASH ")"));
+  PetscCall(SnapSummaryString(s, "mode", "pull"));
+  PetscCall(SnapSummaryString(s, "status", failure ? "failed" : "separated"));
+  if (failure) PetscCall(SnapSummaryString(s, "failure", failure));
+  PetscCall(SnapSummaryString(s, "integrator", c->in->type));
+  PetscCall(SnapSummaryString(s, "geometry", scene->geometry));
+  PetscCall(SnapSummaryString(s, "czm", scene->czm));
+  PetscCall(SnapSummaryString(s, "rheology", scene->rheology));
+  PetscCall(SnapSummaryReal(s, "R0", scene->R0));
+  PetscCall(SnapSummaryReal(s, "L", scene->L));
+  PetscCall(SnapSummaryReal(s, "dx", scene->dx));
+  PetscCall(SnapSummaryInt(s, "N", scene->N));
+  PetscCall(SnapSummaryReal(s, "E0", scene->E0));
+  PetscCall(SnapSummaryReal(s, "E1", scene->E1));
+  PetscCall(SnapSummaryReal(s, "E_relaxed", c->m->rheo->E_relaxed));
+  PetscCall(SnapSummaryReal(s, "E_instant", c->m->rheo->E_instant));
+  PetscCall(SnapSummaryReal(s, "tau", scene->tau));
+  PetscCall(SnapSummaryReal(s, "dgamma", scene->dgamma));
+  PetscCall(SnapSummaryReal(s, "gc", scene->gc));
+  PetscCall(SnapSummaryReal(s, "vp", scene->vp));
+  PetscCall(SnapSummaryReal(s, "reg_eta", SnapDAEEta(c->dae)));
+  PetscCall(SnapSummaryReal(s, "rtol", c->in->rtol));
+  PetscCall(SnapSummaryReal(s, "z0", z0));
+  PetscCall(SnapSummaryReal(s, "ic_residual_rms", ic_rms));
+  PetscCall(SnapSummaryReal(s, "Fp_static_theory", Fth));
+  if (res->have_max) {
+    PetscCall(SnapSummaryReal(s, "Fp", res->max.F));
+    PetscCall(SnapSummaryReal(s, "t_max", res->max.t));
+    PetscCall(SnapSummaryReal(s, "d_max", res->max.d));
+    PetscCall(SnapSummaryReal(s, "w_at_max", res->max.w));
+    PetscCall(SnapSummaryReal(s, "v_at_max", res->max.v));
+    PetscCall(SnapSummaryReal(s, "x_lc_at_max", res->max.xl));
+    PetscCall(SnapSummaryReal(s, "x_rc_at_max", res->max.xr));
+    PetscCall(SnapSummaryReal(s, "sigma_c_w_at_max", c->m->czm->sigma_c * res->max.w));
+  }
+  PetscCall(SnapSummaryReal(s, "W", res->W));
+  PetscCall(SnapSummaryReal(s, "t_rup", res->rup.t));
+  PetscCall(SnapSummaryReal(s, "d_rup", res->rup.d));
+  PetscCall(SnapSummaryReal(s, "dFdd_rup", res->dFdd_rup));
+  if (res->separated) {
+    PetscCall(SnapSummaryReal(s, "t_sep", res->t_sep));
+    PetscCall(SnapSummaryReal(s, "d_sep", c->vp * res->t_sep));
+  }
+  PetscCall(SnapSummaryReal(s, "t_last", res->last.t));
+  PetscCall(SnapSummaryReal(s, "d_last", res->last.d));
+  PetscCall(SnapSummaryReal(s, "F_last", res->last.F));
+  PetscCall(SnapSummaryInt(s, "steps", is.steps));
+  PetscCall(SnapSummaryInt(s, "rejected_steps", is.err_test_fails + is.conv_fails));
+  PetscCall(SnapSummaryInt(s, "err_test_fails", is.err_test_fails));
+  PetscCall(SnapSummaryInt(s, "conv_fails", is.conv_fails));
+  PetscCall(SnapSummaryInt(s, "newton_iters", is.newton_iters));
+  PetscCall(SnapSummaryInt(s, "krylov_iters", is.krylov_iters));
+  PetscCall(SnapSummaryInt(s, "lin_conv_fails", is.lin_conv_fails));
+  PetscCall(SnapSummaryInt(s, "residual_evals", dc.residual_evals));
+  PetscCall(SnapSummaryInt(s, "jac_vecs", dc.jac_vecs));
+  PetscCall(SnapSummaryInt(s, "pc_setups", dc.pc_setups));
+  PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
+  PetscCall(SnapSummaryInt(s, "fft_pairs", pairs));
+  PetscCall(SnapSummaryInt(s, "fft_pairs_dae", dc.fft_pairs));
+  PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
+  PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
+  PetscCall(SnapSummaryReal(s, "wall_s", wall));
+  PetscCall(SnapSummaryWrite(s, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
+  PetscCall(SnapSummaryDestroy(&s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
+{
+  SnapPullParams   pp;
+  SnapStaticParams sp;
+  SnapModel        m;
+  SnapStatic       st;
+  SnapIntegrator   in;
+  SnapDAE          dae;
+  SnapCSV          csv = NULL;
+  Ctx              c;
+  Results          res;
+  SnapStepInfo     si;
+  Vec              u0, Y0, Yd0;
+  PetscReal        z0, eta, ic_rms, dmax, Fth, bth, next_out, t_prev = 0, dFdt_prev, F_prev;
+  PetscLogDouble   t0, t1, tlast;
+  PetscBool        failed = PETSC_FALSE;
+  char             failure[1400] = "";
+  const char      *cols[NCOL] = {"t", "d", "z", "F", "x_lc", "x_rc", "w", "v", "dF_dd", "gmin", "h", "order"};
+  /* 3-point Gauss-Legendre on [0, 1] */
+  const PetscReal  gx[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417}, gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
+  PetscFunctionBegin;
+  PetscCall(PetscTime(&t0));
+  /* every option first */
+  PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &pp));
+  PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
+  PetscCall(SnapIntegratorCreate(pp.integrator, &in));
+  PetscCall(SnapModelCreate(scene, &m));
+  PetscCall(SnapStaticCreate(m, &sp, &st));
+  if (pp.eta >= 0) eta = pp.eta;
+  else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
+  PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
+  dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  /* only now are files created */
+  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, NCOL, &csv));
+
+  /* 1. relaxed force-free state */
+  PetscCall(SnapModelCreateVec(m, &u0));
+  PetscCall(SnapStaticForceFree(st, u0, &z0));
+  PetscCall(PetscTime(&t1));
+  if (!scene->quiet) PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)z0, (double)(t1 - t0), (double)eta, in->type));
+
+  /* 2. DAE, consistent initial values, integrator */
+  PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
+  PetscCall(SnapDAECreateState(dae, &Y0));
+  PetscCall(VecDuplicate(Y0, &Yd0));
+  PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &ic_rms));
+  PetscCheck(ic_rms <= 10.0 * sp.rtol * m->czm->sigma_c, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)ic_rms, (double)(10.0 * sp.rtol * m->czm->sigma_c));
+  PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
+
+  PetscCall(PetscMemzero(&c, sizeof(c)));
+  c.m   = m;
+  c.dae = dae;
+  c.in  = in;
+  c.vp  = scene->vp;
+  PetscCall(VecDuplicate(Y0, &c.Y));
+  PetscCall(VecDuplicate(Y0, &c.Yd));
+  PetscCall(SnapModelCreateVec(m, &c.u));
+  PetscCall(SnapModelCreateVec(m, &c.ud));
+  PetscCall(SnapModelCreateVec(m, &c.gd));
+  PetscCall(PetscMalloc2(m->N, &c.gfull, m->N, &c.gdfull));
+
+  /* 3. the pull. Before the first step the dense output is not available:
+   * observe the initial state directly. */
+  PetscCall(PetscMemzero(&res, sizeof(res)));
+  {
+    Vec u;
+    PetscCall(VecCopy(Y0, c.Y));
+    PetscCall(VecCopy(Yd0, c.Yd));
+    PetscCall(SnapDAEGetU(dae, Y0, &u));
+    PetscCall(VecCopy(u, c.u));
+    PetscCall(SnapDAERestoreU(dae, Y0, &u));
+    PetscCall(SnapDAEGetU(dae, Yd0, &u));
+    PetscCall(VecCopy(u, c.ud));
+    PetscCall(SnapDAERestoreU(dae, Yd0, &u));
+    {
+      PetscScalar s, cd;
+      Rec        *r = &res.last;
+      PetscCall(SnapModelInterface(m, z0, c.u));
+      PetscCall(VecCopy(c.ud, c.gd));
+      PetscCall(VecScale(c.gd, -1.0));
+      PetscCall(VecShift(c.gd, c.vp));
+      PetscCall(VecSum(m->s, &s));
+      PetscCall(VecDot(m->c, c.gd, &cd));
+      PetscCall(VecMin(m->g, NULL, &r->gmin));
+      r->t = r->d = 0;
+      r->F        = m->dx * PetscRealPart(s);
+      r->dFdt     = m->dx * PetscRealPart(cd);
+      PetscCall(SnapSpectralGather(m->sp, m->g, c.gfull));
+      PetscCall(SnapSpectralGather(m->sp, c.gd, c.gdfull));
+      Tips(c.gfull, c.gdfull, m->N, m->dx, m->L, m->czm->g_peak, r);
+    }
+  }
+  PetscCall(WriteRow(csv, &res.last, z0, c.vp, NULL));
+  res.max      = res.last;
+  res.have_max = PETSC_TRUE;
+  res.rup      = res.last;
+  res.dFdd_rup = res.last.dFdt / c.vp;
+  dFdt_prev    = res.last.dFdt;
+  F_prev       = res.last.F;
+  next_out     = pp.output_dd;
+  tlast        = t1;
+
+  for (PetscInt n = 0;; n++) {
+    Rec       r, rn;
+    PetscReal tend, Wstep = 0;
+
+    if (n >= pp.max_steps) {
+      snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", n, (double)res.last.t, (double)res.last.d, (double)res.last.F);
+      failed = PETSC_TRUE;
+      break;
+    }
+    PetscCall(SnapIntegratorStep(in, &si));
+    if (si.failed) {
+      snprintf(failure, sizeof(failure), "integrator %s cannot proceed at t = %.10g, d = %.10g, F = %.10g: %s", in->type, (double)res.last.t, (double)res.last.d, (double)res.last.F, si.reason);
+      failed = PETSC_TRUE;
+      break;
+    }
+    PetscCall(EvalAt(&c, si.t, PETSC_TRUE, &rn));
+    tend = si.t;
+    if (rn.separated && !res.separated) {
+      PetscCall(SeparationTime(&c, t_prev, si.t, &res.t_sep));
+      res.separated = PETSC_TRUE;
+      tend          = res.t_sep;
+    }
+    /* work and rupture over [t_prev, tend] */
+    for (PetscInt k = 0; k < 3; k++) {
+      PetscCall(EvalAt(&c, t_prev + gx[k] * (tend - t_prev), PETSC_FALSE, &r));
+      Wstep += gw[k] * r.F;
+      if (r.dFdt / c.vp < res.dFdd_rup) {
+        res.dFdd_rup = r.dFdt / c.vp;
+        res.rup      = r;
+      }
+    }
+    res.W += c.vp * (tend - t_prev) * Wstep;
+    if (rn.dFdt / c.vp < res.dFdd_rup) {
+      res.dFdd_rup = rn.dFdt / c.vp;
+      res.rup      = rn;
+    }
+    /* force maximum */
+    if (rn.F > res.max.F) res.max = rn;
+    if (dFdt_prev > 0 && rn.dFdt <= 0 && PetscMax(F_prev, rn.F) >= 0.98 * res.max.F) {
+      Rec best;
+      PetscCall(GoldenMax(&c, t_prev, si.t, &best));
+      if (best.F > res.max.F) res.max = best;
+    }
+    /* rows */
+    if (pp.output_dd == 0) PetscCall(WriteRow(csv, &rn, z0, c.vp, &si));
+    else {
+      while (next_out <= rn.d * (1 + 1e-14)) {
+        PetscReal tt = PetscMin(next_out / c.vp, si.t);
+        PetscCall(EvalAt(&c, tt, PETSC_TRUE, &r));
+        PetscCall(WriteRow(csv, &r, z0, c.vp, &si));
+        next_out += pp.output_dd;
+      }
+    }
+    res.last  = rn;
+    dFdt_prev = rn.dFdt;
+    F_prev    = rn.F;
+    t_prev    = si.t;
+    if (!scene->quiet && pp.progress > 0) {
+      PetscLogDouble now;
+      PetscCall(PetscTime(&now));
+      if (now - tlast >= pp.progress) {
+        char left[64] = "?";
+        if (rn.dFdt < 0 && rn.F < res.max.F) {
+          const PetscReal drem = rn.F / (-rn.dFdt / c.vp), rate = rn.d / (PetscReal)(now - t1);
+          if (rate > 0) snprintf(left, sizeof(left), "~%.0f s", (double)(drem / rate));
+        }
+        PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: step %" PetscInt_FMT "  d = %.6g  F = %.6g  h = %.3g  order %" PetscInt_FMT "  Fmax = %.6g  left %s\n", n + 1, (double)rn.d, (double)rn.F, (double)si.h, si.order, (double)res.max.F, left));
+        tlast = now;
+      }
+    }
+    if (res.separated) {
+      if (pp.output_dd > 0 && csv) PetscCall(WriteRow(csv, &rn, z0, c.vp, &si));
+      break;
+    }
+    if (rn.d >= dmax * (1 - 1e-12)) {
+      snprintf(failure, sizeof(failure), "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)rn.d, (double)rn.t, (double)rn.F);
+      failed = PETSC_TRUE;
+      break;
+    }
+  }
+  PetscCall(SnapCSVClose(&csv));
+  {
+    PetscLogDouble t2;
+    PetscCall(PetscTime(&t2));
+    PetscCall(Summary(scene, &pp, &c, &res, z0, ic_rms, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL));
+  }
+  PetscCall(PetscFree2(c.gfull, c.gdfull));
+  PetscCall(VecDestroy(&c.Y));
+  PetscCall(VecDestroy(&c.Yd));
+  PetscCall(VecDestroy(&c.u));
+  PetscCall(VecDestroy(&c.ud));
+  PetscCall(VecDestroy(&c.gd));
+  PetscCall(VecDestroy(&Y0));
+  PetscCall(VecDestroy(&Yd0));
+  PetscCall(VecDestroy(&u0));
+  PetscCall(SnapIntegratorDestroy(&in));
+  PetscCall(SnapDAEDestroy(&dae));
+  PetscCall(SnapStaticDestroy(&st));
+  PetscCall(SnapModelDestroy(&m));
+  PetscCheck(!failed, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "pull: %s", failure);
+  PetscFunctionReturn(0);
+}
