@@ -42,14 +42,11 @@ static PetscErrorCode Run(void)
   SnapScene  scene;
   SnapModeFn run;
   PetscBool  hashelp;
-  char       modes[256];
 
   PetscFunctionBegin;
   PetscCall(SnapSceneFromOptions(PETSC_COMM_WORLD, &scene));
-  PetscCall(SnapModeTypes(modes, sizeof(modes)));
   PetscCall(PetscOptionsHasHelp(NULL, &hashelp));
   if (hashelp) {
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  -mode <%s>: what to run (one of: %s)\n", scene.mode, modes));
     PetscCall(SnapAllOptionsHelp(&scene));
     PetscFunctionReturn(0);
   }

@@ -38,9 +38,11 @@ PetscErrorCode SnapModeTypes(char *buf, size_t len)
 PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
 {
   SnapStaticParams sp;
+  PetscBool        measure;
 
   PetscFunctionBegin;
   (void)scene;
+  PetscCall(SnapSpectralOptions(PETSC_COMM_WORLD, &measure));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapPullOptionsHelp(scene));
   PetscCall(SnapTheoryOptionsHelp(scene));

@@ -59,6 +59,7 @@ PetscErrorCode SnapCSVRow(SnapCSV csv, const PetscReal *v)
   if (csv->fp) {
     for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->fp, "%s%.17g", i ? "," : "", (double)v[i]);
     fprintf(csv->fp, "\n");
+    fflush(csv->fp); /* long runs: the series on disk is always current */
   }
   PetscFunctionReturn(0);
 }

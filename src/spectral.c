@@ -9,6 +9,8 @@
 #include <complex.h> /* before fftw3.h: fftw_complex is then C99 double _Complex */
 #include <fftw3.h>
 #include <snapoff/spectral.h>
+#include <string.h>
+#include <stdlib.h>
 
 static PetscLogEvent SnapSpectralEvent = 0;
 
@@ -28,6 +30,16 @@ struct _p_SnapSpectral {
   PetscLogEvent  event;
 };
 
+PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
+{
+  PetscFunctionBegin;
+  *measure = PETSC_TRUE;
+  PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
+  PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)", NULL, *measure, measure, NULL));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSpectral *out)
 {
   SnapSpectral sp;
@@ -46,10 +58,43 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
   sp->rbuf = (double *)fftw_malloc(sizeof(double) * (size_t)N);
   sp->cbuf = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
   PetscCheck(sp->rbuf && sp->cbuf, PETSC_COMM_SELF, PETSC_ERR_MEM, "FFTW could not allocate buffers for N = %" PetscInt_FMT, N);
-  /* FFTW_ESTIMATE: planning is instant and, for power-of-two N, the plan is as
-   * fast as a measured one within a few per cent (bench/bench_spectral). */
-  sp->fwd = fftw_plan_dft_r2c_1d((int)N, sp->rbuf, sp->cbuf, FFTW_ESTIMATE);
-  sp->bwd = fftw_plan_dft_c2r_1d((int)N, sp->cbuf, sp->rbuf, FFTW_ESTIMATE);
+  /* Planner effort (-fftw_planner): FFTW_MEASURE plans run 1.2-1.9x faster
+   * than FFTW_ESTIMATE ones for N = 4096..262144 (bench/bench_spectral), at a
+   * planning cost of a fraction of a second, once. Rank 0 plans and its
+   * wisdom is broadcast, so every rank executes the same algorithm and the
+   * redundant transforms agree bit for bit. ESTIMATE is deterministic across
+   * runs; MEASURE may pick another algorithm on another run (last-bit
+   * differences only). */
+  {
+    PetscBool   measure;
+    PetscMPIInt rank;
+    unsigned    flags;
+    PetscCall(SnapSpectralOptions(comm, &measure));
+    flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (measure && sp->size > 1) {
+      char *wis = NULL;
+      int   len = 0;
+      if (!rank) {
+        fftw_plan a = fftw_plan_dft_r2c_1d((int)N, sp->rbuf, sp->cbuf, flags), b = fftw_plan_dft_c2r_1d((int)N, sp->cbuf, sp->rbuf, flags);
+        fftw_destroy_plan(a);
+        fftw_destroy_plan(b);
+        wis = fftw_export_wisdom_to_string();
+        len = (int)strlen(wis) + 1;
+      }
+      PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
+      if (rank) PetscCall(PetscMalloc1(len, &wis));
+      PetscCallMPI(MPI_Bcast(wis, len, MPI_CHAR, 0, comm));
+      if (rank) {
+        PetscCheck(fftw_import_wisdom_from_string(wis), PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not import the wisdom of rank 0");
+        PetscCall(PetscFree(wis));
+        flags = FFTW_WISDOM_ONLY | FFTW_MEASURE;
+      } else free(wis);
+    }
+    /* planning with MEASURE overwrites the buffers: they hold no data yet */
+    sp->fwd = fftw_plan_dft_r2c_1d((int)N, sp->rbuf, sp->cbuf, flags);
+    sp->bwd = fftw_plan_dft_c2r_1d((int)N, sp->cbuf, sp->rbuf, flags);
+  }
   PetscCheck(sp->fwd && sp->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not plan a transform of size %" PetscInt_FMT, N);
   PetscCall(VecCreateMPI(comm, PETSC_DECIDE, N, &sp->layout));
   PetscCall(VecGetOwnershipRange(sp->layout, &sp->rstart, NULL));

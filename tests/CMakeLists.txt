@@ -89,3 +89,20 @@ snapoff_integration_test(help help.sh)            # -help lists every option wit
 snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
 
 # --- static solver tests (owned by the lead)
+# Continuum F_p(0) (spec section 7) within the issue's tolerances, at dx = 1/1024.
+snapoff_integration_test(static_R1 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 1 0.005)
+snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015)
+snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001)
+# Order of convergence of F_p(0) in dx (gc fixed): convergence study 1/256..1/1024.
+snapoff_integration_test(static_convergence static_convergence.sh LABELS static TIMEOUT 900)
+
+# --- Persson-Brener theory (spec section 7)
+snapoff_unit_test(test_theory)     # Persson-Brener I(omega), q_c(v), G/G0, q0 fit; static pull-off formulas
+
+# --- dynamic pull-off (-mode pull)
+snapoff_unit_test(test_dae)   # DAE: residual on one mode, J v vs central difference, P^-1 J v = v for uniform V'', FFT counts
+snapoff_integration_test(pull_output pull_output.sh)                        # CSV/summary contract, failure path
+snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6
+snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 1e-3
+snapoff_integration_test(pull_elastic pull_elastic.sh LABELS pull long TIMEOUT 1800) # elastic pull vs static Fp within 1e-3
+snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapoff -help

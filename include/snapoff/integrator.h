@@ -67,3 +67,4 @@ PetscErrorCode SnapIntegratorOptionsHelp(void);
 
 /* Implementations */
 PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator);
+PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator); /* src/integrator/ts.c */

@@ -13,6 +13,8 @@
 
 typedef struct _p_SnapSpectral *SnapSpectral;
 
+/* Reads -fftw_measure (planner effort). */
+PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure);
 PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSpectral *sp);
 PetscErrorCode SnapSpectralDestroy(SnapSpectral *sp);
 /* A distributed Vec with this operator's layout. */

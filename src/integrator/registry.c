@@ -18,6 +18,7 @@ PetscErrorCode SnapIntegratorRegisterAll(void)
   if (SnapIntegratorRegistered) PetscFunctionReturn(0);
   SnapIntegratorRegistered = PETSC_TRUE;
   PetscCall(SnapIntegratorRegister("ida", SnapIntegratorCreate_IDA));
+  PetscCall(SnapIntegratorRegister("ts", SnapIntegratorCreate_TS));
   PetscFunctionReturn(0);
 }
 

@@ -16,7 +16,16 @@
  *      differencing);
  *    - crack tips x_lc, x_rc (outermost g = g_peak, linear interpolation
  *      between grid points) and their speeds from the time derivative of that
- *      interpolation formula, dg/dt = vp - du/dt: v = -(dx_rc/dt - dx_lc/dt)/2.
+ *      interpolation formula, dg/dt = vp - du/dt: v = -(dx_rc/dt - dx_lc/dt)/2;
+ *    - energies (spec section 6, include/snapoff/dae.h): stored elastic energy
+ *      E_el and interfacial energy E_int at the step end, the dissipation of the
+ *      rheology and of the regularisation dashpot integrated over the step by
+ *      the same 3-point Gauss rule as W; the balance
+ *      W = (E_el - E_el(0)) + (E_int - E_int(0)) + E_diss closes up to the
+ *      integration and quadrature error (-pull_energy false skips all this);
+ *    - snapshots (-pull_snapshots PREFIX): the state is copied when a new force
+ *      maximum or a steeper rupture slope is found, and PREFIX_t0.csv,
+ *      PREFIX_tmax.csv, PREFIX_rup.csv are written from the copies.
  * If the integrator cannot proceed, the rows and a summary of what was reached
  * ("status": "failed") are still written, then the run stops with an error
  * that says where (t, d, F) and why. */
@@ -26,6 +35,7 @@
 #include <snapoff/integrator.h>
 #include <snapoff/version.h>
 #include <stdio.h>
+#include <string.h>
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
 {
@@ -37,6 +47,8 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->dmax      = 0;
   p->max_steps = 1000000;
   p->progress  = 5;
+  p->energy    = PETSC_TRUE;
+  p->snapshots[0] = 0;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -46,6 +58,8 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc", NULL, p->dmax, &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress, &p->progress, NULL));
+  PetscCall(PetscOptionsBool("-pull_energy", "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 1 + 4m FFT pairs per accepted step (m internal variables)", NULL, p->energy, &p->energy, NULL));
+  PetscCall(PetscOptionsString("-pull_snapshots", "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv", NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -56,6 +70,15 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
+  if (p->snapshots[0]) {
+    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
+    for (PetscInt k = 0; k < 3; k++) {
+      char path[PETSC_MAX_PATH_LEN + 16];
+      PetscCheck(strlen(p->snapshots) + strlen(suffix[k]) < sizeof(path), comm, PETSC_ERR_USER, "option -pull_snapshots: value '%s' is too long", p->snapshots);
+      snprintf(path, sizeof(path), "%s%s", p->snapshots, suffix[k]);
+      PetscCall(SnapCheckWritable("-pull_snapshots", path));
+    }
+  }
   PetscFunctionReturn(0);
 }
 
@@ -73,17 +96,37 @@ PetscErrorCode SnapPullOptionsHelp(const SnapScene *scene)
 
 typedef struct {
   PetscReal t, d, F, dFdt, xl, xr, w, v, gmin;
+  PetscReal E_el, E_int;  /* stored elastic and interfacial energy (EV_ENERGY) [stress*length^2] */
+  PetscReal Pvisc, Preg;  /* dissipation rates of the rheology and of eta (EV_DISS) [stress*length^2/time] */
   PetscBool contact, separated;
 } Rec;
+
+/* what EvalAt computes beyond F, dF/dt and gmin */
+enum { EV_TIPS = 1, EV_ENERGY = 2, EV_DISS = 4 };
 
 typedef struct {
   SnapModel      m;
   SnapDAE        dae;
   SnapIntegrator in;
-  Vec            Y, Yd, u, ud, gd;
+  Vec            Y, Yd, u, ud, gd, V;
+  Vec            Ymax, Yrup; /* state copies at the candidates (snapshots only) */
   PetscReal     *gfull, *gdfull;
   PetscReal      vp;
+  PetscBool      energy;
+  PetscInt64     pairs_static; /* transform pairs spent before the pull (static solver) */
 } Ctx;
+
+/* Energy integrals of a time interval (or cumulative from t = 0). */
+typedef struct {
+  PetscReal W, Dvisc, Dreg;
+} Acc;
+
+typedef struct {
+  Rec       max, rup, last, first, fin; /* first: t = 0; fin: the end (separation time, or last step) */
+  Acc       acc;                        /* from 0 to fin.t */
+  PetscReal dFdd_rup, t_sep;
+  PetscBool have_max, separated;
+} Results;
 
 /* Outermost crossings of g = gp and their rates (see model.c's CrackTips for
  * the position formula; the rate is its exact time derivative with the
@@ -123,17 +166,14 @@ static void Tips(const PetscReal *g, const PetscReal *gd, PetscInt N, PetscReal 
   r->v = -0.5 * (vr - vl);
 }
 
-/* Everything observed at time t inside the last accepted step; with tips
- * false only F, dF/dt and gmin. */
-static PetscErrorCode EvalAt(Ctx *c, PetscReal t, PetscBool tips, Rec *r)
+/* Observes the state (c->Y, c->Yd) at time t. */
+static PetscErrorCode Observe(Ctx *c, PetscReal t, int what, Rec *r)
 {
   SnapModel   m = c->m;
   Vec         v;
   PetscScalar s, cd;
 
   PetscFunctionBegin;
-  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
-  PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
   PetscCall(SnapDAEGetU(c->dae, c->Y, &v));
   PetscCall(VecCopy(v, c->u));
   PetscCall(SnapDAERestoreU(c->dae, c->Y, &v));
@@ -155,7 +195,21 @@ static PetscErrorCode EvalAt(Ctx *c, PetscReal t, PetscBool tips, Rec *r)
   r->separated = r->gmin >= m->czm->gc ? PETSC_TRUE : PETSC_FALSE;
   r->contact   = PETSC_FALSE;
   r->xl = r->xr = r->w = r->v = 0;
-  if (tips) {
+  r->E_el = r->E_int = r->Pvisc = r->Preg = 0;
+  if (what & EV_ENERGY) {
+    const PetscScalar *ga;
+    PetscScalar       *va, sv;
+    PetscCall(VecGetArrayRead(m->g, &ga));
+    PetscCall(VecGetArray(c->V, &va));
+    SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
+    PetscCall(VecRestoreArray(c->V, &va));
+    PetscCall(VecRestoreArrayRead(m->g, &ga));
+    PetscCall(VecSum(c->V, &sv));
+    r->E_int = m->dx * PetscRealPart(sv);
+    PetscCall(SnapDAEStoredEnergy(c->dae, c->Y, &r->E_el));
+  }
+  if (what & EV_DISS) PetscCall(SnapDAEDissipationRate(c->dae, c->Y, c->Yd, &r->Pvisc, &r->Preg));
+  if (what & EV_TIPS) {
     PetscCall(SnapSpectralGather(m->sp, m->g, c->gfull));
     PetscCall(SnapSpectralGather(m->sp, c->gd, c->gdfull));
     Tips(c->gfull, c->gdfull, m->N, m->dx, m->L, m->czm->g_peak, r);
@@ -163,10 +217,76 @@ static PetscErrorCode EvalAt(Ctx *c, PetscReal t, PetscBool tips, Rec *r)
   PetscFunctionReturn(0);
 }
 
-#define NCOL 12
-static PetscErrorCode WriteRow(SnapCSV csv, const Rec *r, PetscReal z0, PetscReal vp, const SnapStepInfo *si)
+/* Everything asked for at time t inside the last accepted step (dense output);
+ * leaves the state at t in c->Y, c->Yd. */
+static PetscErrorCode EvalAt(Ctx *c, PetscReal t, int what, Rec *r)
 {
-  PetscReal row[NCOL];
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
+  PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
+  PetscCall(Observe(c, t, what, r));
+  PetscFunctionReturn(0);
+}
+
+/* Candidates of the force maximum and of final rupture; c->Y must hold the
+ * state at r->t (copied only when the candidate wins). */
+static PetscErrorCode MaxCandidate(Ctx *c, Results *res, const Rec *r)
+{
+  PetscFunctionBegin;
+  if (r->F > res->max.F) {
+    res->max = *r;
+    if (c->Ymax) PetscCall(VecCopy(c->Y, c->Ymax));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode RuptureCandidate(Ctx *c, Results *res, const Rec *r)
+{
+  PetscFunctionBegin;
+  if (r->dFdt / c->vp < res->dFdd_rup) {
+    res->dFdd_rup = r->dFdt / c->vp;
+    res->rup      = *r;
+    if (c->Yrup) PetscCall(VecCopy(c->Y, c->Yrup));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Integrals over [a, b] inside the last step by 3-point Gauss-Legendre on the
+ * dense output: W = vp int F dt and the dissipation; with res the Gauss nodes
+ * are also rupture candidates. */
+static PetscErrorCode StepIntegrals(Ctx *c, PetscReal a, PetscReal b, Results *res, Acc *ia)
+{
+  const PetscReal gx[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417}, gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  Rec             r;
+
+  PetscFunctionBegin;
+  ia->W = ia->Dvisc = ia->Dreg = 0;
+  if (!(b > a)) PetscFunctionReturn(0);
+  for (PetscInt k = 0; k < 3; k++) {
+    PetscCall(EvalAt(c, a + gx[k] * (b - a), c->energy ? EV_DISS : 0, &r));
+    ia->W += gw[k] * r.F;
+    ia->Dvisc += gw[k] * r.Pvisc;
+    ia->Dreg += gw[k] * r.Preg;
+    if (res) PetscCall(RuptureCandidate(c, res, &r));
+  }
+  ia->W *= c->vp * (b - a);
+  ia->Dvisc *= b - a;
+  ia->Dreg *= b - a;
+  PetscFunctionReturn(0);
+}
+
+static void AccAdd(Acc *x, const Acc *y)
+{
+  x->W += y->W;
+  x->Dvisc += y->Dvisc;
+  x->Dreg += y->Dreg;
+}
+
+#define NCOL_BASE 12
+#define NCOL_ENERGY 4
+static PetscErrorCode WriteRow(SnapCSV csv, PetscBool energy, const Rec *r, const Acc *cum, PetscReal z0, PetscReal vp, const SnapStepInfo *si)
+{
+  PetscReal row[NCOL_BASE + NCOL_ENERGY];
 
   PetscFunctionBegin;
   if (!csv) PetscFunctionReturn(0);
@@ -182,11 +302,18 @@ static PetscErrorCode WriteRow(SnapCSV csv, const Rec *r, PetscReal z0, PetscRea
   row[9]  = r->gmin;
   row[10] = si ? si->h : 0.0;
   row[11] = si ? (PetscReal)si->order : 0.0;
+  if (energy) {
+    row[12] = r->E_el;
+    row[13] = r->E_int;
+    row[14] = cum->Dvisc + cum->Dreg;
+    row[15] = cum->W;
+  }
   PetscCall(SnapCSVRow(csv, row));
   PetscFunctionReturn(0);
 }
 
-/* Golden-section search for the maximum of F(t) on [a, b]. */
+/* Golden-section search for the maximum of F(t) on [a, b]; leaves the state
+ * at the maximum in c->Y. */
 static PetscErrorCode GoldenMax(Ctx *c, PetscReal a, PetscReal b, Rec *best)
 {
   const PetscReal gr = 0.6180339887498949;
@@ -194,24 +321,24 @@ static PetscErrorCode GoldenMax(Ctx *c, PetscReal a, PetscReal b, Rec *best)
   Rec             r1, r2;
 
   PetscFunctionBegin;
-  PetscCall(EvalAt(c, x1, PETSC_FALSE, &r1));
-  PetscCall(EvalAt(c, x2, PETSC_FALSE, &r2));
+  PetscCall(EvalAt(c, x1, 0, &r1));
+  PetscCall(EvalAt(c, x2, 0, &r2));
   while (b - a > tol) {
     if (r1.F >= r2.F) {
       b  = x2;
       x2 = x1;
       r2 = r1;
       x1 = b - gr * (b - a);
-      PetscCall(EvalAt(c, x1, PETSC_FALSE, &r1));
+      PetscCall(EvalAt(c, x1, 0, &r1));
     } else {
       a  = x1;
       x1 = x2;
       r1 = r2;
       x2 = a + gr * (b - a);
-      PetscCall(EvalAt(c, x2, PETSC_FALSE, &r2));
+      PetscCall(EvalAt(c, x2, 0, &r2));
     }
   }
-  PetscCall(EvalAt(c, 0.5 * (a + b), PETSC_TRUE, best));
+  PetscCall(EvalAt(c, 0.5 * (a + b), EV_TIPS | (c->energy ? EV_ENERGY : 0), best));
   PetscFunctionReturn(0);
 }
 
@@ -223,7 +350,7 @@ static PetscErrorCode SeparationTime(Ctx *c, PetscReal a, PetscReal b, PetscReal
   PetscFunctionBegin;
   for (PetscInt it = 0; it < 60 && b - a > 1e-14 * PetscMax(1.0, b); it++) {
     const PetscReal x = 0.5 * (a + b);
-    PetscCall(EvalAt(c, x, PETSC_FALSE, &r));
+    PetscCall(EvalAt(c, x, 0, &r));
     if (r.separated) b = x;
     else a = x;
   }
@@ -231,11 +358,54 @@ static PetscErrorCode SeparationTime(Ctx *c, PetscReal a, PetscReal b, PetscReal
   PetscFunctionReturn(0);
 }
 
-typedef struct {
-  Rec       max, rup, last;
-  PetscReal W, dFdd_rup, t_sep;
-  PetscBool have_max, separated;
-} Results;
+/* Snapshot of the fields of state Y at time t (spec section 6; paper Fig. 1):
+ * x, u, g, sigma_int = V'(g), sigma_el = (|q| E0/2) u, sigma_el_inst =
+ * (|q| E1/2) u, sigma_ve = K(a u + sum b_i w_i), the three elastic stresses
+ * plus the mean interfacial stress <V'(g)> = F/L (the q = 0 reaction that
+ * holds <u> = 0), so that each equals sigma_int in its own equilibrium
+ * (sigma_el at t = 0; sigma_ve, up to eta du/dt, at every t). */
+static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suffix[], Vec Y, PetscReal t)
+{
+  SnapModel   m = c->m;
+  SnapCSV     csv;
+  Vec         v;
+  PetscScalar s;
+  PetscReal   smean, *full, row[7];
+  char        path[PETSC_MAX_PATH_LEN + 16];
+  const char *cols[7] = {"x", "u", "g", "sigma_int", "sigma_el", "sigma_el_inst", "sigma_ve"};
+  const PetscInt N = m->N;
+
+  PetscFunctionBegin;
+  snprintf(path, sizeof(path), "%s%s", prefix, suffix);
+  PetscCall(PetscMalloc1(7 * N, &full));
+  PetscCall(SnapDAEGetU(c->dae, Y, &v));
+  PetscCall(VecCopy(v, c->u));
+  PetscCall(SnapDAERestoreU(c->dae, Y, &v));
+  PetscCall(SnapModelInterface(m, SnapDAEHeight(c->dae, t), c->u));
+  PetscCall(VecSum(m->s, &s));
+  smean = PetscRealPart(s) / (PetscReal)N;
+  PetscCall(SnapSpectralGather(m->sp, m->x, full));
+  PetscCall(SnapSpectralGather(m->sp, c->u, full + N));
+  PetscCall(SnapSpectralGather(m->sp, m->g, full + 2 * N));
+  PetscCall(SnapSpectralGather(m->sp, m->s, full + 3 * N));
+  PetscCall(SnapModelElasticStress(m, m->rheo->E_relaxed, c->u, c->V));
+  PetscCall(VecShift(c->V, smean));
+  PetscCall(SnapSpectralGather(m->sp, c->V, full + 4 * N));
+  PetscCall(SnapModelElasticStress(m, m->rheo->E_instant, c->u, c->V));
+  PetscCall(VecShift(c->V, smean));
+  PetscCall(SnapSpectralGather(m->sp, c->V, full + 5 * N));
+  PetscCall(SnapDAEStress(c->dae, Y, c->V));
+  PetscCall(VecShift(c->V, smean));
+  PetscCall(SnapSpectralGather(m->sp, c->V, full + 6 * N));
+  PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, path, cols, 7, &csv));
+  for (PetscInt i = 0; i < N; i++) {
+    for (PetscInt k = 0; k < 7; k++) row[k] = full[k * N + i];
+    PetscCall(SnapCSVRow(csv, row));
+  }
+  PetscCall(SnapCSVClose(&csv));
+  PetscCall(PetscFree(full));
+  PetscFunctionReturn(0);
+}
 
 static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, Ctx *c, const Results *res, PetscReal z0, PetscReal ic_rms, PetscReal wall_static, PetscReal wall, const char *failure)
 {
@@ -246,7 +416,7 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscInt64          pairs = SnapSpectralPairs(c->m->sp);
 
   PetscFunctionBegin;
-  (void)pp;
+  PetscCall(PetscMemzero(&is, sizeof(is)));
   PetscCall(SnapIntegratorGetStats(c->in, &is));
   PetscCall(SnapDAEGetCounters(c->dae, &dc));
   PetscCall(c->m->geo->ops.pulloff_theory(c->m->geo, c->m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
@@ -286,10 +456,11 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
     PetscCall(SnapSummaryReal(s, "x_rc_at_max", res->max.xr));
     PetscCall(SnapSummaryReal(s, "sigma_c_w_at_max", c->m->czm->sigma_c * res->max.w));
   }
-  PetscCall(SnapSummaryReal(s, "W", res->W));
+  PetscCall(SnapSummaryReal(s, "W", res->acc.W));
   PetscCall(SnapSummaryReal(s, "t_rup", res->rup.t));
   PetscCall(SnapSummaryReal(s, "d_rup", res->rup.d));
   PetscCall(SnapSummaryReal(s, "dFdd_rup", res->dFdd_rup));
+  PetscCall(SnapSummaryReal(s, "F_rup", res->rup.F));
   if (res->separated) {
     PetscCall(SnapSummaryReal(s, "t_sep", res->t_sep));
     PetscCall(SnapSummaryReal(s, "d_sep", c->vp * res->t_sep));
@@ -297,6 +468,22 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryReal(s, "t_last", res->last.t));
   PetscCall(SnapSummaryReal(s, "d_last", res->last.d));
   PetscCall(SnapSummaryReal(s, "F_last", res->last.F));
+  if (pp->energy) {
+    /* W = dE_el + dE_int + E_diss from t = 0 to the end (the separation time) */
+    const PetscReal Ed = res->acc.Dvisc + res->acc.Dreg, dEel = res->fin.E_el - res->first.E_el, dEint = res->fin.E_int - res->first.E_int;
+    const PetscReal bal = res->acc.W - (dEel + dEint + Ed);
+    PetscCall(SnapSummaryReal(s, "t_energy_final", res->fin.t));
+    PetscCall(SnapSummaryReal(s, "E_el_0", res->first.E_el));
+    PetscCall(SnapSummaryReal(s, "E_int_0", res->first.E_int));
+    PetscCall(SnapSummaryReal(s, "E_el_final", res->fin.E_el));
+    PetscCall(SnapSummaryReal(s, "E_int_final", res->fin.E_int));
+    PetscCall(SnapSummaryReal(s, "E_diss", Ed));
+    PetscCall(SnapSummaryReal(s, "E_diss_visc", res->acc.Dvisc));
+    PetscCall(SnapSummaryReal(s, "E_diss_reg", res->acc.Dreg));
+    PetscCall(SnapSummaryReal(s, "W_ext", res->acc.W));
+    PetscCall(SnapSummaryReal(s, "energy_balance_abs", bal));
+    PetscCall(SnapSummaryReal(s, "energy_balance_rel", res->acc.W != 0 ? bal / res->acc.W : 0.0));
+  }
   PetscCall(SnapSummaryInt(s, "steps", is.steps));
   PetscCall(SnapSummaryInt(s, "rejected_steps", is.err_test_fails + is.conv_fails));
   PetscCall(SnapSummaryInt(s, "err_test_fails", is.err_test_fails));
@@ -310,7 +497,10 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
   PetscCall(SnapSummaryInt(s, "fft_pairs", pairs));
   PetscCall(SnapSummaryInt(s, "fft_pairs_dae", dc.fft_pairs));
+  PetscCall(SnapSummaryInt(s, "fft_pairs_static", c->pairs_static));
+  PetscCall(SnapSummaryInt(s, "fft_pairs_pull", pairs - c->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
+  PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
   PetscCall(SnapSummaryReal(s, "wall_s", wall));
   PetscCall(SnapSummaryWrite(s, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
@@ -335,9 +525,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscLogDouble   t0, t1, tlast;
   PetscBool        failed = PETSC_FALSE;
   char             failure[1400] = "";
-  const char      *cols[NCOL] = {"t", "d", "z", "F", "x_lc", "x_rc", "w", "v", "dF_dd", "gmin", "h", "order"};
-  /* 3-point Gauss-Legendre on [0, 1] */
-  const PetscReal  gx[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417}, gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  const char      *cols[NCOL_BASE + NCOL_ENERGY] = {"t", "d", "z", "F", "x_lc", "x_rc", "w", "v", "dF_dd", "gmin", "h", "order", "E_el", "E_int", "E_diss", "W"};
+  int              what_end;
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
@@ -351,8 +540,9 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
   dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  what_end = EV_TIPS | (pp.energy ? EV_ENERGY : 0);
   /* only now are files created */
-  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, NCOL, &csv));
+  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, pp.energy ? NCOL_BASE + NCOL_ENERGY : NCOL_BASE, &csv));
 
   /* 1. relaxed force-free state */
   PetscCall(SnapModelCreateVec(m, &u0));
@@ -369,49 +559,36 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
 
   PetscCall(PetscMemzero(&c, sizeof(c)));
-  c.m   = m;
-  c.dae = dae;
-  c.in  = in;
-  c.vp  = scene->vp;
+  c.m      = m;
+  c.dae    = dae;
+  c.in     = in;
+  c.vp     = scene->vp;
+  c.energy = pp.energy;
+  c.pairs_static = SnapSpectralPairs(m->sp);
   PetscCall(VecDuplicate(Y0, &c.Y));
   PetscCall(VecDuplicate(Y0, &c.Yd));
   PetscCall(SnapModelCreateVec(m, &c.u));
   PetscCall(SnapModelCreateVec(m, &c.ud));
   PetscCall(SnapModelCreateVec(m, &c.gd));
+  PetscCall(SnapModelCreateVec(m, &c.V));
   PetscCall(PetscMalloc2(m->N, &c.gfull, m->N, &c.gdfull));
+  if (pp.snapshots[0]) {
+    PetscCall(VecDuplicate(Y0, &c.Ymax));
+    PetscCall(VecDuplicate(Y0, &c.Yrup));
+    PetscCall(VecCopy(Y0, c.Ymax));
+    PetscCall(VecCopy(Y0, c.Yrup));
+  }
 
   /* 3. the pull. Before the first step the dense output is not available:
    * observe the initial state directly. */
   PetscCall(PetscMemzero(&res, sizeof(res)));
-  {
-    Vec u;
-    PetscCall(VecCopy(Y0, c.Y));
-    PetscCall(VecCopy(Yd0, c.Yd));
-    PetscCall(SnapDAEGetU(dae, Y0, &u));
-    PetscCall(VecCopy(u, c.u));
-    PetscCall(SnapDAERestoreU(dae, Y0, &u));
-    PetscCall(SnapDAEGetU(dae, Yd0, &u));
-    PetscCall(VecCopy(u, c.ud));
-    PetscCall(SnapDAERestoreU(dae, Yd0, &u));
-    {
-      PetscScalar s, cd;
-      Rec        *r = &res.last;
-      PetscCall(SnapModelInterface(m, z0, c.u));
-      PetscCall(VecCopy(c.ud, c.gd));
-      PetscCall(VecScale(c.gd, -1.0));
-      PetscCall(VecShift(c.gd, c.vp));
-      PetscCall(VecSum(m->s, &s));
-      PetscCall(VecDot(m->c, c.gd, &cd));
-      PetscCall(VecMin(m->g, NULL, &r->gmin));
-      r->t = r->d = 0;
-      r->F        = m->dx * PetscRealPart(s);
-      r->dFdt     = m->dx * PetscRealPart(cd);
-      PetscCall(SnapSpectralGather(m->sp, m->g, c.gfull));
-      PetscCall(SnapSpectralGather(m->sp, c.gd, c.gdfull));
-      Tips(c.gfull, c.gdfull, m->N, m->dx, m->L, m->czm->g_peak, r);
-    }
-  }
-  PetscCall(WriteRow(csv, &res.last, z0, c.vp, NULL));
+  PetscCall(VecCopy(Y0, c.Y));
+  PetscCall(VecCopy(Yd0, c.Yd));
+  PetscCall(Observe(&c, 0.0, what_end, &res.last));
+  if (pp.snapshots[0]) PetscCall(WriteSnapshot(&c, pp.snapshots, "_t0.csv", Y0, 0.0));
+  PetscCall(WriteRow(csv, pp.energy, &res.last, &res.acc, z0, c.vp, NULL));
+  res.first    = res.last;
+  res.fin      = res.last;
   res.max      = res.last;
   res.have_max = PETSC_TRUE;
   res.rup      = res.last;
@@ -423,7 +600,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 
   for (PetscInt n = 0;; n++) {
     Rec       r, rn;
-    PetscReal tend, Wstep = 0;
+    PetscReal tend;
+    Acc       before = res.acc, ia;
 
     if (n >= pp.max_steps) {
       snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", n, (double)res.last.t, (double)res.last.d, (double)res.last.F);
@@ -436,48 +614,50 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       failed = PETSC_TRUE;
       break;
     }
-    PetscCall(EvalAt(&c, si.t, PETSC_TRUE, &rn));
+    PetscCall(EvalAt(&c, si.t, what_end, &rn));
+    PetscCall(MaxCandidate(&c, &res, &rn));
+    PetscCall(RuptureCandidate(&c, &res, &rn));
     tend = si.t;
     if (rn.separated && !res.separated) {
       PetscCall(SeparationTime(&c, t_prev, si.t, &res.t_sep));
       res.separated = PETSC_TRUE;
       tend          = res.t_sep;
     }
-    /* work and rupture over [t_prev, tend] */
-    for (PetscInt k = 0; k < 3; k++) {
-      PetscCall(EvalAt(&c, t_prev + gx[k] * (tend - t_prev), PETSC_FALSE, &r));
-      Wstep += gw[k] * r.F;
-      if (r.dFdt / c.vp < res.dFdd_rup) {
-        res.dFdd_rup = r.dFdt / c.vp;
-        res.rup      = r;
-      }
-    }
-    res.W += c.vp * (tend - t_prev) * Wstep;
-    if (rn.dFdt / c.vp < res.dFdd_rup) {
-      res.dFdd_rup = rn.dFdt / c.vp;
-      res.rup      = rn;
-    }
-    /* force maximum */
-    if (rn.F > res.max.F) res.max = rn;
+    /* work, dissipation and rupture over [t_prev, tend] */
+    PetscCall(StepIntegrals(&c, t_prev, tend, &res, &ia));
+    AccAdd(&res.acc, &ia);
+    if (tend < si.t) PetscCall(EvalAt(&c, tend, EV_ENERGY, &res.fin));
+    else res.fin = rn;
+    /* force maximum inside the step */
     if (dFdt_prev > 0 && rn.dFdt <= 0 && PetscMax(F_prev, rn.F) >= 0.98 * res.max.F) {
       Rec best;
       PetscCall(GoldenMax(&c, t_prev, si.t, &best));
-      if (best.F > res.max.F) res.max = best;
+      PetscCall(MaxCandidate(&c, &res, &best));
     }
-    /* rows */
-    if (pp.output_dd == 0) PetscCall(WriteRow(csv, &rn, z0, c.vp, &si));
-    else {
+    /* rows, with the energy integrals from 0 to the row's time */
+    if (pp.output_dd == 0) {
+      Acc cum = res.acc;
+      if (pp.energy && tend < si.t) {
+        PetscCall(StepIntegrals(&c, tend, si.t, NULL, &ia));
+        AccAdd(&cum, &ia);
+      }
+      PetscCall(WriteRow(csv, pp.energy, &rn, &cum, z0, c.vp, &si));
+    } else {
       while (next_out <= rn.d * (1 + 1e-14)) {
-        PetscReal tt = PetscMin(next_out / c.vp, si.t);
-        PetscCall(EvalAt(&c, tt, PETSC_TRUE, &r));
-        PetscCall(WriteRow(csv, &r, z0, c.vp, &si));
+        PetscReal tt  = PetscMin(next_out / c.vp, si.t);
+        Acc       cum = before;
+        PetscCall(EvalAt(&c, tt, what_end, &r));
+        if (pp.energy && csv) {
+          PetscCall(StepIntegrals(&c, t_prev, tt, NULL, &ia));
+          AccAdd(&cum, &ia);
+        }
+        PetscCall(WriteRow(csv, pp.energy, &r, &cum, z0, c.vp, &si));
         next_out += pp.output_dd;
       }
     }
     res.last  = rn;
     dFdt_prev = rn.dFdt;
     F_prev    = rn.F;
-    t_prev    = si.t;
     if (!scene->quiet && pp.progress > 0) {
       PetscLogDouble now;
       PetscCall(PetscTime(&now));
@@ -492,9 +672,18 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       }
     }
     if (res.separated) {
-      if (pp.output_dd > 0 && csv) PetscCall(WriteRow(csv, &rn, z0, c.vp, &si));
+      if (pp.output_dd > 0 && csv) {
+        Acc cum = before;
+        if (pp.energy) {
+          PetscCall(StepIntegrals(&c, t_prev, si.t, NULL, &ia));
+          AccAdd(&cum, &ia);
+        }
+        PetscCall(WriteRow(csv, pp.energy, &rn, &cum, z0, c.vp, &si));
+      }
+      t_prev = si.t;
       break;
     }
+    t_prev = si.t;
     if (rn.d >= dmax * (1 - 1e-12)) {
       snprintf(failure, sizeof(failure), "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)rn.d, (double)rn.t, (double)rn.F);
       failed = PETSC_TRUE;
@@ -502,6 +691,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
   }
   PetscCall(SnapCSVClose(&csv));
+  if (pp.snapshots[0]) {
+    PetscCall(WriteSnapshot(&c, pp.snapshots, "_tmax.csv", c.Ymax, res.max.t));
+    PetscCall(WriteSnapshot(&c, pp.snapshots, "_rup.csv", c.Yrup, res.rup.t));
+  }
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
@@ -513,6 +706,9 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(VecDestroy(&c.u));
   PetscCall(VecDestroy(&c.ud));
   PetscCall(VecDestroy(&c.gd));
+  PetscCall(VecDestroy(&c.V));
+  PetscCall(VecDestroy(&c.Ymax));
+  PetscCall(VecDestroy(&c.Yrup));
   PetscCall(VecDestroy(&Y0));
   PetscCall(VecDestroy(&Yd0));
   PetscCall(VecDestroy(&u0));

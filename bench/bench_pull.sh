@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Benchmark of -mode pull (docs/performance.md): wall time, accepted steps,
+# residual evaluations and FFT pairs per accepted step for the cylinder scenes
+# options/cylinder-R{1,8,64}.opts (E1/E0 = 100, sls_maxwell, -integrator ida
+# unless given) at v_p = 0.01 and 1. One run at a time (the numbers are wall
+# times). The issue's targets: R0 = 64 at v_p = 0.01 to separation in < 2 min;
+# < 15 FFT pairs per accepted step on average.
+#
+# Columns: R0, vp, N, status, wall_s (whole run), static_s (force-free state),
+# pull_s (= wall_s - static_s), steps, rejected, res/step (residual
+# evaluations of the DAE per accepted step), fft/step (FFT pairs of the DAE:
+# residuals, J v, preconditioner), fft_all/step (all transform pairs of the
+# pull, including the observation: energies, dense-output evaluations; the
+# static solver's pairs are not included), Fp, W.
+#
+# Usage: bench/bench_pull.sh SNAPOFF_BINARY SOURCE_DIR [-r "1 8"] [-v "0.01 1"]
+#                            [-o OUTDIR] [-- extra snapoff options]
+# Defaults: -r "1 8" (R0 = 64: add -r "1 8 64"; its N = 262144), -v "0.01 1",
+# OUTDIR a temporary folder (removed at the end).
+set -euo pipefail
+exe=$1
+src=$2
+shift 2
+r0s="1 8"
+vps="0.01 1"
+out=""
+extra=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    -r) r0s=$2; shift 2 ;;
+    -v) vps=$2; shift 2 ;;
+    -o) out=$2; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    *) echo "bench_pull.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+if [[ -z $out ]]; then
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+fi
+mkdir -p "$out"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+echo "# bench_pull: $exe, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), extra options: ${extra[*]:-none}"
+printf '%-4s %-6s %-7s %-9s %8s %8s %8s %7s %6s %8s %8s %12s %-11s %-11s\n' \
+  R0 vp N status wall_s static_s pull_s steps rej res/step fft/step fft_all/step Fp W
+for r0 in $r0s; do
+  for vp in $vps; do
+    js=$out/R${r0}_vp${vp}.json
+    rc=0
+    "$exe" -options_file "$src/options/cylinder-R${r0}.opts" -mode pull -vp "$vp" -quiet -summary "$js" "${extra[@]}" \
+      > "$out/R${r0}_vp${vp}.out" 2> "$out/R${r0}_vp${vp}.err" || rc=$?
+    python3 - "$js" "$r0" "$vp" "$rc" "$out/R${r0}_vp${vp}.err" <<'PY'
+import json, os, sys
+js, r0, vp, rc, err = sys.argv[1:6]
+if not os.path.exists(js):
+    print(f"{r0:<4} {vp:<6} error rc {rc}: {open(err).read().strip()[:200]}")
+    sys.exit(0)
+s = json.load(open(js))
+n = max(s["steps"], 1)
+pull = s["wall_s"] - s["wall_static_s"]
+# the static solver's transform pairs are not in the DAE counter; the total
+# counter includes them, so report the DAE and the observation separately
+print(f"{r0:<4} {vp:<6} {s['N']:<7} {s['status']:<9} {s['wall_s']:8.2f} {s['wall_static_s']:8.2f} {pull:8.2f} "
+      f"{s['steps']:7d} {s['rejected_steps']:6d} {s['residual_evals'] / n:8.2f} {s['fft_pairs_dae_per_step']:8.2f} "
+      f"{s.get('fft_pairs_pull', s['fft_pairs']) / n:12.2f} {s.get('Fp', float('nan')):<11.7g} {s['W']:<11.7g}")
+PY
+  done
+done

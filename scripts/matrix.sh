@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# Robustness matrix of -mode pull (docs/robustness.md): the R0 = 1 cylinder
+# (options/cylinder-R1.opts) for E1/E0 in {10, 100, 1000} x v_p in {1e-3,
+# 1e-2, 0.1, 1, 10} x integrators {ida, ts}, two runs at a time (xargs -P).
+#
+# Resumable: a point whose summary JSON exists with "status": "separated" is
+# not run again; a failed or missing one is. Results in OUTDIR:
+#   <integrator>_E<E1>_vp<vp>.json / .log   summary and stderr of each run
+#   matrix.csv   E1, vp, integrator, status, Fp, d_max, W, steps, wall_s,
+#                energy_balance_rel (one row per point)
+#   matrix.md    the same as a Markdown table
+# and, unless --no-docs, the table replaces the block between the markers
+# <!-- matrix:begin --> and <!-- matrix:end --> of docs/robustness.md.
+#
+# Exit status: 0 if every run separated; 1 if any run failed (status failed,
+# error exit, timeout); an integrator that the binary does not register is
+# reported as "unavailable" and does not fail the matrix unless --strict.
+#
+# Usage: scripts/matrix.sh [-b SNAPOFF] [-o OUTDIR] [-j JOBS] [-i "ida ts"]
+#                          [-e "10 100 1000"] [-v "0.001 0.01 0.1 1 10"]
+#                          [-t TIMEOUT_S] [--no-docs] [--strict] [-- extra snapoff options]
+# Defaults: SNAPOFF = build/snapoff, OUTDIR = build/matrix, JOBS = 2,
+# TIMEOUT_S = 1800 per run.
+set -euo pipefail
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+exe=$src/build/snapoff
+out=$src/build/matrix
+jobs=2
+integrators="ida ts"
+e1s="10 100 1000"
+vps="0.001 0.01 0.1 1 10"
+tmo=1800
+docs=1
+strict=0
+extra=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    -b) exe=$2; shift 2 ;;
+    -o) out=$2; shift 2 ;;
+    -j) jobs=$2; shift 2 ;;
+    -i) integrators=$2; shift 2 ;;
+    -e) e1s=$2; shift 2 ;;
+    -v) vps=$2; shift 2 ;;
+    -t) tmo=$2; shift 2 ;;
+    --no-docs) docs=0; shift ;;
+    --strict) strict=1; shift ;;
+    --) shift; extra=("$@"); break ;;
+    -h|--help) sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "matrix.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ -x $exe ]] || { echo "matrix.sh: snapoff binary '$exe' not found or not executable (-b)" >&2; exit 2; }
+mkdir -p "$out"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+# run_point INTEGRATOR E1 VP: one run unless its summary says separated
+run_point() {
+  local integ=$1 e1=$2 vp=$3
+  local base=$MATRIX_OUT/${integ}_E${e1}_vp${vp}
+  if [[ -f $base.json ]] && python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1])).get("status") == "separated" else 1)' "$base.json" 2>/dev/null; then
+    echo "matrix: skip $integ E1=$e1 vp=$vp (done)"
+    return 0
+  fi
+  rm -f "$base.json" "$base.meta"
+  local t0 t1 rc=0
+  t0=$(date +%s%N)
+  # shellcheck disable=SC2086
+  timeout "$MATRIX_TIMEOUT" "$MATRIX_EXE" -options_file "$MATRIX_SRC/options/cylinder-R1.opts" -mode pull \
+    -integrator "$integ" -E1 "$e1" -vp "$vp" -quiet -summary "$base.json" $MATRIX_EXTRA > "$base.out" 2> "$base.log" || rc=$?
+  t1=$(date +%s%N)
+  local wall
+  wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
+  printf '{"rc": %d, "wall_shell_s": %s}\n' "$rc" "$wall" > "$base.meta"
+  echo "matrix: $integ E1=$e1 vp=$vp rc=$rc ($wall s)"
+  return 0
+}
+export -f run_point
+export MATRIX_OUT=$out MATRIX_EXE=$exe MATRIX_SRC=$src MATRIX_TIMEOUT=$tmo MATRIX_EXTRA="${extra[*]:-}"
+
+# slowest points (small vp) first, so that the two slots stay busy
+for vp in $vps; do for e1 in $e1s; do for integ in $integrators; do echo "$integ $e1 $vp"; done; done; done |
+  xargs -P "$jobs" -n 3 bash -c 'run_point "$@"' _
+
+python3 - "$out" "$src/docs/robustness.md" "$docs" "$strict" "$integrators" "$e1s" "$vps" <<'PY'
+import csv, json, os, sys
+out, doc, docs, strict = sys.argv[1], sys.argv[2], sys.argv[3] == "1", sys.argv[4] == "1"
+integs, e1s, vps = sys.argv[5].split(), sys.argv[6].split(), sys.argv[7].split()
+rows, nfail, nunavail = [], 0, 0
+for integ in integs:
+    for e1 in e1s:
+        for vp in vps:
+            base = os.path.join(out, f"{integ}_E{e1}_vp{vp}")
+            s, meta, log = {}, {}, ""
+            if os.path.exists(base + ".json"):
+                s = json.load(open(base + ".json"))
+            if os.path.exists(base + ".meta"):
+                meta = json.load(open(base + ".meta"))
+            if os.path.exists(base + ".log"):
+                log = open(base + ".log").read().strip()
+            if s.get("status") == "separated":
+                status = "ok"
+            elif not s and "-integrator" in log and ("not" in log or "unknown" in log.lower()):
+                status, nunavail = "unavailable", nunavail + 1
+            else:
+                rc = meta.get("rc")
+                status = "timeout" if rc == 124 else ("failed" if s else f"error (rc {rc})")
+                nfail += 1
+            def g(k, fmt):
+                return format(s[k], fmt) if k in s else ""
+            rows.append({"E1": e1, "vp": vp, "integrator": integ, "status": status,
+                         "Fp": g("Fp", ".8g"), "d_max": g("d_max", ".6g"), "W": g("W", ".8g"),
+                         "steps": g("steps", "d"), "wall_s": g("wall_s", ".3g") or format(meta.get("wall_shell_s", 0), ".3g"),
+                         "energy_balance_rel": g("energy_balance_rel", ".2g"),
+                         "note": (s.get("failure") or (log.splitlines()[-1] if log and status != "ok" else ""))[:160]})
+cols = ["E1", "vp", "integrator", "status", "Fp", "d_max", "W", "steps", "wall_s", "energy_balance_rel"]
+with open(os.path.join(out, "matrix.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(cols)
+    for r in rows:
+        w.writerow([r[c] for c in cols])
+md = ["| E1/E0 | v_p | integrator | status | F_p | d_max | W | steps | wall [s] | energy balance |",
+      "|---|---|---|---|---|---|---|---|---|---|"]
+for r in rows:
+    md.append("| " + " | ".join(r[c] for c in cols) + " |")
+notes = [f"- {r['integrator']} E1={r['E1']} vp={r['vp']}: {r['note']}" for r in rows if r["status"] != "ok" and r["note"]]
+md_text = "\n".join(md) + ("\n\nNot ok:\n\n" + "\n".join(notes) if notes else "") + "\n"
+open(os.path.join(out, "matrix.md"), "w").write(md_text)
+print(md_text)
+if docs and os.path.exists(doc):
+    text = open(doc).read()
+    b, e = "<!-- matrix:begin -->", "<!-- matrix:end -->"
+    if b in text and e in text:
+        pre, rest = text.split(b, 1)
+        post = rest.split(e, 1)[1]
+        text = pre + b + "\n" + md_text + e + post
+    else:
+        text += "\n" + b + "\n" + md_text + e + "\n"
+    open(doc, "w").write(text)
+    print(f"matrix: table written into {doc}")
+ok = sum(r["status"] == "ok" for r in rows)
+print(f"matrix: {ok} ok, {nfail} failed, {nunavail} unavailable (integrator not registered) of {len(rows)}")
+sys.exit(1 if nfail or (strict and nunavail) else 0)
+PY
