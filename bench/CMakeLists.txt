@@ -8,3 +8,11 @@ add_custom_target(bench
                   DEPENDS bench_spectral
                   COMMENT "Running bench_spectral"
                   USES_TERMINAL)
+
+# `make bench_pull`: wall time, steps, residuals and FFT pairs per step of
+# -mode pull for R0 = 1, 8 at v_p = 0.01, 1 (docs/performance.md; several minutes).
+add_custom_target(bench_pull
+                  COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 bash ${CMAKE_SOURCE_DIR}/bench/bench_pull.sh $<TARGET_FILE:snapoff> ${CMAKE_SOURCE_DIR}
+                  DEPENDS snapoff
+                  COMMENT "Running bench/bench_pull.sh"
+                  USES_TERMINAL)

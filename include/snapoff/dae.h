@@ -64,6 +64,12 @@ PetscErrorCode SnapDAEResidual(SnapDAE dae, PetscReal t, Vec Y, Vec Ydot, Vec F)
 PetscErrorCode SnapDAEJacobianApply(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha, Vec v, Vec Jv);
 /* Stores cbar = max(<V''(g(Y))>, 0) for the preconditioner. */
 PetscErrorCode SnapDAEPCSetup(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha);
+/* Optional coarse-space correction of the preconditioner (include/snapoff/
+ * deflation.h): hats of half-width p grid spacings on the interacting zone
+ * g < gc, Galerkin matrix of the Schur complement in u at set-up; the apply
+ * becomes y1 = Z (Z^T A Z)^-1 Z^T rhs, du = y1 + D^-1 (rhs - A y1)
+ * (one FFT pair more per apply, one per set-up). p = 0 (default): off. */
+PetscErrorCode SnapDAESetCoarse(SnapDAE dae, PetscInt p);
 /* z = P(alpha)^-1 r (r and z distinct). */
 PetscErrorCode SnapDAEPCApply(SnapDAE dae, PetscReal alpha, Vec r, Vec z);
 /* id = 1 for differential, 0 for algebraic components. */

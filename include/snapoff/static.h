@@ -26,6 +26,7 @@ typedef struct {
   PetscInt  coarse_p;   /* coarse hat half-width [grid spacings], 0: none */
   PetscReal ptc_shift0; /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;   /* snaps by TAO energy minimisation (else pseudo-transient) */
+  PetscInt  fine_n;     /* points of the fine scan around the maximum */
 } SnapStaticParams;
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p);
@@ -42,7 +43,11 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0);
 
 typedef struct {
-  PetscReal Fp, z_at_Fp, d_max, b_at_Fp, w_at_Fp;
+  PetscReal Fp_tooth;     /* highest saw-tooth top found: golden-section maximum on the branch */
+  PetscReal Fp_envelope;  /* saw-tooth average: maximum of the parabola fitted to a fine scan */
+  PetscReal z_envelope;   /* where that maximum is */
+  PetscReal tooth_height; /* range of the fine scan's residuals about the parabola */
+  PetscReal z_at_Fp, d_max, b_at_Fp, w_at_Fp; /* at the tooth top */
   PetscReal z0, d_sep; /* force-free height, pulled distance at separation */
   PetscReal W;         /* work of separation: integral of F dd to separation (trapezoid) */
   PetscInt  steps, newton_its, krylov_its, snaps;

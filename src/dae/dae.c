@@ -3,6 +3,7 @@
  * include/snapoff/dae.h and docs/numerics.md). */
 #include <petscksp.h>
 #include <snapoff/dae.h>
+#include <snapoff/deflation.h>
 
 /* A set of views of the 1+m blocks of one state Vec. */
 typedef struct {
@@ -24,6 +25,10 @@ struct _p_SnapDAE {
   PetscReal       cbar, pc_alpha;
   PetscBool       dinv_valid;
   SnapDAECounters cnt;
+  /* optional coarse-space correction of the preconditioner (SnapDAESetCoarse) */
+  SnapDeflation dfl;
+  Vec           cP, y1, r1; /* V'' at the set-up state; work */
+  PetscReal    *amult;      /* (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
 };
 
 static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
@@ -125,6 +130,11 @@ PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
   PetscCall(VecDestroy(&d->cJ));
   PetscCall(VecDestroy(&d->tmp));
   PetscCall(PetscFree2(d->kmult, d->dinv));
+  PetscCall(SnapDeflationDestroy(&d->dfl));
+  PetscCall(VecDestroy(&d->cP));
+  PetscCall(VecDestroy(&d->y1));
+  PetscCall(VecDestroy(&d->r1));
+  PetscCall(PetscFree(d->amult));
   PetscCall(PetscFree(*dae));
   PetscFunctionReturn(0);
 }
@@ -253,17 +263,19 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
+PetscErrorCode SnapDAESetCoarse(SnapDAE d, PetscInt p)
 {
-  PetscReal cmean = 0;
-
   PetscFunctionBegin;
-  PetscCall(Curvature(d, t, Y));
-  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
-  d->cbar       = PetscMax(cmean, 0.0);
-  d->pc_alpha   = alpha;
-  d->dinv_valid = PETSC_FALSE;
-  d->cnt.pc_setups++;
+  PetscCheck(p >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = Fourier-diagonal preconditioner only)", p);
+  PetscCall(SnapDeflationDestroy(&d->dfl));
+  if (p == 0) PetscFunctionReturn(0);
+  PetscCall(SnapDeflationCreate(d->m, p, &d->dfl));
+  if (!d->cP) {
+    PetscCall(SnapModelCreateVec(d->m, &d->cP));
+    PetscCall(SnapModelCreateVec(d->m, &d->y1));
+    PetscCall(SnapModelCreateVec(d->m, &d->r1));
+    PetscCall(PetscMalloc1(SnapSpectralNumModes(d->m->sp), &d->amult));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -275,8 +287,54 @@ static void PCMultiplier(SnapDAE d, PetscReal alpha)
 
   d->dinv[0] = 1.0 / (alpha * d->eta + d->m->k0);
   for (PetscInt k = 1; k < nm; k++) d->dinv[k] = 1.0 / (alpha * d->eta + 0.5 * q[k] * Eeff + d->cbar);
+  if (d->amult) {
+    d->amult[0] = d->m->k0 + alpha * d->eta;
+    for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
+  }
   d->pc_alpha   = alpha;
   d->dinv_valid = PETSC_TRUE;
+}
+
+PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
+{
+  PetscReal cmean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(Curvature(d, t, Y));
+  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
+  d->cbar       = PetscMax(cmean, 0.0);
+  d->pc_alpha   = alpha;
+  d->dinv_valid = PETSC_FALSE;
+  if (d->dfl) {
+    /* coarse Galerkin matrix of the Schur complement in u (w eliminated):
+     * A = (|q|/2) E_eff(alpha) + alpha eta + V'' - <V'' .>, k0 at q = 0 */
+    const PetscReal *q    = SnapSpectralAbsQ(d->m->sp);
+    const PetscInt   nm   = SnapSpectralNumModes(d->m->sp);
+    const PetscReal  Eeff = SnapRheologyEffectiveModulus(d->rh, alpha);
+    PetscCall(VecCopy(d->cJ, d->cP));
+    d->amult[0] = d->m->k0;
+    for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff;
+    PetscCall(SnapDeflationSetup(d->dfl, d->m->g, d->cP, d->amult, alpha * d->eta));
+    d->cnt.fft_pairs++;
+    PCMultiplier(d, alpha);
+  }
+  d->cnt.pc_setups++;
+  PetscFunctionReturn(0);
+}
+
+/* y = A x with the set-up curvature (A as in SnapDAEPCSetup, at pc_alpha) */
+static PetscErrorCode SchurApply(SnapDAE d, Vec x, Vec y)
+{
+  PetscReal cmean = 0;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralApply(d->m->sp, d->amult, x, y));
+  d->cnt.fft_pairs++;
+  PetscCall(VecPointwiseMult(d->tmp, d->cP, x));
+  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
+  PetscCall(VecAXPY(y, 1.0, d->tmp));
+  PetscCall(VecShift(y, -cmean));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
@@ -299,7 +357,14 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
     PetscCall(VecAYPX(d->S, -1.0, d->A.b[0]));
     rhs = d->S;
   } else rhs = d->A.b[0];
-  PetscCall(SnapSpectralApply(m->sp, d->dinv, rhs, d->C.b[0]));
+  if (d->dfl && SnapDeflationSize(d->dfl) > 0) {
+    /* two-level: y1 = Z (Z^T A Z)^-1 Z^T rhs, du = y1 + D^-1 (rhs - A y1) */
+    PetscCall(SnapDeflationApply(d->dfl, rhs, d->y1));
+    PetscCall(SchurApply(d, d->y1, d->r1));
+    PetscCall(VecAYPX(d->r1, -1.0, rhs));
+    PetscCall(SnapSpectralApply(m->sp, d->dinv, d->r1, d->C.b[0]));
+    PetscCall(VecAXPY(d->C.b[0], 1.0, d->y1));
+  } else PetscCall(SnapSpectralApply(m->sp, d->dinv, rhs, d->C.b[0]));
   d->cnt.fft_pairs++;
   for (PetscInt i = 0; i < d->nb - 1; i++) {
     Vec zw = d->C.b[1 + i];

@@ -40,11 +40,7 @@
 
 #define TSI_MAXNODES 8
 
-typedef enum {
-  TSI_DENSE_AUTO,
-  TSI_DENSE_TS,
-  TSI_DENSE_LAGRANGE
-} TSIDense;
+typedef enum { TSI_DENSE_AUTO, TSI_DENSE_TS, TSI_DENSE_LAGRANGE } TSIDense;
 static const char *const TSIDenseTypes[] = {"auto", "ts", "lagrange", "TSIDense", "TSI_DENSE_", NULL};
 
 typedef struct {
@@ -169,7 +165,8 @@ static PetscErrorCode CheckTSInterpolate(TSIData *d, PetscReal t)
   if (ierr == PETSC_ERR_SUP) {
     TSType type;
     PetscCall(TSGetType(d->ts, &type));
-    PetscCheck(d->dense != TSI_DENSE_TS, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -tsi_dense ts: TS type %s (with this scheme) has no TSInterpolate; use -tsi_dense auto or lagrange", type);
+    PetscCheck(d->dense != TSI_DENSE_TS, PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "option -tsi_dense ts: TS type %s (with this scheme) has no TSInterpolate; use -tsi_dense auto or lagrange", type);
     PetscCall(PetscInfo(d->ts, "TS type %s has no TSInterpolate: dense output by Lagrange interpolation of the accepted solutions\n", type));
     d->use_tsinterp = PETSC_FALSE;
   } else {
@@ -191,7 +188,7 @@ static PetscErrorCode DenseDegree(TSIData *d, PetscInt *p)
   }
   PetscCall(PetscObjectTypeCompare((PetscObject)d->ts, TSBDF, &isbdf));
   if (isbdf) PetscCall(TSBDFGetOrder(d->ts, p)); /* TSBDF's interpolant has degree <= its order */
-  else *p = 3;                                     /* theta: 1; arkimex/rosw dense output: <= 3 */
+  else *p = 3;                                   /* theta: 1; arkimex/rosw dense output: <= 3 */
   PetscFunctionReturn(0);
 }
 
@@ -223,17 +220,19 @@ static PetscErrorCode UpdateDense(TSIData *d, PetscReal t0, PetscReal t1)
     PetscCall(VecNorm(d->work, NORM_INFINITY, &e));
     PetscCall(VecNorm(d->Yh[0], NORM_INFINITY, &nx));
     if (e > 1e-8 * nx) {
-      PetscCall(PetscInfo(d->ts, "TSInterpolate at the step end t = %g misses the solution by %g (max norm, solution %g): dense output by lagrange from now on\n", (double)t1, (double)e, (double)nx));
+      PetscCall(PetscInfo(
+          d->ts, "TSInterpolate at the step end t = %g misses the solution by %g (max norm, solution %g): dense output by lagrange from now on\n",
+          (double)t1, (double)e, (double)nx));
       d->use_tsinterp = PETSC_FALSE;
     }
   }
   if (d->use_tsinterp) {
     PetscInt p;
     PetscCall(DenseDegree(d, &p));
-    p          = PetscMax(1, PetscMin(p, TSI_MAXNODES - 1));
-    d->nnodes  = p + 1;
-    d->tn[0]   = t0;
-    d->tn[p]   = t1;
+    p         = PetscMax(1, PetscMin(p, TSI_MAXNODES - 1));
+    d->nnodes = p + 1;
+    d->tn[0]  = t0;
+    d->tn[p]  = t1;
     PetscCall(VecCopy(d->Yh[1], d->Yn[0]));
     PetscCall(VecCopy(d->Yh[0], d->Yn[p]));
     for (PetscInt j = 1; j < p; j++) {
@@ -343,33 +342,40 @@ static PetscErrorCode SetUp_TS(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec
       if (same) ok = PETSC_TRUE;
     }
   }
-  PetscCheck(ok, comm, PETSC_ERR_USER, "option -ts_type: value '%s' is not allowed with -integrator ts: the pull-off DAE is given only as an implicit F(t, Y, Ydot) = 0 (no RHS function), with a matrix-free Jacobian, so it needs one of the implicit methods bdf (default), beuler, theta, cn, alpha, rosw, arkimex with -ts_arkimex_fully_implicit", type);
+  PetscCheck(ok, comm, PETSC_ERR_USER,
+             "option -ts_type: value '%s' is not allowed with -integrator ts: the pull-off DAE is given only as an implicit F(t, Y, Ydot) = 0 (no "
+             "RHS function), with a matrix-free Jacobian, so it needs one of the implicit methods bdf (default), beuler, theta, cn, alpha, rosw, "
+             "arkimex with -ts_arkimex_fully_implicit",
+             type);
   {
     PetscBool isark;
     PetscCall(PetscStrcmp(type, TSARKIMEX, &isark));
     if (isark) {
       PetscBool fi = PETSC_FALSE;
       PetscCall(PetscOptionsGetBool(NULL, NULL, "-ts_arkimex_fully_implicit", &fi, &set));
-      PetscCheck(fi, comm, PETSC_ERR_USER, "option -ts_type arkimex needs -ts_arkimex_fully_implicit with -integrator ts: the DAE has no explicit (RHS) part");
+      PetscCheck(fi, comm, PETSC_ERR_USER,
+                 "option -ts_type arkimex needs -ts_arkimex_fully_implicit with -integrator ts: the DAE has no explicit (RHS) part");
     }
   }
   PetscCall(TSSetUp(d->ts));
   PetscCall(TSGetTolerances(d->ts, &atol, NULL, &rtol, NULL));
-  PetscCheck(rtol > 0 && rtol < 0.1, comm, PETSC_ERR_USER, "option -ts_rtol: value %g is not allowed with -integrator ts; must be in (0, 0.1)", (double)rtol);
+  PetscCheck(rtol > 0 && rtol < 0.1, comm, PETSC_ERR_USER, "option -ts_rtol: value %g is not allowed with -integrator ts; must be in (0, 0.1)",
+             (double)rtol);
   PetscCheck(atol > 0, comm, PETSC_ERR_USER, "option -ts_atol: value %g is not allowed with -integrator ts; must be > 0", (double)atol);
   in->rtol = rtol;
-  PetscCall(PetscInfo(d->ts, "-integrator ts: type %s, rtol %g, atol %g, SNES atol %g, first step %g\n", type, (double)rtol, (double)atol, (double)snes_atol, (double)(1e-3 * d->T)));
+  PetscCall(PetscInfo(d->ts, "-integrator ts: type %s, rtol %g, atol %g, SNES atol %g, first step %g\n", type, (double)rtol, (double)atol,
+                      (double)snes_atol, (double)(1e-3 * d->T)));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode Step_TS(SnapIntegrator in, SnapStepInfo *info)
 {
-  TSIData            *d = (TSIData *)in->data;
-  PetscReal           t0, t1, hnext, hmin;
-  TSConvergedReason   reason;
-  PetscInt            rej0, rej1, nc = 0;
-  const PetscInt     *order = NULL;
-  TSAdapt             adapt;
+  TSIData          *d = (TSIData *)in->data;
+  PetscReal         t0, t1, hnext, hmin;
+  TSConvergedReason reason;
+  PetscInt          rej0, rej1, nc = 0;
+  const PetscInt   *order = NULL;
+  TSAdapt           adapt;
 
   PetscFunctionBegin;
   PetscCall(TSGetTime(d->ts, &t0));
@@ -387,7 +393,8 @@ static PetscErrorCode Step_TS(SnapIntegrator in, SnapStepInfo *info)
     info->failed = PETSC_TRUE;
     info->t      = t0;
     info->t_prev = t0;
-    snprintf(info->reason, sizeof(info->reason), "TSStep from t = %.10g returned %s after %d rejections (next step size %g; last SNES: %s)", (double)t0, reason < 0 ? TSConvergedReasons[reason] : "no progress", (int)(rej1 - rej0), (double)hnext, SNESConvergedReasons[sr]);
+    snprintf(info->reason, sizeof(info->reason), "TSStep from t = %.10g returned %s after %d rejections (next step size %g; last SNES: %s)",
+             (double)t0, reason < 0 ? TSConvergedReasons[reason] : "no progress", (int)(rej1 - rej0), (double)hnext, SNESConvergedReasons[sr]);
     PetscFunctionReturn(0);
   }
   hmin = d->min_step > 0 ? d->min_step : 1e-12 * PetscMax(PetscAbsReal(t1), d->T);
@@ -395,7 +402,8 @@ static PetscErrorCode Step_TS(SnapIntegrator in, SnapStepInfo *info)
     info->failed = PETSC_TRUE;
     info->t      = t0;
     info->t_prev = t0;
-    snprintf(info->reason, sizeof(info->reason), "TS (%s) at t = %.10g: next step size %g below the minimum %g (-tsi_min_step)", TSConvergedReasons[reason], (double)t1, (double)hnext, (double)hmin);
+    snprintf(info->reason, sizeof(info->reason), "TS (%s) at t = %.10g: next step size %g below the minimum %g (-tsi_min_step)",
+             TSConvergedReasons[reason], (double)t1, (double)hnext, (double)hmin);
     PetscFunctionReturn(0);
   }
   PetscCall(UpdateDense(d, t0, t1));
@@ -415,7 +423,8 @@ static PetscErrorCode Interpolate_TS(SnapIntegrator in, PetscReal t, PetscInt k,
 
   PetscFunctionBegin;
   PetscCheck(d->nnodes > 0, PETSC_COMM_WORLD, PETSC_ERR_ORDER, "-integrator ts: no step taken yet, no dense output");
-  PetscCheck(k == 0 || k == 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-integrator ts: derivative order %" PetscInt_FMT " not available (0 or 1)", k);
+  PetscCheck(k == 0 || k == 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
+             "-integrator ts: derivative order %" PetscInt_FMT " not available (0 or 1)", k);
   if (k == 0) LagrangeVals(d->nnodes, t, d->tn, L);
   else LagrangeDers(d->nnodes, t, d->tn, L);
   PetscCall(VecSet(out, 0.0));
@@ -475,15 +484,33 @@ PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator in)
   d->dense_degree     = 0;
   d->min_step         = 0;
   d->snes_atol_factor = 0.1;
-  PetscOptionsBegin(comm, NULL, "PETSc TS integrator (-integrator ts): TSBDF order 2 by default; every -ts_*, -ts_adapt_*, -snes_*, -ksp_* option applies (defaults: -ts_rtol 1e-6, -ts_atol rtol * gc [length], -ts_dt 1e-3 of the shortest physical time scale [time], -ts_max_reject 20)", NULL);
-  PetscCall(PetscOptionsEnum("-tsi_dense", "Dense output: auto (TSInterpolate if the TS type has it, else lagrange), ts (TSInterpolate), lagrange (polynomial through the last accepted solutions)", "TSInterpolate", TSIDenseTypes, (PetscEnum)d->dense, (PetscEnum *)&d->dense, NULL));
-  PetscCall(PetscOptionsInt("-tsi_dense_degree", "Degree of the dense-output polynomial (0: automatic = the BDF order for bdf, 3 for other types with TSInterpolate, 2 for lagrange)", "TSInterpolate", d->dense_degree, &d->dense_degree, NULL));
-  PetscCall(PetscOptionsReal("-tsi_min_step", "Stop with a failure when TS proposes a step below this [time]; 0: 1e-12 max(t, T), T the shortest physical time scale", "TSGetTimeStep", d->min_step, &d->min_step, NULL));
-  PetscCall(PetscOptionsReal("-tsi_snes_atol_factor", "Newton stops when ||F||_2 <= factor * ts_atol * k0 * sqrt(n), k0 = pi E0/L the softest stiffness [dimensionless]; -snes_atol overrides", "SNESSetTolerances", d->snes_atol_factor, &d->snes_atol_factor, NULL));
+  PetscOptionsBegin(
+      comm, NULL,
+      "PETSc TS integrator (-integrator ts): TSBDF order 2 by default; every -ts_*, -ts_adapt_*, -snes_*, -ksp_* option applies (defaults: -ts_rtol "
+      "1e-6, -ts_atol rtol * gc [length], -ts_dt 1e-3 of the shortest physical time scale [time], -ts_max_reject 20)",
+      NULL);
+  PetscCall(PetscOptionsEnum("-tsi_dense",
+                             "Dense output: auto (TSInterpolate if the TS type has it, else lagrange), ts (TSInterpolate), lagrange (polynomial "
+                             "through the last accepted solutions)",
+                             "TSInterpolate", TSIDenseTypes, (PetscEnum)d->dense, (PetscEnum *)&d->dense, NULL));
+  PetscCall(PetscOptionsInt(
+      "-tsi_dense_degree",
+      "Degree of the dense-output polynomial (0: automatic = the BDF order for bdf, 3 for other types with TSInterpolate, 2 for lagrange)",
+      "TSInterpolate", d->dense_degree, &d->dense_degree, NULL));
+  PetscCall(PetscOptionsReal("-tsi_min_step",
+                             "Stop with a failure when TS proposes a step below this [time]; 0: 1e-12 max(t, T), T the shortest physical time scale",
+                             "TSGetTimeStep", d->min_step, &d->min_step, NULL));
+  PetscCall(PetscOptionsReal(
+      "-tsi_snes_atol_factor",
+      "Newton stops when ||F||_2 <= factor * ts_atol * k0 * sqrt(n), k0 = pi E0/L the softest stiffness [dimensionless]; -snes_atol overrides",
+      "SNESSetTolerances", d->snes_atol_factor, &d->snes_atol_factor, NULL));
   PetscOptionsEnd();
-  PetscCheck(d->dense_degree >= 0 && d->dense_degree < TSI_MAXNODES, comm, PETSC_ERR_USER, "option -tsi_dense_degree: value %" PetscInt_FMT " is not allowed; must be 0 (automatic) to %d", d->dense_degree, TSI_MAXNODES - 1);
-  PetscCheck(d->min_step >= 0, comm, PETSC_ERR_USER, "option -tsi_min_step: value %g is not allowed; must be >= 0 (0 = automatic)", (double)d->min_step);
-  PetscCheck(d->snes_atol_factor > 0, comm, PETSC_ERR_USER, "option -tsi_snes_atol_factor: value %g is not allowed; must be > 0", (double)d->snes_atol_factor);
+  PetscCheck(d->dense_degree >= 0 && d->dense_degree < TSI_MAXNODES, comm, PETSC_ERR_USER,
+             "option -tsi_dense_degree: value %" PetscInt_FMT " is not allowed; must be 0 (automatic) to %d", d->dense_degree, TSI_MAXNODES - 1);
+  PetscCheck(d->min_step >= 0, comm, PETSC_ERR_USER, "option -tsi_min_step: value %g is not allowed; must be >= 0 (0 = automatic)",
+             (double)d->min_step);
+  PetscCheck(d->snes_atol_factor > 0, comm, PETSC_ERR_USER, "option -tsi_snes_atol_factor: value %g is not allowed; must be > 0",
+             (double)d->snes_atol_factor);
   in->data            = d;
   in->rtol            = 1e-6;
   in->ops.setup       = SetUp_TS;

@@ -49,6 +49,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->progress  = 5;
   p->energy    = PETSC_TRUE;
   p->snapshots[0] = 0;
+  p->coarse_p  = 0;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -60,6 +61,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress, &p->progress, NULL));
   PetscCall(PetscOptionsBool("-pull_energy", "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 1 + 4m FFT pairs per accepted step (m internal variables)", NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots", "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv", NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
+  PetscCall(PetscOptionsInt("-dae_coarse_p", "Coarse-space correction of the DAE preconditioner on the interacting zone: half-width of the hat functions [grid spacings]; 0: Fourier-diagonal preconditioner only", NULL, p->coarse_p, &p->coarse_p, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -69,6 +71,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->output_dd >= 0, comm, PETSC_ERR_USER, "option -pull_output_dd: value %g is not allowed; must be >= 0 (0 = every step)", (double)p->output_dd);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
+  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = off)", p->coarse_p);
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
@@ -552,6 +555,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
+  PetscCall(SnapDAESetCoarse(dae, pp.coarse_p));
   PetscCall(SnapDAECreateState(dae, &Y0));
   PetscCall(VecDuplicate(Y0, &Yd0));
   PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &ic_rms));

@@ -46,9 +46,14 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryReal(sum, "E0", m->rheo->E_relaxed));
   PetscCall(SnapSummaryReal(sum, "dgamma", scene->dgamma));
   PetscCall(SnapSummaryReal(sum, "gc", scene->gc));
-  PetscCall(SnapSummaryReal(sum, "Fp", r.Fp));
+  /* Fp: the saw-tooth average (envelope); Fp_tooth: the highest tooth top */
+  PetscCall(SnapSummaryReal(sum, "Fp", r.Fp_envelope));
   PetscCall(SnapSummaryReal(sum, "Fp_theory", Fth));
-  PetscCall(SnapSummaryReal(sum, "Fp_rel_dev", (r.Fp - Fth) / Fth));
+  PetscCall(SnapSummaryReal(sum, "Fp_rel_dev", (r.Fp_envelope - Fth) / Fth));
+  PetscCall(SnapSummaryReal(sum, "Fp_tooth", r.Fp_tooth));
+  PetscCall(SnapSummaryReal(sum, "Fp_tooth_rel_dev", (r.Fp_tooth - Fth) / Fth));
+  PetscCall(SnapSummaryReal(sum, "tooth_height", r.tooth_height));
+  PetscCall(SnapSummaryReal(sum, "d_max_envelope", r.z_envelope - z0));
   PetscCall(SnapSummaryReal(sum, "b_at_Fp", r.b_at_Fp));
   PetscCall(SnapSummaryReal(sum, "b_theory", bth));
   PetscCall(SnapSummaryReal(sum, "w_at_Fp", r.w_at_Fp));

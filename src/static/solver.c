@@ -32,6 +32,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->coarse_p = 0;
   p->ptc_shift0 = 0.1;
   p->snap_tao   = PETSC_TRUE;
+  p->fine_n     = 64;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)", NULL, p->dz, &p->dz, NULL));
   PetscCall(PetscOptionsReal("-static_ztol", "Tolerance in z of the located force maximum [length]; 0: 1e-6 d_scale", NULL, p->ztol, &p->ztol, NULL));
@@ -41,7 +42,9 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsInt("-static_coarse_p", "Half-width of the coarse hat functions of the contact preconditioner [grid spacings]; 0: Fourier-diagonal preconditioner only", NULL, p->coarse_p, &p->coarse_p, NULL));
   PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]", NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
   PetscCall(PetscOptionsBool("-static_snap_tao", "Follow snaps by trust-region energy minimisation (TAO, prefix -static_tao_); false: pseudo-transient continuation", NULL, p->snap_tao, &p->snap_tao, NULL));
+  PetscCall(PetscOptionsInt("-static_fine_n", "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL, p->fine_n, &p->fine_n, NULL));
   PetscOptionsEnd();
+  PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
   PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -static_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0", p->coarse_p);
   PetscCheck(p->dz >= 0, comm, PETSC_ERR_USER, "option -static_dz: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dz);
@@ -312,6 +315,10 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     PetscCall(TaoGetKSP(st->tao, &tksp));
     PetscCall(KSPSetOptionsPrefix(tksp, "static_tao_")); /* -static_tao_ksp_*, apart from the SNES's -static_ksp_* */
     PetscCall(KSPSetType(tksp, KSPSTCG));
+    /* loose trust-region steps: the snap only has to reach the basin of the
+     * next equilibrium, where Newton polishes (R0 = 1: 1.4x faster than the
+     * default 1e-5, same F_p to 1e-10) */
+    PetscCall(KSPSetTolerances(tksp, 1e-2, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
     PetscCall(KSPGetPC(tksp, &tpc));
     PetscCall(PCSetType(tpc, PCSHELL));
     PetscCall(PCShellSetContext(tpc, st));
@@ -595,6 +602,55 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
   PetscFunctionReturn(0);
 }
 
+/* Saw-tooth envelope of F(z) around the maximum (spec section 9: at
+ * dx = 1/1024 the static F(z) is a saw-tooth of lattice-trapping hops, so the
+ * maximum is defined only to the tooth height). A fine continuation scan of n
+ * points across the bracket [a, c] (several teeth), from the state u at a,
+ * and a least-squares parabola through it: its maximum is the saw-tooth
+ * average F_p (the smooth envelope a continuum would give), the residuals'
+ * range is the tooth height. */
+static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, Vec u, SnapStaticResult *res)
+{
+  const PetscInt n = st->p.fine_n;
+  PetscReal      S[5] = {0, 0, 0, 0, 0}, T[3] = {0, 0, 0}, zc = 0.5 * (a + c), hw = 0.5 * (c - a), *zs, *Fs, c0, c1, c2, det, lo = PETSC_MAX_REAL, hi = -PETSC_MAX_REAL;
+  PetscBool      ok;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2(n, &zs, n, &Fs));
+  for (PetscInt k = 0; k < n; k++) {
+    PetscReal x;
+    zs[k] = a + (c - a) * (PetscReal)k / (PetscReal)(n - 1);
+    PetscCall(SnapStaticSolve(st, zs[k], u, &ok));
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g in the fine scan of the maximum", (double)zs[k]);
+    PetscCall(SnapModelForce(st->m, zs[k], u, &Fs[k]));
+    x = (zs[k] - zc) / hw; /* scaled to [-1, 1] for a well-conditioned fit */
+    for (PetscInt j = 0; j < 5; j++) S[j] += PetscPowRealInt(x, j);
+    for (PetscInt j = 0; j < 3; j++) T[j] += Fs[k] * PetscPowRealInt(x, j);
+  }
+  /* normal equations of F = c0 + c1 x + c2 x^2 (Cramer's rule, 3x3) */
+  det = S[0] * (S[2] * S[4] - S[3] * S[3]) - S[1] * (S[1] * S[4] - S[3] * S[2]) + S[2] * (S[1] * S[3] - S[2] * S[2]);
+  c0  = (T[0] * (S[2] * S[4] - S[3] * S[3]) - S[1] * (T[1] * S[4] - S[3] * T[2]) + S[2] * (T[1] * S[3] - S[2] * T[2])) / det;
+  c1  = (S[0] * (T[1] * S[4] - S[3] * T[2]) - T[0] * (S[1] * S[4] - S[3] * S[2]) + S[2] * (S[1] * T[2] - T[1] * S[2])) / det;
+  c2  = (S[0] * (S[2] * T[2] - T[1] * S[3]) - S[1] * (S[1] * T[2] - T[1] * S[2]) + T[0] * (S[1] * S[3] - S[2] * S[2])) / det;
+  if (c2 < 0 && PetscAbsReal(c1 / (2 * c2)) <= 1.0) {
+    res->Fp_envelope = c0 - c1 * c1 / (4 * c2);
+    res->z_envelope  = zc - hw * c1 / (2 * c2);
+  } else { /* vertex outside the window: the larger end of the fit */
+    PetscReal Fm = c0 - c1 + c2, Fq = c0 + c1 + c2;
+    res->Fp_envelope = PetscMax(Fm, Fq);
+    res->z_envelope  = Fm > Fq ? a : c;
+  }
+  for (PetscInt k = 0; k < n; k++) {
+    PetscReal x = (zs[k] - zc) / hw, r = Fs[k] - (c0 + c1 * x + c2 * x * x);
+    lo = PetscMin(lo, r);
+    hi = PetscMax(hi, r);
+    res->Fp_tooth = PetscMax(res->Fp_tooth, Fs[k]);
+  }
+  res->tooth_height = hi - lo;
+  PetscCall(PetscFree2(zs, Fs));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res)
 {
   SnapModel       m = st->m;
@@ -665,8 +721,10 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscCheck(o.separated, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)", res->steps);
   PetscCheck(have, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no force maximum found on the pull-off branch; decrease -static_dz");
   (void)snaps0;
-  PetscCall(GoldenMax(st, ba, bbk, bc, Fbk, ua, ub, ux, ztol, &res->z_at_Fp, &res->Fp));
+  PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
+  PetscCall(GoldenMax(st, ba, bbk, bc, Fbk, ua, ub, ux, ztol, &res->z_at_Fp, &res->Fp_tooth));
   PetscCall(SnapModelObserve(m, res->z_at_Fp, ub, &o));
+  PetscCall(SawtoothEnvelope(st, ba, bc, uold, res));
   res->w_at_Fp   = o.w;
   res->b_at_Fp   = 0.5 * o.w;
   res->d_max     = res->z_at_Fp - z0;

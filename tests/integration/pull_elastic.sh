@@ -23,7 +23,7 @@ st = json.load(open(sys.argv[1]))
 fail = 0
 for f, name in zip(sys.argv[2:], ("elastic", "sls_maxwell E1=E0")):
     s = json.load(open(f))
-    x, y = float(st["Fp"]), float(s["Fp"])
+    x, y = float(st["Fp_tooth"]), float(s["Fp"])  # both follow the saw-tooth to a tooth top
     rel = abs(x - y) / x
     ok = rel <= 1e-3 and s["status"] == "separated"
     fail |= not ok

@@ -2,8 +2,9 @@
 # Order of convergence of the static pull-off force F_p(0) in the grid
 # spacing, g_c held fixed (spec section 1: same physics, other numerics).
 # Convergence study: F_p at dx = 1/256, 1/512, 1/1024 for the R0 = 1 cylinder;
-# observed order p = log2((F_256 - F_512)/(F_512 - F_1024)). Measured (see
-# docs/validation.md): p = 2.4, with the differences shrinking monotonically.
+# observed order p = log2((F_256 - F_512)/(F_512 - F_1024)), F_p the saw-tooth
+# average. Measured (docs/validation.md): p = 2.65 on 256-512-1024 and 2.45 on
+# 512-1024-2048, with the differences shrinking monotonically.
 # The test asserts monotone convergence and 1.8 <= p <= 3.2 (second order is
 # what the smooth cohesive law and the exact spectral operator lead one to
 # expect; the saw-tooth of lattice trapping adds noise of ~0.2 % at

@@ -26,10 +26,15 @@ def check(name, ok, msg):
 check("Fp_theory", abs(s["Fp_theory"] - Fth) < 1e-12 * Fth, f"{s['Fp_theory']:.12g} vs independent {Fth:.12g}")
 dev = (s["Fp"] - Fth) / Fth
 check("Fp", abs(dev) < tol, f"Fp = {s['Fp']:.8g}, continuum {Fth:.8g}, rel. dev {dev:+.4%} (tol {tol:.2%})")
-# the located maximum is a maximum of the sampled series (it refines it)
+# the located tooth top refines the sampled series: not below its best point
 rows = [l.split(",") for l in open(sys.argv[4]) if not l.startswith("#")]
 F = [float(r[2]) for r in rows[1:]]
-check("Fp >= sampled max", s["Fp"] >= max(F) - 1e-12, f"located {s['Fp']:.10g}, best sampled {max(F):.10g}")
+check("Fp_tooth >= sampled max", s["Fp_tooth"] >= max(F) - 1e-12, f"located {s['Fp_tooth']:.10g}, best sampled {max(F):.10g}")
+# the average lies below the tooth top, by less than one tooth height, and the
+# tooth height is the spec's "about 0.2 %" or less (spec section 9)
+th = s["tooth_height"]
+check("envelope below tooth top", s["Fp_tooth"] - th <= s["Fp"] <= s["Fp_tooth"], f"Fp = {s['Fp']:.8g}, Fp_tooth = {s['Fp_tooth']:.8g}, tooth height {th:.3g}")
+check("tooth height", 0 <= th < 5e-3 * Fth, f"{th / Fth:.3%} of F_p (< 0.5 %)")
 check("separated", F[-1] == 0.0, f"last F = {F[-1]}")
 # half-width at the maximum near the continuum b_c (the g = gc/2 points sit
 # slightly outside the contact of a short-range law): within 10 %
