@@ -80,8 +80,8 @@ PetscErrorCode SnapCSVClose(SnapCSV *csv)
 /* ------------------------------------------------------------------ JSON */
 #define SNAP_SUMMARY_MAX 128
 typedef struct {
-  char key[64];
-  char val[320];
+  char  key[64];
+  char *val; /* the JSON text of the value */
 } SnapKV;
 
 struct _p_SnapSummary {
@@ -99,59 +99,87 @@ PetscErrorCode SnapSummaryCreate(SnapSummary *s)
 PetscErrorCode SnapSummaryDestroy(SnapSummary *s)
 {
   PetscFunctionBegin;
+  if (!*s) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < (*s)->n; i++) PetscCall(PetscFree((*s)->kv[i].val));
   PetscCall(PetscFree(*s));
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode SummarySlot(SnapSummary s, const char key[], SnapKV **kv)
+/* Sets key to the JSON text val (replacing an earlier value of the key). */
+static PetscErrorCode SummarySet(SnapSummary s, const char key[], const char *val)
 {
+  SnapKV *kv = NULL;
+
   PetscFunctionBegin;
   for (PetscInt i = 0; i < s->n; i++)
-    if (!strcmp(s->kv[i].key, key)) {
-      *kv = &s->kv[i];
-      PetscFunctionReturn(0);
-    }
-  PetscCheck(s->n < SNAP_SUMMARY_MAX, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "summary holds at most %d entries", SNAP_SUMMARY_MAX);
-  *kv = &s->kv[s->n++];
-  PetscCall(PetscStrncpy((*kv)->key, key, sizeof((*kv)->key)));
+    if (!strcmp(s->kv[i].key, key)) kv = &s->kv[i];
+  if (!kv) {
+    PetscCheck(s->n < SNAP_SUMMARY_MAX, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "summary holds at most %d entries", SNAP_SUMMARY_MAX);
+    kv = &s->kv[s->n++];
+    PetscCall(PetscStrncpy(kv->key, key, sizeof(kv->key)));
+  } else PetscCall(PetscFree(kv->val));
+  PetscCall(PetscStrallocpy(val, &kv->val));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapSummaryReal(SnapSummary s, const char key[], PetscReal v)
 {
-  SnapKV *kv;
+  char buf[32];
 
   PetscFunctionBegin;
   PetscCheck(isfinite(v), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s'", key);
-  PetscCall(SummarySlot(s, key, &kv));
-  snprintf(kv->val, sizeof(kv->val), "%.17g", (double)v);
+  snprintf(buf, sizeof(buf), "%.17g", (double)v);
+  PetscCall(SummarySet(s, key, buf));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryRealArray(SnapSummary s, const char key[], PetscInt n, const PetscReal v[])
+{
+  char  *buf;
+  size_t len = 0, cap = 32 * (size_t)(n + 1);
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < n; k++)
+    PetscCheck(isfinite(v[k]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s' (element %" PetscInt_FMT ")", key, k);
+  PetscCall(PetscMalloc1(cap, &buf));
+  len += (size_t)snprintf(buf + len, cap - len, "[");
+  for (PetscInt k = 0; k < n; k++) len += (size_t)snprintf(buf + len, cap - len, "%s%.17g", k ? ", " : "", (double)v[k]);
+  snprintf(buf + len, cap - len, "]");
+  PetscCall(SummarySet(s, key, buf));
+  PetscCall(PetscFree(buf));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapSummaryInt(SnapSummary s, const char key[], PetscInt64 v)
 {
-  SnapKV *kv;
+  char buf[32];
 
   PetscFunctionBegin;
-  PetscCall(SummarySlot(s, key, &kv));
-  snprintf(kv->val, sizeof(kv->val), "%lld", (long long)v);
+  snprintf(buf, sizeof(buf), "%lld", (long long)v);
+  PetscCall(SummarySet(s, key, buf));
   PetscFunctionReturn(0);
 }
 
+/* JSON string: quotes and backslashes escaped, control characters as \u00XX */
 PetscErrorCode SnapSummaryString(SnapSummary s, const char key[], const char v[])
 {
-  SnapKV *kv;
-  size_t  j = 0;
+  char  *buf;
+  size_t j = 0, n = strlen(v);
 
   PetscFunctionBegin;
-  PetscCall(SummarySlot(s, key, &kv));
-  kv->val[j++] = '"';
-  for (const char *p = v; *p && j < sizeof(kv->val) - 3; p++) {
-    if (*p == '"' || *p == '\\') kv->val[j++] = '\\';
-    kv->val[j++] = (*p == '\n' || *p == '\t') ? ' ' : *p;
+  PetscCall(PetscMalloc1(6 * n + 3, &buf));
+  buf[j++] = '"';
+  for (const char *p = v; *p; p++) {
+    if (*p == '"' || *p == '\\') {
+      buf[j++] = '\\';
+      buf[j++] = *p;
+    } else if ((unsigned char)*p < 0x20) j += (size_t)snprintf(buf + j, 7, "\\u%04x", (unsigned)(unsigned char)*p);
+    else buf[j++] = *p;
   }
-  kv->val[j++] = '"';
-  kv->val[j]   = 0;
+  buf[j++] = '"';
+  buf[j]   = 0;
+  PetscCall(SummarySet(s, key, buf));
+  PetscCall(PetscFree(buf));
   PetscFunctionReturn(0);
 }
 
@@ -169,7 +197,10 @@ PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[],
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank) PetscFunctionReturn(0);
-  if (print) SummaryPrint(s, stdout);
+  if (print) {
+    SummaryPrint(s, stdout);
+    fflush(stdout);
+  }
   if (path && path[0]) {
     char  tmp[PETSC_MAX_PATH_LEN + 8];
     FILE *fp;

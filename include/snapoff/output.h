@@ -19,6 +19,7 @@ typedef struct _p_SnapSummary *SnapSummary;
 
 PetscErrorCode SnapSummaryCreate(SnapSummary *s);
 PetscErrorCode SnapSummaryReal(SnapSummary s, const char key[], PetscReal v);
+PetscErrorCode SnapSummaryRealArray(SnapSummary s, const char key[], PetscInt n, const PetscReal v[]);
 PetscErrorCode SnapSummaryInt(SnapSummary s, const char key[], PetscInt64 v);
 PetscErrorCode SnapSummaryString(SnapSummary s, const char key[], const char v[]);
 /* Writes to path (if path non-empty) and prints to stdout unless quiet. */

@@ -2,12 +2,9 @@
  * q_c(v)/q0 for the scene's rheology, beside the static cylinder pull-off
  * (spec section 7; docs/theory.md).
  *
- * The JSON summary holds arrays (v, G_over_G0, Fp_ratio, qc_over_q0), which
- * the flat scalar SnapSummary of output.c cannot hold, so this file has its
- * own small writer with the same contract: one flat object, values with 17
- * significant digits, non-finite values refused with an error, written to
- * FILE.tmp and renamed, rank 0 only, printed on stdout unless -quiet. With
- * -output, the same curves are also written as CSV (SnapCSV). */
+ * The JSON summary (SnapSummary, output.h) holds the arrays v, G_over_G0,
+ * Fp_ratio, qc_over_q0 beside the scalars. With -output, the same curves are
+ * also written as CSV (SnapCSV). */
 #include <snapoff/modes.h>
 #include <snapoff/theory.h>
 #include <snapoff/output.h>
@@ -126,134 +123,6 @@ PetscErrorCode SnapTheoryParamsFromOptions(MPI_Comm comm, const SnapScene *scene
   PetscFunctionReturn(0);
 }
 
-/* ------------------------------------------------------------ JSON writer */
-typedef enum { JSON_REAL, JSON_INT, JSON_STRING, JSON_ARRAY } JSONKind;
-
-typedef struct {
-  const char      *key;
-  JSONKind         kind;
-  PetscReal        r;
-  PetscInt64       i;
-  const char      *s;
-  const PetscReal *a;
-  PetscInt         n;
-} JSONEntry;
-
-#define SNAP_THEORY_MAX_KEYS 48
-typedef struct {
-  JSONEntry e[SNAP_THEORY_MAX_KEYS];
-  PetscInt  n;
-} JSONObject;
-
-static PetscErrorCode JSONAdd(JSONObject *o, JSONEntry e)
-{
-  PetscFunctionBegin;
-  PetscCheck(o->n < SNAP_THEORY_MAX_KEYS, PETSC_COMM_SELF, PETSC_ERR_PLIB, "theory summary holds at most %d entries", SNAP_THEORY_MAX_KEYS);
-  if (e.kind == JSON_REAL)
-    PetscCheck(!PetscIsInfOrNanReal(e.r), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s'", e.key);
-  if (e.kind == JSON_ARRAY)
-    for (PetscInt k = 0; k < e.n; k++)
-      PetscCheck(!PetscIsInfOrNanReal(e.a[k]), PETSC_COMM_SELF, PETSC_ERR_FP,
-                 "refusing to write a non-finite value for summary key '%s' (element %" PetscInt_FMT ")", e.key, k);
-  o->e[o->n++] = e;
-  PetscFunctionReturn(0);
-}
-static PetscErrorCode JSONReal(JSONObject *o, const char *key, PetscReal r)
-{
-  JSONEntry e = {key, JSON_REAL, r, 0, NULL, NULL, 0};
-  PetscFunctionBegin;
-  PetscCall(JSONAdd(o, e));
-  PetscFunctionReturn(0);
-}
-static PetscErrorCode JSONInt(JSONObject *o, const char *key, PetscInt64 i)
-{
-  JSONEntry e = {key, JSON_INT, 0, i, NULL, NULL, 0};
-  PetscFunctionBegin;
-  PetscCall(JSONAdd(o, e));
-  PetscFunctionReturn(0);
-}
-static PetscErrorCode JSONString(JSONObject *o, const char *key, const char *s)
-{
-  JSONEntry e = {key, JSON_STRING, 0, 0, s, NULL, 0};
-  PetscFunctionBegin;
-  PetscCall(JSONAdd(o, e));
-  PetscFunctionReturn(0);
-}
-static PetscErrorCode JSONArray(JSONObject *o, const char *key, const PetscReal *a, PetscInt n)
-{
-  JSONEntry e = {key, JSON_ARRAY, 0, 0, NULL, a, n};
-  PetscFunctionBegin;
-  PetscCall(JSONAdd(o, e));
-  PetscFunctionReturn(0);
-}
-
-static void JSONPutString(FILE *fp, const char *s)
-{
-  fputc('"', fp);
-  for (const char *c = s; *c; c++) {
-    if (*c == '"' || *c == '\\')
-      fprintf(fp, "\\%c", *c);
-    else if ((unsigned char)*c < 0x20)
-      fprintf(fp, "\\u%04x", (unsigned)(unsigned char)*c);
-    else
-      fputc(*c, fp);
-  }
-  fputc('"', fp);
-}
-
-static void JSONPrint(const JSONObject *o, FILE *fp)
-{
-  fprintf(fp, "{\n");
-  for (PetscInt k = 0; k < o->n; k++) {
-    const JSONEntry *e = &o->e[k];
-    fprintf(fp, "  ");
-    JSONPutString(fp, e->key);
-    fprintf(fp, ": ");
-    switch (e->kind) {
-    case JSON_REAL:
-      fprintf(fp, "%.17g", (double)e->r);
-      break;
-    case JSON_INT:
-      fprintf(fp, "%lld", (long long)e->i);
-      break;
-    case JSON_STRING:
-      JSONPutString(fp, e->s);
-      break;
-    case JSON_ARRAY:
-      fprintf(fp, "[");
-      for (PetscInt j = 0; j < e->n; j++) fprintf(fp, "%s%.17g", j ? ", " : "", (double)e->a[j]);
-      fprintf(fp, "]");
-      break;
-    }
-    fprintf(fp, "%s\n", k + 1 < o->n ? "," : "");
-  }
-  fprintf(fp, "}\n");
-}
-
-static PetscErrorCode JSONWrite(const JSONObject *o, MPI_Comm comm, const char path[], PetscBool print)
-{
-  PetscMPIInt rank;
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank) PetscFunctionReturn(0);
-  if (print) {
-    JSONPrint(o, stdout);
-    fflush(stdout);
-  }
-  if (path && path[0]) {
-    char  tmp[PETSC_MAX_PATH_LEN + 8];
-    FILE *fp;
-    snprintf(tmp, sizeof(tmp), "%s.tmp", path);
-    fp = fopen(tmp, "w");
-    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option -summary: cannot create '%s'", tmp);
-    JSONPrint(o, fp);
-    PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: error writing '%s'", tmp);
-    PetscCheck(rename(tmp, path) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: cannot rename '%s' to '%s'", tmp, path);
-  }
-  PetscFunctionReturn(0);
-}
-
 /* ------------------------------------------------------------ the mode */
 PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
 {
@@ -263,7 +132,7 @@ PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
   PetscReal         *G, *Fr, *qr, *y = NULL;
   PetscReal          q0, q0_lin = 0.0, a0_2pi, a0_pi, Fp0, bc, Gpl, c1, tc = 0.0;
   const char        *q0_source;
-  JSONObject        *o;
+  SnapSummary        o;
   SnapCSV            csv    = NULL;
   const char        *cols[] = {"v", "G_over_G0", "Fp_ratio", "qc_over_q0"};
 
@@ -298,37 +167,37 @@ PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
   PetscCall(SnapTheoryISlope(rh, &c1));
   if (rh->m == 1) PetscCall(SnapTheoryCreepTime(rh, &tc));
 
-  PetscCall(PetscNew(&o));
-  PetscCall(JSONString(o, "program", "snapoff " SNAPOFF_VERSION " (git " SNAPOFF_GIT_HASH ")"));
-  PetscCall(JSONString(o, "command", SnapCommandLine()));
-  PetscCall(JSONString(o, "mode", "theory"));
-  PetscCall(JSONString(o, "rheology", scene->rheology));
-  PetscCall(JSONString(o, "method", SnapTheoryMethods[p->method]));
-  PetscCall(JSONReal(o, "E0", rh->E_relaxed));
-  PetscCall(JSONReal(o, "E_instant", rh->E_instant));
-  if (rh->m == 1) PetscCall(JSONReal(o, "tau_creep", tc));
-  PetscCall(JSONReal(o, "I_slope", c1));
-  PetscCall(JSONReal(o, "q0", q0));
-  PetscCall(JSONString(o, "q0_source", q0_source));
+  PetscCall(SnapSummaryCreate(&o));
+  PetscCall(SnapSummaryString(o, "program", "snapoff " SNAPOFF_VERSION " (git " SNAPOFF_GIT_HASH ")"));
+  PetscCall(SnapSummaryString(o, "command", SnapCommandLine()));
+  PetscCall(SnapSummaryString(o, "mode", "theory"));
+  PetscCall(SnapSummaryString(o, "rheology", scene->rheology));
+  PetscCall(SnapSummaryString(o, "method", SnapTheoryMethods[p->method]));
+  PetscCall(SnapSummaryReal(o, "E0", rh->E_relaxed));
+  PetscCall(SnapSummaryReal(o, "E_instant", rh->E_instant));
+  if (rh->m == 1) PetscCall(SnapSummaryReal(o, "tau_creep", tc));
+  PetscCall(SnapSummaryReal(o, "I_slope", c1));
+  PetscCall(SnapSummaryReal(o, "q0", q0));
+  PetscCall(SnapSummaryString(o, "q0_source", q0_source));
   if (p->nfit) {
-    PetscCall(JSONInt(o, "fit_n", p->nfit));
-    PetscCall(JSONReal(o, "q0_fit_linear", q0_lin));
-    PetscCall(JSONArray(o, "fit_v", p->fit_v, p->nfit));
-    PetscCall(JSONArray(o, "fit_Fp_ratio", p->fit_Fp_ratio, p->nfit));
+    PetscCall(SnapSummaryInt(o, "fit_n", p->nfit));
+    PetscCall(SnapSummaryReal(o, "q0_fit_linear", q0_lin));
+    PetscCall(SnapSummaryRealArray(o, "fit_v", p->nfit, p->fit_v));
+    PetscCall(SnapSummaryRealArray(o, "fit_Fp_ratio", p->nfit, p->fit_Fp_ratio));
   }
-  PetscCall(JSONReal(o, "a0_2pi", a0_2pi));
-  PetscCall(JSONReal(o, "a0_pi", a0_pi));
-  PetscCall(JSONReal(o, "R0", scene->R0));
-  PetscCall(JSONReal(o, "dgamma", scene->dgamma));
-  PetscCall(JSONReal(o, "Fp0_cylinder", Fp0));
-  PetscCall(JSONReal(o, "b_c_cylinder", bc));
-  PetscCall(JSONReal(o, "G_plateau", Gpl));
-  PetscCall(JSONReal(o, "Fp_ratio_plateau", PetscPowReal(Gpl, 2.0 / 3.0)));
-  PetscCall(JSONInt(o, "n_v", p->nv));
-  PetscCall(JSONArray(o, "v", p->v, p->nv));
-  PetscCall(JSONArray(o, "G_over_G0", G, p->nv));
-  PetscCall(JSONArray(o, "Fp_ratio", Fr, p->nv));
-  PetscCall(JSONArray(o, "qc_over_q0", qr, p->nv));
+  PetscCall(SnapSummaryReal(o, "a0_2pi", a0_2pi));
+  PetscCall(SnapSummaryReal(o, "a0_pi", a0_pi));
+  PetscCall(SnapSummaryReal(o, "R0", scene->R0));
+  PetscCall(SnapSummaryReal(o, "dgamma", scene->dgamma));
+  PetscCall(SnapSummaryReal(o, "Fp0_cylinder", Fp0));
+  PetscCall(SnapSummaryReal(o, "b_c_cylinder", bc));
+  PetscCall(SnapSummaryReal(o, "G_plateau", Gpl));
+  PetscCall(SnapSummaryReal(o, "Fp_ratio_plateau", PetscPowReal(Gpl, 2.0 / 3.0)));
+  PetscCall(SnapSummaryInt(o, "n_v", p->nv));
+  PetscCall(SnapSummaryRealArray(o, "v", p->nv, p->v));
+  PetscCall(SnapSummaryRealArray(o, "G_over_G0", p->nv, G));
+  PetscCall(SnapSummaryRealArray(o, "Fp_ratio", p->nv, Fr));
+  PetscCall(SnapSummaryRealArray(o, "qc_over_q0", p->nv, qr));
 
   if (scene->output[0]) {
     PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, 4, &csv));
@@ -338,9 +207,8 @@ PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
     }
     PetscCall(SnapCSVClose(&csv));
   }
-  PetscCall(JSONWrite(o, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
-
-  PetscCall(PetscFree(o));
+  PetscCall(SnapSummaryWrite(o, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
+  PetscCall(SnapSummaryDestroy(&o));
   PetscCall(PetscFree3(G, Fr, qr));
   PetscCall(PetscFree(y));
   PetscCall(PetscFree(p));
