@@ -18,7 +18,8 @@
 #
 # Usage: scripts/matrix.sh [-b SNAPOFF] [-o OUTDIR] [-j JOBS] [-i "ida ts"]
 #                          [-e "10 100 1000"] [-v "0.001 0.01 0.1 1 10"]
-#                          [-t TIMEOUT_S] [--no-docs] [--strict] [-- extra snapoff options]
+#                          [-t TIMEOUT_S] [--fresh] [--no-docs] [--strict] [-- extra snapoff options]
+# --fresh removes the results of OUTDIR first (run every point again).
 # Defaults: SNAPOFF = build/snapoff, OUTDIR = build/matrix, JOBS = 2,
 # TIMEOUT_S = 1800 per run.
 set -euo pipefail
@@ -32,6 +33,7 @@ vps="0.001 0.01 0.1 1 10"
 tmo=1800
 docs=1
 strict=0
+fresh=0
 extra=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -43,14 +45,18 @@ while [[ $# -gt 0 ]]; do
     -v) vps=$2; shift 2 ;;
     -t) tmo=$2; shift 2 ;;
     --no-docs) docs=0; shift ;;
+    --fresh) fresh=1; shift ;;
     --strict) strict=1; shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "matrix.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ -x $exe ]] || { echo "matrix.sh: snapoff binary '$exe' not found or not executable (-b)" >&2; exit 2; }
 mkdir -p "$out"
+if [[ $fresh -eq 1 ]]; then
+  rm -f "$out"/*_E*_vp*.json "$out"/*_E*_vp*.meta "$out"/*_E*_vp*.log "$out"/*_E*_vp*.out
+fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
 # run_point INTEGRATOR E1 VP: one run unless its summary says separated

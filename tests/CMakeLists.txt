@@ -108,3 +108,8 @@ snapoff_integration_test(pull_elastic pull_elastic.sh LABELS pull long TIMEOUT 1
 snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapoff -help
 snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integrator ts (bdf, arkimex l2) vs ida: Fp, W to 1e-4 / 1e-3
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
+snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 1e-3 W (maxwell, kelvin); snapshots
+
+# --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
+add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)
+set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 ENVIRONMENT "${SNAPOFF_TEST_ENV}")

@@ -42,14 +42,14 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   char types[256];
 
   PetscFunctionBegin;
-  p->eta       = -1;
-  p->output_dd = 0;
-  p->dmax      = 0;
-  p->max_steps = 1000000;
-  p->progress  = 5;
-  p->energy    = PETSC_TRUE;
+  p->eta          = -1;
+  p->output_dd    = 0;
+  p->dmax         = 0;
+  p->max_steps    = 1000000;
+  p->progress     = 5;
+  p->energy       = PETSC_TRUE;
   p->snapshots[0] = 0;
-  p->coarse_p  = 0;
+  p->coarse_p     = 0;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -650,12 +650,14 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       while (next_out <= rn.d * (1 + 1e-14)) {
         PetscReal tt  = PetscMin(next_out / c.vp, si.t);
         Acc       cum = before;
-        PetscCall(EvalAt(&c, tt, what_end, &r));
-        if (pp.energy && csv) {
-          PetscCall(StepIntegrals(&c, t_prev, tt, NULL, &ia));
-          AccAdd(&cum, &ia);
+        if (csv) {
+          PetscCall(EvalAt(&c, tt, what_end, &r));
+          if (pp.energy) {
+            PetscCall(StepIntegrals(&c, t_prev, tt, NULL, &ia));
+            AccAdd(&cum, &ia);
+          }
+          PetscCall(WriteRow(csv, pp.energy, &r, &cum, z0, c.vp, &si));
         }
-        PetscCall(WriteRow(csv, pp.energy, &r, &cum, z0, c.vp, &si));
         next_out += pp.output_dd;
       }
     }

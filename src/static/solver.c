@@ -724,7 +724,20 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
   PetscCall(GoldenMax(st, ba, bbk, bc, Fbk, ua, ub, ux, ztol, &res->z_at_Fp, &res->Fp_tooth));
   PetscCall(SnapModelObserve(m, res->z_at_Fp, ub, &o));
-  PetscCall(SawtoothEnvelope(st, ba, bc, uold, res));
+  {
+    /* fine-scan window: centred on the tooth top, half-width d_scale/40 (about
+     * ten teeth at R0 = 1) whatever the continuation step, so that the
+     * parabola sees the same stretch of F(z) for any -static_dz; reached by
+     * continuation from the bracket's left end */
+    const PetscReal hw = PetscMin(dscale / 40.0, 0.5 * (bc - ba));
+    PetscReal       za = PetscMax(ba, res->z_at_Fp - hw);
+    PetscBool       ok2;
+    for (PetscReal zz = ba + hw / 4; zz < za; zz += hw / 4) {
+      PetscCall(SnapStaticSolve(st, zz, uold, &ok2));
+      PetscCheck(ok2, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g before the fine scan", (double)zz);
+    }
+    PetscCall(SawtoothEnvelope(st, za, za + 2 * hw, uold, res));
+  }
   res->w_at_Fp   = o.w;
   res->b_at_Fp   = 0.5 * o.w;
   res->d_max     = res->z_at_Fp - z0;

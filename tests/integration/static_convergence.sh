@@ -3,7 +3,7 @@
 # spacing, g_c held fixed (spec section 1: same physics, other numerics).
 # Convergence study: F_p at dx = 1/256, 1/512, 1/1024 for the R0 = 1 cylinder;
 # observed order p = log2((F_256 - F_512)/(F_512 - F_1024)), F_p the saw-tooth
-# average. Measured (docs/validation.md): p = 2.65 on 256-512-1024 and 2.45 on
+# average. Measured (docs/validation.md): p = 2.68 on 256-512-1024 and 2.42 on
 # 512-1024-2048, with the differences shrinking monotonically.
 # The test asserts monotone convergence and 1.8 <= p <= 3.2 (second order is
 # what the smooth cohesive law and the exact spectral operator lead one to
