@@ -54,11 +54,11 @@ static inline PetscInt Wrap(PetscInt i, PetscInt N) { return ((i % N) + N) % N; 
 
 PetscErrorCode SnapDeflationSetup(SnapDeflation d, Vec g, Vec c, const PetscReal *kmult, PetscReal shift)
 {
-  SnapModel    m = d->m;
+  SnapModel      m = d->m;
   const PetscInt N = m->N, p = d->p;
-  PetscInt     lo = -1, hi = -1, nc;
-  PetscScalar *za;
-  PetscBLASInt n, info;
+  PetscInt       lo = -1, hi = -1, nc;
+  PetscScalar   *za;
+  PetscBLASInt   n, info;
 
   PetscFunctionBegin;
   PetscCall(SnapSpectralGather(m->sp, g, d->gfull));
@@ -132,10 +132,10 @@ PetscErrorCode SnapDeflationSetup(SnapDeflation d, Vec g, Vec c, const PetscReal
 
 PetscErrorCode SnapDeflationApply(SnapDeflation d, Vec r, Vec y)
 {
-  SnapModel    m = d->m;
+  SnapModel      m = d->m;
   const PetscInt N = m->N, p = d->p, nc = d->nc;
-  PetscScalar *ya;
-  PetscBLASInt n, one = 1, info;
+  PetscScalar   *ya;
+  PetscBLASInt   n, one = 1, info;
 
   PetscFunctionBegin;
   if (!nc) {

@@ -16,8 +16,8 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   PetscCall(SnapSpectralCreate(PETSC_COMM_WORLD, m->N, m->L, &m->sp));
   PetscCall(SnapGeometryCreate(scene->geometry, scene->R0, &m->geo));
   PetscCall(SnapCZMCreate(scene->czm, scene->dgamma, scene->gc, &m->czm));
-  rp.E0 = scene->E0;
-  rp.E1 = scene->E1;
+  rp.E0  = scene->E0;
+  rp.E1  = scene->E1;
   rp.tau = scene->tau;
   PetscCall(SnapRheologyCreate(scene->rheology, &rp, &m->rheo));
   m->k0 = 0.5 * scene->E0 * SnapSpectralAbsQ(m->sp)[1];

@@ -9,7 +9,7 @@ static char SnapCmdLine[8192] = "";
 
 void SnapSetCommandLine(int argc, char **argv)
 {
-  size_t len = 0;
+  size_t len     = 0;
   SnapCmdLine[0] = 0;
   for (int i = 0; i < argc; i++) {
     size_t n = strlen(argv[i]);
@@ -140,7 +140,8 @@ PetscErrorCode SnapSummaryRealArray(SnapSummary s, const char key[], PetscInt n,
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < n; k++)
-    PetscCheck(isfinite(v[k]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s' (element %" PetscInt_FMT ")", key, k);
+    PetscCheck(isfinite(v[k]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value for summary key '%s' (element %" PetscInt_FMT ")",
+               key, k);
   PetscCall(PetscMalloc1(cap, &buf));
   len += (size_t)snprintf(buf + len, cap - len, "[");
   for (PetscInt k = 0; k < n; k++) len += (size_t)snprintf(buf + len, cap - len, "%s%.17g", k ? ", " : "", (double)v[k]);

@@ -16,9 +16,12 @@ PetscErrorCode SnapCheckWritable(const char *option, const char *path)
   if (!path || !path[0]) PetscFunctionReturn(0);
   PetscCall(PetscStrncpy(dir, path, sizeof(dir)));
   d = dirname(dir);
-  PetscCheck(access(d, F_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s': folder '%s' does not exist; give a path in an existing, writable folder", option, path, d);
-  PetscCheck(access(d, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s': folder '%s' is not writable; give a path in an existing, writable folder", option, path, d);
-  if (access(path, F_OK) == 0) PetscCheck(access(path, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' exists and is not writable", option, path);
+  PetscCheck(access(d, F_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER,
+             "option %s: '%s': folder '%s' does not exist; give a path in an existing, writable folder", option, path, d);
+  PetscCheck(access(d, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER,
+             "option %s: '%s': folder '%s' is not writable; give a path in an existing, writable folder", option, path, d);
+  if (access(path, F_OK) == 0)
+    PetscCheck(access(path, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' exists and is not writable", option, path);
   PetscFunctionReturn(0);
 }
 
@@ -57,8 +60,10 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCall(PetscOptionsReal("-E1", "Instantaneous (high-frequency) contact modulus [stress]; E1 >= E0", NULL, s->E1, &s->E1, NULL));
   PetscCall(PetscOptionsReal("-tau", "Creep (retardation) time of the Kelvin form [time]", NULL, s->tau, &s->tau, NULL));
   PetscCall(PetscOptionsReal("-dgamma", "Interfacial energy (work of adhesion) [stress*length]", NULL, s->dgamma, &s->dgamma, NULL));
-  PetscCall(PetscOptionsReal("-gc", "Range of the cohesive law [length]; held fixed when -dx changes unless -gc_lattice_rule", NULL, s->gc, &s->gc, &setgc));
-  PetscCall(PetscOptionsBool("-gc_lattice_rule", "Set gc = sqrt(10 pi dgamma dx/E0*) (max V'' = 1/10 of the largest elastic stiffness)", NULL, gcrule, &gcrule, NULL));
+  PetscCall(PetscOptionsReal("-gc", "Range of the cohesive law [length]; held fixed when -dx changes unless -gc_lattice_rule", NULL, s->gc, &s->gc,
+                             &setgc));
+  PetscCall(PetscOptionsBool("-gc_lattice_rule", "Set gc = sqrt(10 pi dgamma dx/E0*) (max V'' = 1/10 of the largest elastic stiffness)", NULL, gcrule,
+                             &gcrule, NULL));
   PetscCall(PetscOptionsReal("-vp", "Pull-off velocity of the indenter [length/time]", NULL, s->vp, &s->vp, NULL));
   PetscCall(SnapGeometryTypes(types, sizeof(types)));
   PetscCall(PetscOptionsString("-geometry", "Indenter geometry", types, s->geometry, s->geometry, sizeof(s->geometry), NULL));
@@ -66,9 +71,12 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCall(PetscOptionsString("-czm", "Cohesive zone model", types, s->czm, s->czm, sizeof(s->czm), NULL));
   PetscCall(SnapRheologyTypes(types, sizeof(types)));
   PetscCall(PetscOptionsString("-rheology", "Rheology of the half-space", types, s->rheology, s->rheology, sizeof(s->rheology), NULL));
-  PetscCall(PetscOptionsString("-mode", "What to run: static (quasi-static pull-off), pull (viscoelastic pull-off), theory (Persson-Brener)", NULL, s->mode, s->mode, sizeof(s->mode), NULL));
-  PetscCall(PetscOptionsString("-summary", "Write the run's scalar results as a flat JSON object to this file", NULL, s->summary, s->summary, sizeof(s->summary), NULL));
-  PetscCall(PetscOptionsString("-output", "Write the time (or continuation) series as CSV to this file", NULL, s->output, s->output, sizeof(s->output), NULL));
+  PetscCall(PetscOptionsString("-mode", "What to run: static (quasi-static pull-off), pull (viscoelastic pull-off), theory (Persson-Brener)", NULL,
+                               s->mode, s->mode, sizeof(s->mode), NULL));
+  PetscCall(PetscOptionsString("-summary", "Write the run's scalar results as a flat JSON object to this file", NULL, s->summary, s->summary,
+                               sizeof(s->summary), NULL));
+  PetscCall(PetscOptionsString("-output", "Write the time (or continuation) series as CSV to this file", NULL, s->output, s->output,
+                               sizeof(s->output), NULL));
   PetscCall(PetscOptionsBool("-quiet", "No progress or summary on stdout/stderr", NULL, s->quiet, &s->quiet, &set));
   PetscOptionsEnd();
 
@@ -78,20 +86,23 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCheck(s->dx > 0, comm, PETSC_ERR_USER, "option -dx: value %g is not allowed; the grid spacing must be > 0", (double)s->dx);
   ratio = s->L / s->dx;
   PetscCheck(PetscAbsReal(ratio - PetscFloorReal(ratio + 0.5)) <= 1e-9 * ratio, comm, PETSC_ERR_USER,
-             "option -L: value %.12g is not a whole number of grid spacings -dx %.12g (L/dx = %.9g); L must be N dx with N a whole, even number", (double)s->L, (double)s->dx, (double)ratio);
+             "option -L: value %.12g is not a whole number of grid spacings -dx %.12g (L/dx = %.9g); L must be N dx with N a whole, even number",
+             (double)s->L, (double)s->dx, (double)ratio);
   s->N = (PetscInt)PetscFloorReal(ratio + 0.5);
   PetscCheck(s->N >= 8 && s->N % 2 == 0, comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points; it must be even and >= 8", s->N);
   PetscCheck(s->N <= (1 << 26), comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points is more than the allowed 2^26", s->N);
   s->dx = s->L / (PetscReal)s->N; /* exactly consistent */
   PetscCheck(s->E0 > 0, comm, PETSC_ERR_USER, "option -E0: value %g is not allowed; the relaxed modulus must be > 0", (double)s->E0);
-  PetscCheck(s->E1 >= s->E0, comm, PETSC_ERR_USER, "option -E1: value %g is not allowed; the instantaneous modulus must be >= E0 = %g", (double)s->E1, (double)s->E0);
+  PetscCheck(s->E1 >= s->E0, comm, PETSC_ERR_USER, "option -E1: value %g is not allowed; the instantaneous modulus must be >= E0 = %g", (double)s->E1,
+             (double)s->E0);
   PetscCheck(s->tau > 0, comm, PETSC_ERR_USER, "option -tau: value %g is not allowed; the creep time must be > 0", (double)s->tau);
   PetscCheck(s->dgamma > 0, comm, PETSC_ERR_USER, "option -dgamma: value %g is not allowed; the work of adhesion must be > 0", (double)s->dgamma);
   PetscCheck(!(gcrule && setgc), comm, PETSC_ERR_USER, "option -gc: given together with -gc_lattice_rule; use one of them");
   if (gcrule) s->gc = LatticeRuleGc(s->dgamma, s->dx, s->E0);
   PetscCheck(s->gc > 0, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; the range of the cohesive law must be > 0", (double)s->gc);
   PetscCheck(s->vp > 0, comm, PETSC_ERR_USER, "option -vp: value %g is not allowed; the pull-off velocity must be > 0", (double)s->vp);
-  PetscCheck(s->gc < 0.5 * s->L, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; it must be well below the cell length L = %g", (double)s->gc, (double)s->L);
+  PetscCheck(s->gc < 0.5 * s->L, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; it must be well below the cell length L = %g",
+             (double)s->gc, (double)s->L);
   (void)setL;
   PetscCall(SnapCheckWritable("-summary", s->summary));
   PetscCall(SnapCheckWritable("-output", s->output));

@@ -15,19 +15,19 @@
 static PetscLogEvent SnapSpectralEvent = 0;
 
 struct _p_SnapSpectral {
-  MPI_Comm       comm;
-  PetscMPIInt    size;
-  PetscInt       N, nmodes, rstart, nlocal;
-  PetscReal      L;
-  PetscReal     *qabs;
-  double        *rbuf;
-  fftw_complex  *cbuf;
-  fftw_plan      fwd, bwd;
-  Vec            layout; /* template distributed Vec */
-  Vec            full;   /* gathered copy (only when size > 1) */
-  VecScatter     toall;
-  PetscInt64     pairs;
-  PetscLogEvent  event;
+  MPI_Comm      comm;
+  PetscMPIInt   size;
+  PetscInt      N, nmodes, rstart, nlocal;
+  PetscReal     L;
+  PetscReal    *qabs;
+  double       *rbuf;
+  fftw_complex *cbuf;
+  fftw_plan     fwd, bwd;
+  Vec           layout; /* template distributed Vec */
+  Vec           full;   /* gathered copy (only when size > 1) */
+  VecScatter    toall;
+  PetscInt64    pairs;
+  PetscLogEvent event;
 };
 
 PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
@@ -35,7 +35,8 @@ PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
   PetscFunctionBegin;
   *measure = PETSC_TRUE;
   PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
-  PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)", NULL, *measure, measure, NULL));
+  PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)",
+                             NULL, *measure, measure, NULL));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -105,7 +106,7 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
     PetscCall(PetscLogEventRegister("SnapFFTPair", cid, &SnapSpectralEvent));
   }
   sp->event = SnapSpectralEvent;
-  *out = sp;
+  *out      = sp;
   PetscFunctionReturn(0);
 }
 
@@ -159,8 +160,8 @@ PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full)
 
 PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, Vec y)
 {
-  PetscScalar       *ya;
-  const double       inv = 1.0 / (double)sp->N;
+  PetscScalar *ya;
+  const double inv = 1.0 / (double)sp->N;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));

@@ -49,14 +49,14 @@ PetscErrorCode SnapModelInterface(SnapModel model, PetscReal z, Vec u);
 
 /* Observables (spec section 6) of the displacement u at indenter height z. */
 typedef struct {
-  PetscReal F;        /* tensile force per unit length [stress*length] */
-  PetscReal x_lc;     /* left crack tip (outermost g = g_peak) [length] */
-  PetscReal x_rc;     /* right crack tip [length] */
-  PetscReal w;        /* contact width x_rc - x_lc (0 when no contact) */
-  PetscReal E_el;     /* elastic energy at the relaxed modulus, (dx/2) u.K_E0 u */
-  PetscReal E_int;    /* interfacial energy dx sum V(g) */
-  PetscReal gmin;     /* smallest gap */
-  PetscBool contact;  /* some g < g_peak */
+  PetscReal F;         /* tensile force per unit length [stress*length] */
+  PetscReal x_lc;      /* left crack tip (outermost g = g_peak) [length] */
+  PetscReal x_rc;      /* right crack tip [length] */
+  PetscReal w;         /* contact width x_rc - x_lc (0 when no contact) */
+  PetscReal E_el;      /* elastic energy at the relaxed modulus, (dx/2) u.K_E0 u */
+  PetscReal E_int;     /* interfacial energy dx sum V(g) */
+  PetscReal gmin;      /* smallest gap */
+  PetscBool contact;   /* some g < g_peak */
   PetscBool separated; /* every g >= gc: F = 0 exactly */
 } SnapObservables;
 

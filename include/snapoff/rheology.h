@@ -26,7 +26,7 @@ struct _p_SnapRheology {
   PetscInt  m; /* number of internal variables */
   PetscReal a;
   PetscReal b[SNAP_MAX_ARMS], c[SNAP_MAX_ARMS], d[SNAP_MAX_ARMS], tau[SNAP_MAX_ARMS];
-  PetscReal w_eq[SNAP_MAX_ARMS]; /* relaxed equilibrium: w_i = w_eq[i] u */
+  PetscReal w_eq[SNAP_MAX_ARMS];  /* relaxed equilibrium: w_i = w_eq[i] u */
   PetscReal E_relaxed, E_instant; /* [stress] */
 };
 

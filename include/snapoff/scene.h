@@ -11,10 +11,10 @@
 
 typedef struct {
   /* geometry and grid */
-  PetscReal R0;  /* tip radius of curvature [length] */
-  PetscReal L;   /* periodic cell length [length] */
-  PetscReal dx;  /* grid spacing [length] */
-  PetscInt  N;   /* number of grid points, L/dx */
+  PetscReal R0; /* tip radius of curvature [length] */
+  PetscReal L;  /* periodic cell length [length] */
+  PetscReal dx; /* grid spacing [length] */
+  PetscInt  N;  /* number of grid points, L/dx */
   /* rheology (contact moduli, i.e. E/(1-nu^2)) */
   PetscReal E0;  /* relaxed modulus [stress] */
   PetscReal E1;  /* instantaneous modulus [stress] */

@@ -18,11 +18,11 @@
 #include <snapoff/output.h>
 
 typedef struct {
-  PetscReal dz;       /* continuation step [length] (0: automatic) */
-  PetscReal ztol;     /* tolerance in z of the located maximum [length] (0: automatic) */
-  PetscReal dmax;     /* give up past this pulled distance [length] (0: automatic) */
-  PetscInt  maxsteps; /* continuation steps at most */
-  PetscReal rtol;     /* residual tolerance relative to sigma_c */
+  PetscReal dz;         /* continuation step [length] (0: automatic) */
+  PetscReal ztol;       /* tolerance in z of the located maximum [length] (0: automatic) */
+  PetscReal dmax;       /* give up past this pulled distance [length] (0: automatic) */
+  PetscInt  maxsteps;   /* continuation steps at most */
+  PetscReal rtol;       /* residual tolerance relative to sigma_c */
   PetscInt  coarse_p;   /* coarse hat half-width [grid spacings], 0: none */
   PetscReal ptc_shift0; /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;   /* snaps by TAO energy minimisation (else pseudo-transient) */
@@ -43,13 +43,13 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0);
 
 typedef struct {
-  PetscReal Fp_tooth;     /* highest saw-tooth top found: golden-section maximum on the branch */
-  PetscReal Fp_envelope;  /* saw-tooth average: maximum of the parabola fitted to a fine scan */
-  PetscReal z_envelope;   /* where that maximum is */
-  PetscReal tooth_height; /* range of the fine scan's residuals about the parabola */
+  PetscReal Fp_tooth;                         /* highest saw-tooth top found: golden-section maximum on the branch */
+  PetscReal Fp_envelope;                      /* saw-tooth average: maximum of the parabola fitted to a fine scan */
+  PetscReal z_envelope;                       /* where that maximum is */
+  PetscReal tooth_height;                     /* range of the fine scan's residuals about the parabola */
   PetscReal z_at_Fp, d_max, b_at_Fp, w_at_Fp; /* at the tooth top */
-  PetscReal z0, d_sep; /* force-free height, pulled distance at separation */
-  PetscReal W;         /* work of separation: integral of F dd to separation (trapezoid) */
+  PetscReal z0, d_sep;                        /* force-free height, pulled distance at separation */
+  PetscReal W;                                /* work of separation: integral of F dd to separation (trapezoid) */
   PetscInt  steps, newton_its, krylov_its, snaps;
   PetscBool separated;
 } SnapStaticResult;

@@ -88,9 +88,11 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
 
   PetscFunctionBegin;
   PetscCheck(eta >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -reg_eta: value %g is not allowed; the surface dashpot must be >= 0", (double)eta);
-  PetscCheck(m->rheo->m <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_SUP, "rheology with %" PetscInt_FMT " internal variables: at most %d supported", m->rheo->m, SNAP_MAX_ARMS);
+  PetscCheck(m->rheo->m <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_SUP, "rheology with %" PetscInt_FMT " internal variables: at most %d supported",
+             m->rheo->m, SNAP_MAX_ARMS);
   for (PetscInt i = 0; i < m->rheo->m; i++)
-    PetscCheck(m->rheo->tau[i] > 0 && m->rheo->d[i] < 0, PETSC_COMM_WORLD, PETSC_ERR_SUP, "rheology '%s': internal variable %" PetscInt_FMT " needs tau > 0 and d < 0 (stable relaxation)", m->rheo->type, i);
+    PetscCheck(m->rheo->tau[i] > 0 && m->rheo->d[i] < 0, PETSC_COMM_WORLD, PETSC_ERR_SUP,
+               "rheology '%s': internal variable %" PetscInt_FMT " needs tau > 0 and d < 0 (stable relaxation)", m->rheo->type, i);
   PetscCall(PetscNew(&d));
   d->m   = m;
   d->rh  = m->rheo;
@@ -190,8 +192,8 @@ static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S)
 
 PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
 {
-  SnapModel    m = d->m;
-  SnapRheology rh = d->rh;
+  SnapModel    m     = d->m;
+  SnapRheology rh    = d->rh;
   PetscReal    umean = 0, smean = 0;
 
   PetscFunctionBegin;
@@ -235,8 +237,8 @@ static PetscErrorCode Curvature(SnapDAE d, PetscReal t, Vec Y)
 
 PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha, Vec v, Vec Jv)
 {
-  SnapModel    m  = d->m;
-  SnapRheology rh = d->rh;
+  SnapModel    m     = d->m;
+  SnapRheology rh    = d->rh;
   PetscReal    vmean = 0, cmean = 0;
 
   PetscFunctionBegin;
@@ -266,7 +268,8 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
 PetscErrorCode SnapDAESetCoarse(SnapDAE d, PetscInt p)
 {
   PetscFunctionBegin;
-  PetscCheck(p >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = Fourier-diagonal preconditioner only)", p);
+  PetscCheck(p >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = Fourier-diagonal preconditioner only)", p);
   PetscCall(SnapDeflationDestroy(&d->dfl));
   if (p == 0) PetscFunctionReturn(0);
   PetscCall(SnapDeflationCreate(d->m, p, &d->dfl));
@@ -490,7 +493,8 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
   PetscCall(KSPSolve(ksp, rhs, d->C.b[0]));
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(KSPGetConvergedReason(ksp, &reason));
-  PetscCheck(reason > 0, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "consistent initial rate du/dt(0) (-reg_eta 0): KSP did not converge (%s); try -reg_eta > 0", KSPConvergedReasons[reason]);
+  PetscCheck(reason > 0, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED,
+             "consistent initial rate du/dt(0) (-reg_eta 0): KSP did not converge (%s); try -reg_eta > 0", KSPConvergedReasons[reason]);
   PetscCall(KSPDestroy(&ksp));
   PetscCall(MatDestroy(&A));
   PetscCall(VecDestroy(&rhs));

@@ -35,14 +35,15 @@ typedef struct {
   Vec             Yv, Ypv, idv, dkyv;
   N_Vector        y, yp, id, dky;
   SnapDAE         dae;
-  PetscErrorCode  perr;      /* PETSc error raised inside a callback */
+  PetscErrorCode  perr;        /* PETSc error raised inside a callback */
   char            errmsg[768]; /* last error message of IDA's error handler */
 } IDAData;
 
-#define SnapIDACall(call) \
-  do { \
-    int _flag = (call); \
-    PetscCheck(_flag >= 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call %s failed: %s (flag %d)%s%s", #call, IDAGetReturnFlagName(_flag), _flag, d->errmsg[0] ? ": " : "", d->errmsg); \
+#define SnapIDACall(call)                                                                                                                            \
+  do {                                                                                                                                               \
+    int _flag = (call);                                                                                                                              \
+    PetscCheck(_flag >= 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call %s failed: %s (flag %d)%s%s", #call, IDAGetReturnFlagName(_flag), _flag,  \
+               d->errmsg[0] ? ": " : "", d->errmsg);                                                                                                 \
   } while (0)
 
 static void ErrHandler(int code, const char *module, const char *function, char *msg, void *ud)
@@ -99,8 +100,8 @@ static int PSolve(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector rv
 /* ---------------------------------------------------------------- ops */
 static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop)
 {
-  IDAData *d    = (IDAData *)in->data;
-  MPI_Comm comm = PETSC_COMM_WORLD;
+  IDAData  *d    = (IDAData *)in->data;
+  MPI_Comm  comm = PETSC_COMM_WORLD;
   PetscReal atol;
 
   PetscFunctionBegin;
@@ -153,9 +154,9 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
 
 static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
 {
-  IDAData  *d = (IDAData *)in->data;
-  realtype  tret = 0, h = 0, tcur = 0;
-  int       flag, k = 0;
+  IDAData *d    = (IDAData *)in->data;
+  realtype tret = 0, h = 0, tcur = 0;
+  int      flag, k = 0;
 
   PetscFunctionBegin;
   d->perr      = 0;
@@ -167,7 +168,8 @@ static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
     info->failed = PETSC_TRUE;
     info->t      = tcur;
     info->t_prev = tcur;
-    snprintf(info->reason, sizeof(info->reason), "IDASolve returned %s (flag %d)%s%s", IDAGetReturnFlagName(flag), flag, d->errmsg[0] ? ": " : "", d->errmsg);
+    snprintf(info->reason, sizeof(info->reason), "IDASolve returned %s (flag %d)%s%s", IDAGetReturnFlagName(flag), flag, d->errmsg[0] ? ": " : "",
+             d->errmsg);
     PetscFunctionReturn(0);
   }
   SnapIDACall(IDAGetLastStep(d->mem, &h));
@@ -270,29 +272,47 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   PetscCall(PetscStrncpy(d->linsol, "spgmr", sizeof(d->linsol)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
   PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
-  PetscCall(PetscOptionsReal("-ida_atol", "Absolute tolerance of the local error test [length; internal variables in their own unit, length for all types]; 0: rtol * gc", "IDASStolerances", d->atol, &d->atol, NULL));
+  PetscCall(PetscOptionsReal(
+      "-ida_atol", "Absolute tolerance of the local error test [length; internal variables in their own unit, length for all types]; 0: rtol * gc",
+      "IDASStolerances", d->atol, &d->atol, NULL));
   PetscCall(PetscOptionsInt("-ida_maxord", "Maximum BDF order (1 to 5)", "IDASetMaxOrd", d->maxord, &d->maxord, NULL));
-  PetscCall(PetscOptionsReal("-ida_init_step", "Initial step size [time]; 0: 1e-3 of the shortest physical time scale min(gc/vp, relaxation times)", "IDASetInitStep", d->init_step, &d->init_step, NULL));
+  PetscCall(PetscOptionsReal("-ida_init_step", "Initial step size [time]; 0: 1e-3 of the shortest physical time scale min(gc/vp, relaxation times)",
+                             "IDASetInitStep", d->init_step, &d->init_step, NULL));
   PetscCall(PetscOptionsReal("-ida_max_step", "Largest step size [time]; 0: no limit", "IDASetMaxStep", d->max_step, &d->max_step, NULL));
   PetscCall(PetscOptionsInt("-ida_maxl", "Krylov subspace dimension of SPGMR/SPFGMR (>= 1)", "SUNLinSol_SPGMR", d->maxl, &d->maxl, NULL));
-  PetscCall(PetscOptionsReal("-ida_eplifac", "Krylov tolerance factor: linear tolerance = eplifac * Newton tolerance [dimensionless]", "IDASetEpsLin", d->eplifac, &d->eplifac, NULL));
-  PetscCall(PetscOptionsInt("-ida_max_nonlin_iters", "Newton iterations per step at most", "IDASetMaxNonlinIters", d->max_nonlin_iters, &d->max_nonlin_iters, NULL));
-  PetscCall(PetscOptionsInt("-ida_max_err_test_fails", "Error-test failures per step at most before giving up", "IDASetMaxErrTestFails", d->max_err_test_fails, &d->max_err_test_fails, NULL));
-  PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails", d->max_conv_fails, &d->max_conv_fails, NULL));
-  PetscCall(PetscOptionsString("-ida_linsol", "Krylov solver of the Newton systems: spgmr or spfgmr", "SUNLinSol_SPGMR", d->linsol, d->linsol, sizeof(d->linsol), &flg));
-  PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test", "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
+  PetscCall(PetscOptionsReal("-ida_eplifac", "Krylov tolerance factor: linear tolerance = eplifac * Newton tolerance [dimensionless]", "IDASetEpsLin",
+                             d->eplifac, &d->eplifac, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_nonlin_iters", "Newton iterations per step at most", "IDASetMaxNonlinIters", d->max_nonlin_iters,
+                            &d->max_nonlin_iters, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_err_test_fails", "Error-test failures per step at most before giving up", "IDASetMaxErrTestFails",
+                            d->max_err_test_fails, &d->max_err_test_fails, NULL));
+  PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails",
+                            d->max_conv_fails, &d->max_conv_fails, NULL));
+  PetscCall(PetscOptionsString("-ida_linsol", "Krylov solver of the Newton systems: spgmr or spfgmr", "SUNLinSol_SPGMR", d->linsol, d->linsol,
+                               sizeof(d->linsol), &flg));
+  PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
+                             "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
   PetscOptionsEnd();
   PetscCheck(d->rtol > 0 && d->rtol < 0.1, comm, PETSC_ERR_USER, "option -ida_rtol: value %g is not allowed; must be in (0, 0.1)", (double)d->rtol);
   PetscCheck(d->atol >= 0, comm, PETSC_ERR_USER, "option -ida_atol: value %g is not allowed; must be >= 0 (0 = rtol * gc)", (double)d->atol);
-  PetscCheck(d->maxord >= 1 && d->maxord <= 5, comm, PETSC_ERR_USER, "option -ida_maxord: value %" PetscInt_FMT " is not allowed; must be 1 to 5", d->maxord);
-  PetscCheck(d->init_step >= 0, comm, PETSC_ERR_USER, "option -ida_init_step: value %g is not allowed; must be >= 0 (0 = automatic)", (double)d->init_step);
-  PetscCheck(d->max_step >= 0, comm, PETSC_ERR_USER, "option -ida_max_step: value %g is not allowed; must be >= 0 (0 = no limit)", (double)d->max_step);
-  PetscCheck(d->maxl >= 1 && d->maxl <= 1000, comm, PETSC_ERR_USER, "option -ida_maxl: value %" PetscInt_FMT " is not allowed; must be 1 to 1000", d->maxl);
-  PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]", (double)d->eplifac);
-  PetscCheck(d->max_nonlin_iters >= 1, comm, PETSC_ERR_USER, "option -ida_max_nonlin_iters: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_nonlin_iters);
-  PetscCheck(d->max_err_test_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_err_test_fails: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_err_test_fails);
-  PetscCheck(d->max_conv_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_conv_fails: value %" PetscInt_FMT " is not allowed; must be >= 1", d->max_conv_fails);
-  PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER, "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
+  PetscCheck(d->maxord >= 1 && d->maxord <= 5, comm, PETSC_ERR_USER, "option -ida_maxord: value %" PetscInt_FMT " is not allowed; must be 1 to 5",
+             d->maxord);
+  PetscCheck(d->init_step >= 0, comm, PETSC_ERR_USER, "option -ida_init_step: value %g is not allowed; must be >= 0 (0 = automatic)",
+             (double)d->init_step);
+  PetscCheck(d->max_step >= 0, comm, PETSC_ERR_USER, "option -ida_max_step: value %g is not allowed; must be >= 0 (0 = no limit)",
+             (double)d->max_step);
+  PetscCheck(d->maxl >= 1 && d->maxl <= 1000, comm, PETSC_ERR_USER, "option -ida_maxl: value %" PetscInt_FMT " is not allowed; must be 1 to 1000",
+             d->maxl);
+  PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]",
+             (double)d->eplifac);
+  PetscCheck(d->max_nonlin_iters >= 1, comm, PETSC_ERR_USER, "option -ida_max_nonlin_iters: value %" PetscInt_FMT " is not allowed; must be >= 1",
+             d->max_nonlin_iters);
+  PetscCheck(d->max_err_test_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_err_test_fails: value %" PetscInt_FMT " is not allowed; must be >= 1",
+             d->max_err_test_fails);
+  PetscCheck(d->max_conv_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_conv_fails: value %" PetscInt_FMT " is not allowed; must be >= 1",
+             d->max_conv_fails);
+  PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
+             "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
   (void)flg;
   in->data            = d;
   in->rtol            = d->rtol;

@@ -53,31 +53,52 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
-  PetscCall(PetscOptionsString("-integrator", "Time integrator of the pull-off DAE", types, p->integrator, p->integrator, sizeof(p->integrator), NULL));
-  PetscCall(PetscOptionsReal("-reg_eta", "Snap-off regularisation: surface dashpot eta in F_u = eta du/dt + ... [stress*time/length]; 0: none (u algebraic); default 1e-4 k0 min(tau_R, gc/vp), k0 = pi E0/L the stiffness of the slowest mode, tau_R = shortest relaxation time min tau_i/(-d_i) of the internal variables", NULL, p->eta, &p->eta, NULL));
-  PetscCall(PetscOptionsReal("-pull_output_dd", "CSV row interval in pulled distance d [length]; 0: one row per accepted step", NULL, p->output_dd, &p->output_dd, NULL));
-  PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc", NULL, p->dmax, &p->dmax, NULL));
+  PetscCall(
+      PetscOptionsString("-integrator", "Time integrator of the pull-off DAE", types, p->integrator, p->integrator, sizeof(p->integrator), NULL));
+  PetscCall(PetscOptionsReal(
+      "-reg_eta",
+      "Snap-off regularisation: surface dashpot eta in F_u = eta du/dt + ... [stress*time/length]; 0: none (u algebraic); default 1e-4 k0 min(tau_R, "
+      "gc/vp), k0 = pi E0/L the stiffness of the slowest mode, tau_R = shortest relaxation time min tau_i/(-d_i) of the internal variables",
+      NULL, p->eta, &p->eta, NULL));
+  PetscCall(PetscOptionsReal("-pull_output_dd", "CSV row interval in pulled distance d [length]; 0: one row per accepted step", NULL, p->output_dd,
+                             &p->output_dd, NULL));
+  PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc",
+                             NULL, p->dmax, &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
-  PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress, &p->progress, NULL));
-  PetscCall(PetscOptionsBool("-pull_energy", "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 1 + 4m FFT pairs per accepted step (m internal variables)", NULL, p->energy, &p->energy, NULL));
-  PetscCall(PetscOptionsString("-pull_snapshots", "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv", NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
-  PetscCall(PetscOptionsInt("-dae_coarse_p", "Coarse-space correction of the DAE preconditioner on the interacting zone: half-width of the hat functions [grid spacings]; 0: Fourier-diagonal preconditioner only", NULL, p->coarse_p, &p->coarse_p, NULL));
+  PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress,
+                             &p->progress, NULL));
+  PetscCall(PetscOptionsBool("-pull_energy",
+                             "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 1 + 4m FFT "
+                             "pairs per accepted step (m internal variables)",
+                             NULL, p->energy, &p->energy, NULL));
+  PetscCall(PetscOptionsString("-pull_snapshots",
+                               "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
+                               "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
+                               NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
+  PetscCall(PetscOptionsInt("-dae_coarse_p",
+                            "Coarse-space correction of the DAE preconditioner on the interacting zone: half-width of the hat functions [grid "
+                            "spacings]; 0: Fourier-diagonal preconditioner only",
+                            NULL, p->coarse_p, &p->coarse_p, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-reg_eta", &set));
-    PetscCheck(!set || p->eta >= 0, comm, PETSC_ERR_USER, "option -reg_eta: value %g is not allowed; the surface dashpot must be >= 0", (double)p->eta);
+    PetscCheck(!set || p->eta >= 0, comm, PETSC_ERR_USER, "option -reg_eta: value %g is not allowed; the surface dashpot must be >= 0",
+               (double)p->eta);
   }
-  PetscCheck(p->output_dd >= 0, comm, PETSC_ERR_USER, "option -pull_output_dd: value %g is not allowed; must be >= 0 (0 = every step)", (double)p->output_dd);
+  PetscCheck(p->output_dd >= 0, comm, PETSC_ERR_USER, "option -pull_output_dd: value %g is not allowed; must be >= 0 (0 = every step)",
+             (double)p->output_dd);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
-  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = off)", p->coarse_p);
+  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = off)",
+             p->coarse_p);
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
     for (PetscInt k = 0; k < 3; k++) {
       char path[PETSC_MAX_PATH_LEN + 16];
-      PetscCheck(strlen(p->snapshots) + strlen(suffix[k]) < sizeof(path), comm, PETSC_ERR_USER, "option -pull_snapshots: value '%s' is too long", p->snapshots);
+      PetscCheck(strlen(p->snapshots) + strlen(suffix[k]) < sizeof(path), comm, PETSC_ERR_USER, "option -pull_snapshots: value '%s' is too long",
+                 p->snapshots);
       snprintf(path, sizeof(path), "%s%s", p->snapshots, suffix[k]);
       PetscCall(SnapCheckWritable("-pull_snapshots", path));
     }
@@ -99,8 +120,8 @@ PetscErrorCode SnapPullOptionsHelp(const SnapScene *scene)
 
 typedef struct {
   PetscReal t, d, F, dFdt, xl, xr, w, v, gmin;
-  PetscReal E_el, E_int;  /* stored elastic and interfacial energy (EV_ENERGY) [stress*length^2] */
-  PetscReal Pvisc, Preg;  /* dissipation rates of the rheology and of eta (EV_DISS) [stress*length^2/time] */
+  PetscReal E_el, E_int; /* stored elastic and interfacial energy (EV_ENERGY) [stress*length^2] */
+  PetscReal Pvisc, Preg; /* dissipation rates of the rheology and of eta (EV_DISS) [stress*length^2/time] */
   PetscBool contact, separated;
 } Rec;
 
@@ -369,14 +390,14 @@ static PetscErrorCode SeparationTime(Ctx *c, PetscReal a, PetscReal b, PetscReal
  * (sigma_el at t = 0; sigma_ve, up to eta du/dt, at every t). */
 static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suffix[], Vec Y, PetscReal t)
 {
-  SnapModel   m = c->m;
-  SnapCSV     csv;
-  Vec         v;
-  PetscScalar s;
-  PetscReal   smean, *full, row[7];
-  char        path[PETSC_MAX_PATH_LEN + 16];
-  const char *cols[7] = {"x", "u", "g", "sigma_int", "sigma_el", "sigma_el_inst", "sigma_ve"};
-  const PetscInt N = m->N;
+  SnapModel      m = c->m;
+  SnapCSV        csv;
+  Vec            v;
+  PetscScalar    s;
+  PetscReal      smean, *full, row[7];
+  char           path[PETSC_MAX_PATH_LEN + 16];
+  const char    *cols[7] = {"x", "u", "g", "sigma_int", "sigma_el", "sigma_el_inst", "sigma_ve"};
+  const PetscInt N       = m->N;
 
   PetscFunctionBegin;
   snprintf(path, sizeof(path), "%s%s", prefix, suffix);
@@ -410,7 +431,8 @@ static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suff
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, Ctx *c, const Results *res, PetscReal z0, PetscReal ic_rms, PetscReal wall_static, PetscReal wall, const char *failure)
+static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, Ctx *c, const Results *res, PetscReal z0, PetscReal ic_rms,
+                              PetscReal wall_static, PetscReal wall, const char *failure)
 {
   SnapSummary         s;
   SnapIntegratorStats is;
@@ -526,9 +548,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   Vec              u0, Y0, Yd0;
   PetscReal        z0, eta, ic_rms, dmax, Fth, bth, next_out, t_prev = 0, dFdt_prev, F_prev;
   PetscLogDouble   t0, t1, tlast;
-  PetscBool        failed = PETSC_FALSE;
-  char             failure[1400] = "";
-  const char      *cols[NCOL_BASE + NCOL_ENERGY] = {"t", "d", "z", "F", "x_lc", "x_rc", "w", "v", "dF_dd", "gmin", "h", "order", "E_el", "E_int", "E_diss", "W"};
+  PetscBool        failed                        = PETSC_FALSE;
+  char             failure[1400]                 = "";
+  const char      *cols[NCOL_BASE + NCOL_ENERGY] = {"t",     "d",    "z", "F",     "x_lc", "x_rc",  "w",      "v",
+                                                    "dF_dd", "gmin", "h", "order", "E_el", "E_int", "E_diss", "W"};
   int              what_end;
 
   PetscFunctionBegin;
@@ -542,7 +565,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
-  dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  dmax     = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
   what_end = EV_TIPS | (pp.energy ? EV_ENERGY : 0);
   /* only now are files created */
   if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, pp.energy ? NCOL_BASE + NCOL_ENERGY : NCOL_BASE, &csv));
@@ -551,7 +574,9 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapModelCreateVec(m, &u0));
   PetscCall(SnapStaticForceFree(st, u0, &z0));
   PetscCall(PetscTime(&t1));
-  if (!scene->quiet) PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)z0, (double)(t1 - t0), (double)eta, in->type));
+  if (!scene->quiet)
+    PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)z0,
+                           (double)(t1 - t0), (double)eta, in->type));
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
@@ -559,15 +584,17 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapDAECreateState(dae, &Y0));
   PetscCall(VecDuplicate(Y0, &Yd0));
   PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &ic_rms));
-  PetscCheck(ic_rms <= 10.0 * sp.rtol * m->czm->sigma_c, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)ic_rms, (double)(10.0 * sp.rtol * m->czm->sigma_c));
+  PetscCheck(ic_rms <= 10.0 * sp.rtol * m->czm->sigma_c, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+             "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)ic_rms,
+             (double)(10.0 * sp.rtol * m->czm->sigma_c));
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
 
   PetscCall(PetscMemzero(&c, sizeof(c)));
-  c.m      = m;
-  c.dae    = dae;
-  c.in     = in;
-  c.vp     = scene->vp;
-  c.energy = pp.energy;
+  c.m            = m;
+  c.dae          = dae;
+  c.in           = in;
+  c.vp           = scene->vp;
+  c.energy       = pp.energy;
   c.pairs_static = SnapSpectralPairs(m->sp);
   PetscCall(VecDuplicate(Y0, &c.Y));
   PetscCall(VecDuplicate(Y0, &c.Yd));
@@ -608,13 +635,15 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     Acc       before = res.acc, ia;
 
     if (n >= pp.max_steps) {
-      snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", n, (double)res.last.t, (double)res.last.d, (double)res.last.F);
+      snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", n,
+               (double)res.last.t, (double)res.last.d, (double)res.last.F);
       failed = PETSC_TRUE;
       break;
     }
     PetscCall(SnapIntegratorStep(in, &si));
     if (si.failed) {
-      snprintf(failure, sizeof(failure), "integrator %s cannot proceed at t = %.10g, d = %.10g, F = %.10g: %s", in->type, (double)res.last.t, (double)res.last.d, (double)res.last.F, si.reason);
+      snprintf(failure, sizeof(failure), "integrator %s cannot proceed at t = %.10g, d = %.10g, F = %.10g: %s", in->type, (double)res.last.t,
+               (double)res.last.d, (double)res.last.F, si.reason);
       failed = PETSC_TRUE;
       break;
     }
@@ -673,7 +702,9 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
           const PetscReal drem = rn.F / (-rn.dFdt / c.vp), rate = rn.d / (PetscReal)(now - t1);
           if (rate > 0) snprintf(left, sizeof(left), "~%.0f s", (double)(drem / rate));
         }
-        PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: step %" PetscInt_FMT "  d = %.6g  F = %.6g  h = %.3g  order %" PetscInt_FMT "  Fmax = %.6g  left %s\n", n + 1, (double)rn.d, (double)rn.F, (double)si.h, si.order, (double)res.max.F, left));
+        PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr,
+                               "pull: step %" PetscInt_FMT "  d = %.6g  F = %.6g  h = %.3g  order %" PetscInt_FMT "  Fmax = %.6g  left %s\n", n + 1,
+                               (double)rn.d, (double)rn.F, (double)si.h, si.order, (double)res.max.F, left));
         tlast = now;
       }
     }
@@ -691,7 +722,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
     t_prev = si.t;
     if (rn.d >= dmax * (1 - 1e-12)) {
-      snprintf(failure, sizeof(failure), "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)rn.d, (double)rn.t, (double)rn.F);
+      snprintf(failure, sizeof(failure), "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)rn.d, (double)rn.t,
+               (double)rn.F);
       failed = PETSC_TRUE;
       break;
     }

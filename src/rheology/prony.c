@@ -16,13 +16,17 @@ PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParam
   PetscCall(PetscOptionsRealArray("-prony_E", "Moduli E_i of the Maxwell arms [stress, units of E0*]", NULL, E, &nE, &fE));
   PetscCall(PetscOptionsRealArray("-prony_tau", "Relaxation times tau_i of the Maxwell arms [time, units of tau]", NULL, tau, &nt, &ft));
   PetscOptionsEnd();
-  PetscCheck(fE && ft && nE > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -rheology prony: needs -prony_E and -prony_tau (comma-separated, 1 to %d values each)", SNAP_MAX_ARMS);
-  PetscCheck(nE == nt, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: %" PetscInt_FMT " values given, but -prony_E has %" PetscInt_FMT "; both must have the same length", nt, nE);
+  PetscCheck(fE && ft && nE > 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -rheology prony: needs -prony_E and -prony_tau (comma-separated, 1 to %d values each)", SNAP_MAX_ARMS);
+  PetscCheck(nE == nt, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -prony_tau: %" PetscInt_FMT " values given, but -prony_E has %" PetscInt_FMT "; both must have the same length", nt, nE);
   rh->m = nE;
   rh->a = p->E0;
   for (PetscInt i = 0; i < nE; i++) {
-    PetscCheck(E[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: value %g at position %" PetscInt_FMT " must be > 0", (double)E[i], i + 1);
-    PetscCheck(tau[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: value %g at position %" PetscInt_FMT " must be > 0", (double)tau[i], i + 1);
+    PetscCheck(E[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: value %g at position %" PetscInt_FMT " must be > 0", (double)E[i],
+               i + 1);
+    PetscCheck(tau[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: value %g at position %" PetscInt_FMT " must be > 0", (double)tau[i],
+               i + 1);
     rh->a += E[i];
     rh->b[i]    = -E[i];
     rh->c[i]    = 1.0;

@@ -46,7 +46,7 @@ PetscErrorCode SnapRheologyCreate(const char type[], const SnapRheologyParams *p
   PetscCall((*create)(r, p));
   r->E_relaxed = SnapRheologyEffectiveModulus(r, 0.0);
   r->E_instant = r->a;
-  *rh = r;
+  *rh          = r;
   PetscFunctionReturn(0);
 }
 

@@ -8,12 +8,12 @@
 PetscErrorCode SnapRheologyCreate_SLSMaxwell(SnapRheology rh, const SnapRheologyParams *p)
 {
   PetscFunctionBegin;
-  rh->m      = 1;
-  rh->a      = p->E1;
-  rh->b[0]   = -(p->E1 - p->E0);
-  rh->c[0]   = 1.0;
-  rh->d[0]   = -1.0;
-  rh->tau[0] = p->tau * p->E0 / p->E1;
+  rh->m       = 1;
+  rh->a       = p->E1;
+  rh->b[0]    = -(p->E1 - p->E0);
+  rh->c[0]    = 1.0;
+  rh->d[0]    = -1.0;
+  rh->tau[0]  = p->tau * p->E0 / p->E1;
   rh->w_eq[0] = 1.0;
   PetscFunctionReturn(0);
 }

@@ -24,25 +24,36 @@ struct _p_SnapStatic {
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
 {
   PetscFunctionBegin;
-  p->dz       = 0;
-  p->ztol     = 0;
-  p->dmax     = 0;
-  p->maxsteps = 100000;
-  p->rtol     = 1e-10;
-  p->coarse_p = 0;
+  p->dz         = 0;
+  p->ztol       = 0;
+  p->dmax       = 0;
+  p->maxsteps   = 100000;
+  p->rtol       = 1e-10;
+  p->coarse_p   = 0;
   p->ptc_shift0 = 0.1;
   p->snap_tao   = PETSC_TRUE;
   p->fine_n     = 64;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
-  PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)", NULL, p->dz, &p->dz, NULL));
+  PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
+                             NULL, p->dz, &p->dz, NULL));
   PetscCall(PetscOptionsReal("-static_ztol", "Tolerance in z of the located force maximum [length]; 0: 1e-6 d_scale", NULL, p->ztol, &p->ztol, NULL));
-  PetscCall(PetscOptionsReal("-static_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 20 d_scale", NULL, p->dmax, &p->dmax, NULL));
+  PetscCall(PetscOptionsReal("-static_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 20 d_scale", NULL, p->dmax,
+                             &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-static_maxsteps", "Maximum number of continuation steps", NULL, p->maxsteps, &p->maxsteps, NULL));
-  PetscCall(PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c [dimensionless]", NULL, p->rtol, &p->rtol, NULL));
-  PetscCall(PetscOptionsInt("-static_coarse_p", "Half-width of the coarse hat functions of the contact preconditioner [grid spacings]; 0: Fourier-diagonal preconditioner only", NULL, p->coarse_p, &p->coarse_p, NULL));
-  PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]", NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
-  PetscCall(PetscOptionsBool("-static_snap_tao", "Follow snaps by trust-region energy minimisation (TAO, prefix -static_tao_); false: pseudo-transient continuation", NULL, p->snap_tao, &p->snap_tao, NULL));
-  PetscCall(PetscOptionsInt("-static_fine_n", "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL, p->fine_n, &p->fine_n, NULL));
+  PetscCall(
+      PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c [dimensionless]", NULL, p->rtol, &p->rtol, NULL));
+  PetscCall(
+      PetscOptionsInt("-static_coarse_p",
+                      "Half-width of the coarse hat functions of the contact preconditioner [grid spacings]; 0: Fourier-diagonal preconditioner only",
+                      NULL, p->coarse_p, &p->coarse_p, NULL));
+  PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]",
+                             NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
+  PetscCall(PetscOptionsBool("-static_snap_tao",
+                             "Follow snaps by trust-region energy minimisation (TAO, prefix -static_tao_); false: pseudo-transient continuation",
+                             NULL, p->snap_tao, &p->snap_tao, NULL));
+  PetscCall(PetscOptionsInt("-static_fine_n",
+                            "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
+                            p->fine_n, &p->fine_n, NULL));
   PetscOptionsEnd();
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
@@ -51,7 +62,8 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCheck(p->ztol >= 0, comm, PETSC_ERR_USER, "option -static_ztol: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->ztol);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -static_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->maxsteps > 0, comm, PETSC_ERR_USER, "option -static_maxsteps: value %" PetscInt_FMT " is not allowed; must be > 0", p->maxsteps);
-  PetscCheck(p->rtol > 0 && p->rtol < 1e-2, comm, PETSC_ERR_USER, "option -static_rtol: value %g is not allowed; must be in (0, 1e-2)", (double)p->rtol);
+  PetscCheck(p->rtol > 0 && p->rtol < 1e-2, comm, PETSC_ERR_USER, "option -static_rtol: value %g is not allowed; must be in (0, 1e-2)",
+             (double)p->rtol);
   PetscFunctionReturn(0);
 }
 
@@ -99,7 +111,7 @@ static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
   SnapStatic  st = (SnapStatic)ctx;
   SnapModel   m  = st->m;
   PetscScalar sum;
-  PetscInt    n  = SnapSpectralNumModes(m->sp);
+  PetscInt    n = SnapSpectralNumModes(m->sp);
 
   PetscFunctionBegin;
   (void)snes;
@@ -108,7 +120,7 @@ static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
   PetscCall(SnapModelInterface(m, st->z, u));
   PetscCall(VecCopy(m->c, st->cJ));
   PetscCall(VecSum(st->cJ, &sum));
-  st->cbar = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
+  st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
   st->pcmult[0] = 1.0 / (st->kmult[0] + st->shift);
   for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar + st->shift);
   if (st->dfl) PetscCall(SnapDeflationSetup(st->dfl, m->g, st->cJ, st->kmult, st->shift));
@@ -138,7 +150,6 @@ static PetscErrorCode PCApplySpectral(PC pc, Vec r, Vec y)
   } else PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, r, y));
   PetscFunctionReturn(0);
 }
-
 
 /* ---- energy minimisation (TAO): used where Newton on the force balance finds
  * no nearby root, i.e. after a fold (a lattice-trapping snap or the final
@@ -249,10 +260,10 @@ static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
 
 PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStatic *out)
 {
-  SnapStatic  st;
-  KSP         ksp;
-  PC          pc;
-  PetscInt    nmodes = SnapSpectralNumModes(m->sp);
+  SnapStatic   st;
+  KSP          ksp;
+  PC           pc;
+  PetscInt     nmodes = SnapSpectralNumModes(m->sp);
   PetscClassId cid;
 
   PetscFunctionBegin;
@@ -401,7 +412,8 @@ static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
     if (!conv) {
       PetscCall(VecCopy(st->uprev, u));
       shift *= 4.0;
-      PetscCheck(shift < 1e12 * st->m->czm->kmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: pseudo-transient continuation stalled at z = %g", (double)st->z);
+      PetscCheck(shift < 1e12 * st->m->czm->kmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED,
+                 "static solver: pseudo-transient continuation stalled at z = %g", (double)st->z);
       continue;
     }
     /* the pseudo-time step grows while the motion slows down; plain Newton is
@@ -498,7 +510,8 @@ PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
       else z += step;
       step *= 1.6;
       PetscCall(SnapStaticSolve(st, z, u, &ok));
-      PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while searching the force-free state", (double)z);
+      PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while searching the force-free state",
+                 (double)z);
       PetscCall(SnapModelForce(m, z, u, &F));
       if (F > 0) {
         zhi = z;
@@ -508,18 +521,22 @@ PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
         Flo = F;
       }
     }
-    PetscCheck((Flo > 0) != (Fhi > 0), PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no sign change of F(z) found while searching the force-free state");
+    PetscCheck((Flo > 0) != (Fhi > 0), PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED,
+               "static solver: no sign change of F(z) found while searching the force-free state");
     for (PetscInt it = 0; it < 200; it++) {
       if (PetscAbsReal(F) < PetscAbsReal(Fbest) || it == 0) {
         Fbest = F;
         zbest = z;
         PetscCall(VecCopy(u, ubest));
       }
-      if (PetscAbsReal(Fbest) < 1e-12 * Fscale || zhi - zlo < 1e-13 * m->scene.R0 + 1e-15 * PetscAbsReal(zhi) || PetscAbsReal(zhi - zlo) < 1e-13 * m->scene.R0) break;
+      if (PetscAbsReal(Fbest) < 1e-12 * Fscale || zhi - zlo < 1e-13 * m->scene.R0 + 1e-15 * PetscAbsReal(zhi) ||
+          PetscAbsReal(zhi - zlo) < 1e-13 * m->scene.R0)
+        break;
       z = (zlo * Fhi - zhi * Flo) / (Fhi - Flo);
       if (!(z > PetscMin(zlo, zhi) && z < PetscMax(zlo, zhi))) z = 0.5 * (zlo + zhi);
       PetscCall(SnapStaticSolve(st, z, u, &ok));
-      PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while searching the force-free state", (double)z);
+      PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while searching the force-free state",
+                 (double)z);
       PetscCall(SnapModelForce(m, z, u, &F));
       if (F > 0) {
         zhi = z;
@@ -567,7 +584,8 @@ static PetscErrorCode Row(SnapStatic st, SnapCSV csv, PetscReal z, PetscReal z0,
  * the solution at the nearest bracket point on its left, as a slow pull would
  * reach it. ua, ub hold the solutions at a and b on entry, and at the final
  * bracket on exit. */
-static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscReal c, PetscReal Fb, Vec ua, Vec ub, Vec ux, PetscReal ztol, PetscReal *zmax, PetscReal *Fmax)
+static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscReal c, PetscReal Fb, Vec ua, Vec ub, Vec ux, PetscReal ztol,
+                                PetscReal *zmax, PetscReal *Fmax)
 {
   const PetscReal gr = 0.3819660112501051;
   PetscBool       ok;
@@ -611,9 +629,10 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
  * range is the tooth height. */
 static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, Vec u, SnapStaticResult *res)
 {
-  const PetscInt n = st->p.fine_n;
-  PetscReal      S[5] = {0, 0, 0, 0, 0}, T[3] = {0, 0, 0}, zc = 0.5 * (a + c), hw = 0.5 * (c - a), *zs, *Fs, c0, c1, c2, det, lo = PETSC_MAX_REAL, hi = -PETSC_MAX_REAL;
-  PetscBool      ok;
+  const PetscInt n    = st->p.fine_n;
+  PetscReal      S[5] = {0, 0, 0, 0, 0}, T[3] = {0, 0, 0}, zc = 0.5 * (a + c), hw = 0.5 * (c - a), *zs, *Fs, c0, c1, c2, det, lo = PETSC_MAX_REAL,
+            hi = -PETSC_MAX_REAL;
+  PetscBool ok;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc2(n, &zs, n, &Fs));
@@ -621,7 +640,8 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
     PetscReal x;
     zs[k] = a + (c - a) * (PetscReal)k / (PetscReal)(n - 1);
     PetscCall(SnapStaticSolve(st, zs[k], u, &ok));
-    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g in the fine scan of the maximum", (double)zs[k]);
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g in the fine scan of the maximum",
+               (double)zs[k]);
     PetscCall(SnapModelForce(st->m, zs[k], u, &Fs[k]));
     x = (zs[k] - zc) / hw; /* scaled to [-1, 1] for a well-conditioned fit */
     for (PetscInt j = 0; j < 5; j++) S[j] += PetscPowRealInt(x, j);
@@ -642,8 +662,8 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
   }
   for (PetscInt k = 0; k < n; k++) {
     PetscReal x = (zs[k] - zc) / hw, r = Fs[k] - (c0 + c1 * x + c2 * x * x);
-    lo = PetscMin(lo, r);
-    hi = PetscMax(hi, r);
+    lo            = PetscMin(lo, r);
+    hi            = PetscMax(hi, r);
     res->Fp_tooth = PetscMax(res->Fp_tooth, Fs[k]);
   }
   res->tooth_height = hi - lo;
@@ -695,7 +715,8 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
       PetscCall(VecCopy(uold, u));
       PetscCall(SnapStaticSolve(st, z, u, &ok));
     }
-    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g (d = %g) during the pull-off", (double)z, (double)(z - z0));
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g (d = %g) during the pull-off", (double)z,
+               (double)(z - z0));
     if (st->ptc_steps > ptc) res->snaps++;
     PetscCall(Row(st, csv, z, z0, u, &o));
     F = o.F;
@@ -716,9 +737,11 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
     Fprev  = F;
     zprev  = z;
     if (o.separated) break;
-    PetscCheck(z - z0 < dmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after pulling d = %g (-static_dmax); F = %g", (double)(z - z0), (double)F);
+    PetscCheck(z - z0 < dmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after pulling d = %g (-static_dmax); F = %g",
+               (double)(z - z0), (double)F);
   }
-  PetscCheck(o.separated, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)", res->steps);
+  PetscCheck(o.separated, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)",
+             res->steps);
   PetscCheck(have, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no force maximum found on the pull-off branch; decrease -static_dz");
   (void)snaps0;
   PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
@@ -738,13 +761,13 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
     }
     PetscCall(SawtoothEnvelope(st, za, za + 2 * hw, uold, res));
   }
-  res->w_at_Fp   = o.w;
-  res->b_at_Fp   = 0.5 * o.w;
-  res->d_max     = res->z_at_Fp - z0;
-  res->z0        = z0;
-  res->d_sep     = z - z0;
-  res->W         = W;
-  res->separated = PETSC_TRUE;
+  res->w_at_Fp    = o.w;
+  res->b_at_Fp    = 0.5 * o.w;
+  res->d_max      = res->z_at_Fp - z0;
+  res->z0         = z0;
+  res->d_sep      = z - z0;
+  res->W          = W;
+  res->separated  = PETSC_TRUE;
   res->newton_its = st->newton;
   res->krylov_its = st->krylov;
   PetscCall(VecDestroy(&uold));

@@ -57,22 +57,35 @@ static const PetscInt  Nmode = 3;
 static const PetscReal Amp[] = {0.02, -0.013, 0.007, 0.004}, Rate[] = {0.3, -0.2, 0.5, 0.11};
 static PetscReal       ModeY(PetscReal x, PetscReal L, PetscInt j) { return Amp[j] * PetscCosReal(2 * PETSC_PI * Nmode * x / L); }
 static PetscReal       ModeYd(PetscReal x, PetscReal L, PetscInt j) { return Rate[j] * PetscCosReal(2 * PETSC_PI * Nmode * x / L); }
-static PetscReal       Const(PetscReal x, PetscReal L, PetscInt j) { (void)x; (void)L; return j == 0 ? 0.01 : 0.0; }
+static PetscReal       Const(PetscReal x, PetscReal L, PetscInt j)
+{
+  (void)x;
+  (void)L;
+  return j == 0 ? 0.01 : 0.0;
+}
 /* a smooth, non-symmetric state with a cohesive zone of varying V'' */
-static PetscReal Bumpy(PetscReal x, PetscReal L, PetscInt j) { (void)L; return 0.05 * PetscExpReal(-x * x / 0.02) * (1.0 + 0.3 * j) + 0.002 * PetscSinReal(7 * x + j); }
-static PetscReal Dir(PetscReal x, PetscReal L, PetscInt j) { (void)L; return PetscCosReal(3 * x + 0.5 * j) * PetscExpReal(-x * x) + 0.1 * PetscSinReal(40 * x); }
+static PetscReal Bumpy(PetscReal x, PetscReal L, PetscInt j)
+{
+  (void)L;
+  return 0.05 * PetscExpReal(-x * x / 0.02) * (1.0 + 0.3 * j) + 0.002 * PetscSinReal(7 * x + j);
+}
+static PetscReal Dir(PetscReal x, PetscReal L, PetscInt j)
+{
+  (void)L;
+  return PetscCosReal(3 * x + 0.5 * j) * PetscExpReal(-x * x) + 0.1 * PetscSinReal(40 * x);
+}
 
 static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
 {
-  SnapScene       sc;
-  SnapModel       m;
-  SnapDAE         dae;
-  SnapRheology    rh;
-  Vec             Y, Yd, F, E, v, Jv, z, Yp, Ydp, Fp, Fm;
-  PetscInt        nb;
-  PetscReal       qn, err, nrm, alpha = 37.0, eps;
-  SnapDAECounters c0, c1;
-  PetscScalar    *e;
+  SnapScene          sc;
+  SnapModel          m;
+  SnapDAE            dae;
+  SnapRheology       rh;
+  Vec                Y, Yd, F, E, v, Jv, z, Yp, Ydp, Fp, Fm;
+  PetscInt           nb;
+  PetscReal          qn, err, nrm, alpha = 37.0, eps;
+  SnapDAECounters    c0, c1;
+  PetscScalar       *e;
   const PetscScalar *xa;
 
   PetscFunctionBegin;
@@ -93,7 +106,8 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
   PetscCall(SnapDAEGetCounters(dae, &c0));
   PetscCall(SnapDAEResidual(dae, 0.0, Y, Yd, F));
   PetscCall(SnapDAEGetCounters(dae, &c1));
-  SNAP_CHECK(c1.fft_pairs - c0.fft_pairs == 1 && c1.residual_evals - c0.residual_evals == 1, "%s: residual used %d FFT pairs (expected 1)", rheo, (int)(c1.fft_pairs - c0.fft_pairs));
+  SNAP_CHECK(c1.fft_pairs - c0.fft_pairs == 1 && c1.residual_evals - c0.residual_evals == 1, "%s: residual used %d FFT pairs (expected 1)", rheo,
+             (int)(c1.fft_pairs - c0.fft_pairs));
   PetscCall(VecGetArray(E, &e));
   PetscCall(VecGetArrayRead(m->x, &xa));
   for (PetscInt i = 0; i < m->nlocal; i++) {
@@ -114,7 +128,7 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
   PetscCall(FillState(m, nb, Y, Const, sc.L));
   PetscCall(SnapDAEResidual(dae, 0.0, Y, Yd, F));
   {
-    Vec u;
+    Vec       u;
     PetscReal umax, umin;
     PetscCall(SnapDAEGetU(dae, F, &u));
     PetscCall(VecMax(u, NULL, &umax));
@@ -164,7 +178,8 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
     PetscCall(SnapDAERestoreU(dae, Y, &u));
     PetscCall(VecMin(m->c, NULL, &cmin));
     PetscCall(VecMax(m->c, NULL, &cmax));
-    SNAP_CHECK(cmin < -0.1 * m->czm->kmax && cmax > 0.1 * m->czm->kmax, "%s: test state has V'' in [%g, %g], not varying enough", rheo, (double)cmin, (double)cmax);
+    SNAP_CHECK(cmin < -0.1 * m->czm->kmax && cmax > 0.1 * m->czm->kmax, "%s: test state has V'' in [%g, %g], not varying enough", rheo, (double)cmin,
+               (double)cmax);
   }
   eps = 1e-5 * sc.gc;
   PetscCall(VecWAXPY(Yp, eps, v, Y));
@@ -196,7 +211,8 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
     PetscCall(VecNorm(v, NORM_2, &nrm));
     PetscCall(VecAXPY(z, -1.0, v));
     PetscCall(VecNorm(z, NORM_2, &err));
-    SNAP_CHECK_CLOSE(err / nrm, 0.0, 0.0, 1e-10, "%s eta=%g: P^-1 J v = v with %s, relative error", rheo, (double)eta, pass == 0 ? "V'' = 0" : "uniform V'' > 0");
+    SNAP_CHECK_CLOSE(err / nrm, 0.0, 0.0, 1e-10, "%s eta=%g: P^-1 J v = v with %s, relative error", rheo, (double)eta,
+                     pass == 0 ? "V'' = 0" : "uniform V'' > 0");
   }
   PetscCall(VecDestroy(&Y));
   PetscCall(VecDestroy(&Yd));

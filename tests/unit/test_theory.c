@@ -23,10 +23,8 @@ static PetscReal PaperQcOverQ0(PetscReal ratio, PetscReal tau, PetscReal q0, Pet
   PetscReal lo = 0.0, hi = 1.0;
   for (int it = 0; it < 200; it++) {
     const PetscReal m = 0.5 * (lo + hi);
-    if (m - 1.0 + PaperI(ratio, tau, v * q0 * m) > 0)
-      hi = m;
-    else
-      lo = m;
+    if (m - 1.0 + PaperI(ratio, tau, v * q0 * m) > 0) hi = m;
+    else lo = m;
   }
   return 0.5 * (lo + hi);
 }
