@@ -5,10 +5,18 @@
 # Idempotent: when every package is installed it prints nothing and does not
 # touch apt. Otherwise it runs apt-get update and installs the missing ones
 # (needs root, or sudo when available).
+# --figures: also install gnuplot-nox (PNG output via its pngcairo terminal),
+# which scripts/figures.sh needs; without the flag nothing changes.
 set -euo pipefail
 
 # (libc6-dev is only a Recommends of gcc, and recommends are not installed.)
 PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3)
+for arg in "$@"; do
+  case $arg in
+    --figures) PACKAGES+=(gnuplot-nox) ;;
+    *) echo "install-deps.sh: unknown argument $arg (only --figures)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -3,9 +3,10 @@
 # sls_maxwell) pulled slowly reproduces the quasi-static pull-off force of
 # `snapoff -mode static` on the same scene within 1e-3 relative. Both follow the
 # same branch of equilibria through the lattice-trapping saw-tooth (spec
-# section 9: F_p is defined only to ~0.2 % by that saw-tooth; the static solver
-# reports the highest tooth it meets, the dynamic pull the highest it passes
-# through; measured difference 6.7e-4).
+# section 9: F_p is defined only to ~0.2 % by that saw-tooth; the static
+# solver's Fp_tooth is the highest tooth top it meets, the dynamic pull's F_p
+# the highest it passes through; measured difference 1.5e-5 (elastic) and
+# 6e-6 (sls_maxwell, E1 = E0)).
 # Scene: dx = 1/512 with -gc_lattice_rule, vp = 0.01 (~50 s in all).
 # Usage: pull_elastic.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
