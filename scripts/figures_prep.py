@@ -38,7 +38,7 @@ for i, d in enumerate(sweeps):
             out.write("%s %.8g %s %s %s %s %.8g\n" % (
                 r["vp"], float(r["Fp_over_Fp0"]) - 1, r["v_at_max"], r["w_at_max"],
                 r["d_max"], r["W"], float(r["sigma_c_w"]) / fp0 - 1))
-    vs = [10 ** (-5 + k * 8.0 / 199) for k in range(200)]
+    vs = [10 ** (-5 + k * 10.0 / 199) for k in range(200)]
     th = os.path.join(tmp, "th_%d.json" % i)
     subprocess.run([snapoff, "-mode", "theory", "-E1", str(E1), "-theory_v",
                     ",".join("%.6g" % v for v in vs), "-summary", th, "-quiet"],
@@ -80,4 +80,6 @@ for j, f in enumerate(ser):
             out.write("%.8g %.8g\n" % p)
     gp.append("vp_%d = %g" % (j, vp))
 gp.append("nser = %d" % len(ser))
+sj = glob.glob(os.path.join(series_dir, "vp_*.json"))
+gp.append("E1_ser = %g" % (json.load(open(sj[0]))["E1"] if sj else 0))
 open(os.path.join(tmp, "vars.gp"), "w").write("\n".join(gp) + "\n")

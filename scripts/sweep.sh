@@ -47,8 +47,8 @@ if [[ "${1:-}" == "--point" ]]; then
   if [[ $keep == 1 ]]; then
     args+=(-output "$SW_OUT/vp_$vp.csv.tmp" -pull_output_dd "$SW_DD")
   fi
-  # shellcheck disable=SC2086
   start=$(date +%s)
+  # shellcheck disable=SC2086
   if "$SW_BIN" "${args[@]}" $SW_EXTRA >"$SW_OUT/vp_$vp.log" 2>&1; then
     rc=0; else rc=$?; fi
   [[ -f "$json.tmp" ]] && mv -f "$json.tmp" "$json"

@@ -19,6 +19,7 @@ PetscErrorCode SnapIntegratorRegisterAll(void)
   SnapIntegratorRegistered = PETSC_TRUE;
   PetscCall(SnapIntegratorRegister("ida", SnapIntegratorCreate_IDA));
   PetscCall(SnapIntegratorRegister("ts", SnapIntegratorCreate_TS));
+  PetscCall(SnapIntegratorRegister("gfmd", SnapIntegratorCreate_GFMD));
   PetscFunctionReturn(0);
 }
 
