@@ -67,5 +67,5 @@ PetscErrorCode SnapIntegratorOptionsHelp(void);
 
 /* Implementations */
 PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator);
-PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator); /* src/integrator/ts.c */
+PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator);   /* src/integrator/ts.c */
 PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator); /* src/integrator/gfmd.c: explicit reference, docs/gfmd.md */

@@ -53,16 +53,17 @@ typedef struct {
   PetscInt     nb, nl, N;
   PetscReal    eta, tau, tauR, tstop;
   /* state */
-  PetscReal t, tprev;
-  PetscBool started;
-  Vec       Y, Yprev;             /* states at t and tprev */
-  Vec       bu, bw[SNAP_MAX_ARMS]; /* block views of Y */
-  Vec       sig, sigprev, xbar;    /* lagged stress, its predecessor, filtered rhs */
-  Vec       work, work2, du, duprev;
+  PetscReal  t, tprev;
+  PetscBool  started;
+  Vec        Y, Yprev;              /* states at t and tprev */
+  Vec        bu, bw[SNAP_MAX_ARMS]; /* block views of Y */
+  Vec        sig, sigprev, xbar;    /* lagged stress, its predecessor, filtered rhs */
+  Vec        work, work2, du, duprev;
   PetscReal *minv, *mb; /* multipliers */
   PetscReal  dumax_prev;
   PetscInt   nosc;
-  PetscReal  gamma0; /* largest gain V''/(|q| E1/2) at the initial state */
+  PetscReal  oscgrowth; /* growth of max|du| over the current run of sign-alternating, growing steps */
+  PetscReal  gamma0;    /* largest gain V''/(|q| E1/2) at the initial state */
   /* counters */
   PetscInt64 steps, res_evals;
 } GFMDData;
@@ -142,9 +143,9 @@ static PetscErrorCode GainEstimate(GFMDData *d, Vec u, PetscReal z, PetscReal *g
 
 static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop)
 {
-  GFMDData        *d = (GFMDData *)in->data;
-  SnapModel        m = SnapDAEModel(dae);
-  SnapRheology     rh = m->rheo;
+  GFMDData        *d    = (GFMDData *)in->data;
+  SnapModel        m    = SnapDAEModel(dae);
+  SnapRheology     rh   = m->rheo;
   MPI_Comm         comm = PETSC_COMM_WORLD;
   const PetscReal *q;
   PetscInt         nm;
@@ -229,9 +230,11 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
               (double)d->lpf, (double)d->gamma0, (double)d->dt, (double)lpfmin);
     }
   }
-  d->t       = t0;
-  d->tprev   = t0;
-  d->started = PETSC_FALSE;
+  d->t         = t0;
+  d->tprev     = t0;
+  d->started   = PETSC_FALSE;
+  d->oscgrowth = 1;
+  d->nosc      = 0;
   PetscCall(PetscInfo(NULL, "-integrator gfmd: variant %s, dt %g, lpf %g, tau %g, tau_R %g, eta %g\n", GFMDVariants[d->variant], (double)d->dt,
                       (double)d->lpf, (double)d->tau, (double)d->tauR, (double)d->eta));
   PetscFunctionReturn(0);
@@ -241,7 +244,7 @@ static PetscErrorCode Step_GFMD(SnapIntegrator in, SnapStepInfo *info)
 {
   GFMDData    *d  = (GFMDData *)in->data;
   SnapRheology rh = d->rh;
-  PetscReal    h  = d->dt, tnew, beta = 1.0 / (1.0 + d->lpf), dumax, osc;
+  PetscReal    h = d->dt, tnew, beta = 1.0 / (1.0 + d->lpf), dumax, osc;
   PetscScalar *a, dot;
 
   PetscFunctionBegin;
@@ -313,7 +316,8 @@ static PetscErrorCode Step_GFMD(SnapIntegrator in, SnapStepInfo *info)
     const PetscReal floor = 1e-6 * d->m->czm->gc;
     const PetscBool alt   = (PetscBool)(osc < 0 && dumax > d->dumax_prev && dumax > floor);
     d->nosc               = alt ? d->nosc + 1 : 0;
-    if (d->started && dumax > floor && ((osc < 0 && dumax > d->growth * d->dumax_prev) || d->nosc >= d->osc_steps)) {
+    d->oscgrowth          = alt ? d->oscgrowth * dumax / d->dumax_prev : 1;
+    if (d->started && dumax > floor && (d->oscgrowth > d->growth || d->nosc >= d->osc_steps)) {
       info->failed = PETSC_TRUE;
       info->t = info->t_prev = d->t;
       snprintf(info->reason, sizeof(info->reason),
@@ -396,22 +400,22 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
   d->dt        = 0;
   d->lpf       = 0;
   d->growth    = 10;
-  d->osc_steps = 50;
+  d->osc_steps = 5;
   d->check     = PETSC_TRUE;
-  PetscOptionsBegin(comm, NULL, "Explicit GFMD integrator (-integrator gfmd): the paper's fixed-step scheme with lagged interfacial stress (docs/gfmd.md)",
-                    NULL);
+  PetscOptionsBegin(comm, NULL,
+                    "Explicit GFMD integrator (-integrator gfmd): the paper's fixed-step scheme with lagged interfacial stress (docs/gfmd.md)", NULL);
   PetscCall(PetscOptionsEnum("-gfmd_variant",
                              "paper: k(q)(u + tau du/dt) = sigma + tau_R dsigma/dt by forward Euler, filtered; exponential: force balance per mode "
                              "with the lagged stress, internal variables by the exact exponential update",
                              "", GFMDVariants, (PetscEnum)d->variant, (PetscEnum *)&d->variant, NULL));
-  PetscCall(PetscOptionsReal("-gfmd_dt", "Fixed time step [time]; 0: 1e-2 of the shortest physical time scale min(gc/vp, tau_R)", "", d->dt, &d->dt,
-                             NULL));
+  PetscCall(
+      PetscOptionsReal("-gfmd_dt", "Fixed time step [time]; 0: 1e-2 of the shortest physical time scale min(gc/vp, tau_R)", "", d->dt, &d->dt, NULL));
   PetscCall(PetscOptionsReal("-gfmd_lpf",
                              "Low-pass filter of the right-hand side: time constant lpf*dt, i.e. xbar += (x - xbar)/(1 + lpf) per step "
                              "[dimensionless]; 0: no filter",
                              "", d->lpf, &d->lpf, NULL));
   PetscCall(PetscOptionsReal("-gfmd_growth",
-                             "Stop as unstable when max|u_n+1 - u_n| grows by more than this factor in one step with alternating sign "
+                             "Stop as unstable when max|u_n+1 - u_n| grows by more than this factor over consecutive sign-alternating steps "
                              "[dimensionless]",
                              "", d->growth, &d->growth, NULL));
   PetscCall(PetscOptionsInt("-gfmd_osc_steps", "Stop as unstable after this many consecutive sign-alternating, growing steps", "", d->osc_steps,
@@ -424,8 +428,7 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
   PetscCheck(d->dt >= 0, comm, PETSC_ERR_USER, "option -gfmd_dt: value %g is not allowed; must be > 0 (0 = automatic)", (double)d->dt);
   PetscCheck(d->lpf >= 0, comm, PETSC_ERR_USER, "option -gfmd_lpf: value %g is not allowed; must be >= 0 (0 = no filter)", (double)d->lpf);
   PetscCheck(d->growth > 1, comm, PETSC_ERR_USER, "option -gfmd_growth: value %g is not allowed; must be > 1", (double)d->growth);
-  PetscCheck(d->osc_steps >= 2, comm, PETSC_ERR_USER, "option -gfmd_osc_steps: value %" PetscInt_FMT " is not allowed; must be >= 2",
-             d->osc_steps);
+  PetscCheck(d->osc_steps >= 2, comm, PETSC_ERR_USER, "option -gfmd_osc_steps: value %" PetscInt_FMT " is not allowed; must be >= 2", d->osc_steps);
   in->data            = d;
   in->rtol            = 0;
   in->ops.setup       = SetUp_GFMD;
