@@ -131,13 +131,17 @@ PetscErrorCode SnapModelForce(SnapModel m, PetscReal z, Vec u, PetscReal *F)
   PetscFunctionReturn(0);
 }
 
-/* Crack tips: outermost crossings of g = g_peak (the tensile-stress peak),
- * by linear interpolation between grid points, scanning the gathered gap
- * from both ends of the cell. The tip sits at the cell centre, so the contact
- * never wraps around the periodic boundary. */
-static void CrackTips(const PetscReal *g, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, PetscReal *xl, PetscReal *xr, PetscBool *contact)
+/* Crack tips: outermost crossings of g = gp (the tensile-stress peak), by
+ * linear interpolation between grid points, scanning the gathered gap from
+ * both ends of the cell. The tip sits at the cell centre, so the contact never
+ * wraps around the periodic boundary. With gdot, also the tips' speeds: the
+ * exact time derivative of the interpolation formula, the crossing cell held
+ * fixed. */
+void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, SnapCrackTipInfo *t)
 {
   PetscInt il = -1, ir = -1;
+
+  t->xl = t->xr = t->vl = t->vr = 0;
   for (PetscInt i = 0; i < N; i++)
     if (g[i] < gp) {
       il = i;
@@ -148,21 +152,18 @@ static void CrackTips(const PetscReal *g, PetscInt N, PetscReal dx, PetscReal L,
       ir = i;
       break;
     }
-  if (il < 0) {
-    *contact = PETSC_FALSE;
-    *xl = *xr = 0.0;
-    return;
-  }
-  *contact = PETSC_TRUE;
-  /* left: g[il-1] >= gp > g[il] */
-  if (il > 0) {
-    const PetscReal t = (g[il - 1] - gp) / (g[il - 1] - g[il]);
-    *xl               = -0.5 * L + ((PetscReal)(il - 1) + t) * dx;
-  } else *xl = -0.5 * L;
-  if (ir < N - 1) {
-    const PetscReal t = (gp - g[ir]) / (g[ir + 1] - g[ir]);
-    *xr               = -0.5 * L + ((PetscReal)ir + t) * dx;
-  } else *xr = 0.5 * L - dx;
+  t->contact = il < 0 ? PETSC_FALSE : PETSC_TRUE;
+  if (!t->contact) return;
+  if (il > 0) { /* g[il-1] >= gp > g[il] */
+    const PetscReal a = g[il - 1] - gp, b = g[il - 1] - g[il];
+    t->xl = -0.5 * L + ((PetscReal)(il - 1) + a / b) * dx;
+    if (gdot) t->vl = dx * (gdot[il - 1] * b - a * (gdot[il - 1] - gdot[il])) / (b * b);
+  } else t->xl = -0.5 * L;
+  if (ir < N - 1) { /* g[ir] < gp <= g[ir+1] */
+    const PetscReal a = gp - g[ir], b = g[ir + 1] - g[ir];
+    t->xr = -0.5 * L + ((PetscReal)ir + a / b) * dx;
+    if (gdot) t->vr = dx * (-gdot[ir] * b - a * (gdot[ir + 1] - gdot[ir])) / (b * b);
+  } else t->xr = 0.5 * L - dx;
 }
 
 PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables *obs)
@@ -186,7 +187,13 @@ PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables
   obs->gmin      = gmin;
   obs->separated = (gmin >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
   PetscCall(SnapSpectralGather(m->sp, m->g, m->full));
-  CrackTips(m->full, m->N, m->dx, m->L, m->czm->g_peak, &obs->x_lc, &obs->x_rc, &obs->contact);
+  {
+    SnapCrackTipInfo tips;
+    SnapCrackTips(m->full, NULL, m->N, m->dx, m->L, m->czm->g_peak, &tips);
+    obs->x_lc    = tips.xl;
+    obs->x_rc    = tips.xr;
+    obs->contact = tips.contact;
+  }
   obs->w = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
   PetscCall(SnapModelElasticStress(m, m->scene.E0, u, m->w));
   PetscCall(VecDot(m->w, u, &uKu));

@@ -60,6 +60,16 @@ typedef struct {
   PetscBool separated; /* every g >= gc: F = 0 exactly */
 } SnapObservables;
 
+/* Crack tips of a gathered gap field g (N values, grid order): the outermost
+ * crossings of g = gp, linearly interpolated; with gdot (or NULL) also their
+ * speeds dx_tip/dt. No crossing: contact = false, all values 0. */
+typedef struct {
+  PetscReal xl, xr; /* left and right tip [length] */
+  PetscReal vl, vr; /* their velocities [length/time] (0 without gdot) */
+  PetscBool contact;
+} SnapCrackTipInfo;
+void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, SnapCrackTipInfo *tips);
+
 PetscErrorCode SnapModelObserve(SnapModel model, PetscReal z, Vec u, SnapObservables *obs);
 /* Only the force (cheap: no FFT). */
 PetscErrorCode SnapModelForce(SnapModel model, PetscReal z, Vec u, PetscReal *F);

@@ -152,42 +152,17 @@ typedef struct {
   PetscBool have_max, separated;
 } Results;
 
-/* Outermost crossings of g = gp and their rates (see model.c's CrackTips for
- * the position formula; the rate is its exact time derivative with the
- * crossing cell held fixed). */
+/* Crack tips and their speeds (SnapCrackTips, model.h). */
 static void Tips(const PetscReal *g, const PetscReal *gd, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, Rec *r)
 {
-  PetscInt  il = -1, ir = -1;
-  PetscReal vl = 0, vr = 0;
+  SnapCrackTipInfo t;
 
-  for (PetscInt i = 0; i < N; i++)
-    if (g[i] < gp) {
-      il = i;
-      break;
-    }
-  for (PetscInt i = N - 1; i >= 0; i--)
-    if (g[i] < gp) {
-      ir = i;
-      break;
-    }
-  if (il < 0) {
-    r->contact = PETSC_FALSE;
-    r->xl = r->xr = r->w = r->v = 0;
-    return;
-  }
-  r->contact = PETSC_TRUE;
-  if (il > 0) {
-    const PetscReal a = g[il - 1] - gp, b = g[il - 1] - g[il], ad = gd[il - 1], bd = gd[il - 1] - gd[il];
-    r->xl = -0.5 * L + ((PetscReal)(il - 1) + a / b) * dx;
-    vl    = dx * (ad * b - a * bd) / (b * b);
-  } else r->xl = -0.5 * L;
-  if (ir < N - 1) {
-    const PetscReal a = gp - g[ir], b = g[ir + 1] - g[ir], ad = -gd[ir], bd = gd[ir + 1] - gd[ir];
-    r->xr = -0.5 * L + ((PetscReal)ir + a / b) * dx;
-    vr    = dx * (ad * b - a * bd) / (b * b);
-  } else r->xr = 0.5 * L - dx;
-  r->w = r->xr - r->xl;
-  r->v = -0.5 * (vr - vl);
+  SnapCrackTips(g, gd, N, dx, L, gp, &t);
+  r->contact = t.contact;
+  r->xl      = t.xl;
+  r->xr      = t.xr;
+  r->w       = t.contact ? t.xr - t.xl : 0.0;
+  r->v       = t.contact ? -0.5 * (t.vr - t.vl) : 0.0;
 }
 
 /* Observes the state (c->Y, c->Yd) at time t. */
