@@ -106,24 +106,35 @@ static PetscErrorCode JacobianMult(Mat J, Vec v, Vec y)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
+/* Linearisation at the gap of u: the curvature V''(g) for the Jacobian or
+ * Hessian action, and the Fourier-diagonal preconditioner with V'' replaced
+ * by its nonnegative grid mean (shift st->shift added). */
+static PetscErrorCode Linearise(SnapStatic st, Vec u)
 {
-  SnapStatic  st = (SnapStatic)ctx;
-  SnapModel   m  = st->m;
+  SnapModel   m = st->m;
   PetscScalar sum;
   PetscInt    n = SnapSpectralNumModes(m->sp);
 
   PetscFunctionBegin;
-  (void)snes;
-  (void)J;
-  (void)P;
   PetscCall(SnapModelInterface(m, st->z, u));
   PetscCall(VecCopy(m->c, st->cJ));
   PetscCall(VecSum(st->cJ, &sum));
   st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
   st->pcmult[0] = 1.0 / (st->kmult[0] + st->shift);
   for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar + st->shift);
-  if (st->dfl) PetscCall(SnapDeflationSetup(st->dfl, m->g, st->cJ, st->kmult, st->shift));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
+{
+  SnapStatic st = (SnapStatic)ctx;
+
+  PetscFunctionBegin;
+  (void)snes;
+  (void)J;
+  (void)P;
+  PetscCall(Linearise(st, u));
+  if (st->dfl) PetscCall(SnapDeflationSetup(st->dfl, st->m->g, st->cJ, st->kmult, st->shift));
   PetscFunctionReturn(0);
 }
 
@@ -210,23 +221,16 @@ static PetscErrorCode TaoHessMult(Mat H, Vec v, Vec y)
 static PetscErrorCode TaoHessian(Tao tao, Vec u, Mat H, Mat P, void *ctx)
 {
   SnapStatic  st = (SnapStatic)ctx;
-  SnapModel   m  = st->m;
   PetscScalar sum;
-  PetscInt    n = SnapSpectralNumModes(m->sp);
 
   PetscFunctionBegin;
   (void)tao;
   (void)H;
   (void)P;
-  PetscCall(VecSum(u, &sum));
+  PetscCall(VecSum(u, &sum)); /* the objective's gap uses P u */
   PetscCall(VecCopy(u, st->Pv));
-  PetscCall(VecShift(st->Pv, -PetscRealPart(sum) / (PetscReal)m->N));
-  PetscCall(SnapModelInterface(m, st->z, st->Pv));
-  PetscCall(VecCopy(m->c, st->cJ));
-  PetscCall(VecSum(st->cJ, &sum));
-  st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
-  st->pcmult[0] = 1.0 / st->kmult[0];
-  for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar);
+  PetscCall(VecShift(st->Pv, -PetscRealPart(sum) / (PetscReal)st->m->N));
+  PetscCall(Linearise(st, st->Pv));
   PetscFunctionReturn(0);
 }
 
