@@ -10,9 +10,10 @@ struct _p_SnapStatic {
   SNES             snes;
   Mat              J;
   Vec              r, uprev, cJ, tmp, y1, r1;
-  SnapDeflation    dfl; /* coarse-space correction (NULL: Fourier-diagonal only) */
-  Tao              tao; /* trust-region energy minimiser for snaps */
-  Mat              H;   /* its Hessian (shell) */
+  Vec              ubak, ubak_ptc; /* state backups of SnapStaticSolve and of the pseudo-transient loop */
+  SnapDeflation    dfl;            /* coarse-space correction (NULL: Fourier-diagonal only) */
+  Tao              tao;            /* trust-region energy minimiser for snaps */
+  Mat              H;              /* its Hessian (shell) */
   Vec              Pv;
   PetscReal        z, shift, cbar, E, atol;
   PetscReal       *kmult, *pcmult;
@@ -285,6 +286,8 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(SnapModelCreateVec(m, &st->tmp));
   PetscCall(SnapModelCreateVec(m, &st->y1));
   PetscCall(SnapModelCreateVec(m, &st->r1));
+  PetscCall(SnapModelCreateVec(m, &st->ubak));
+  PetscCall(SnapModelCreateVec(m, &st->ubak_ptc));
   if (p->coarse_p > 0) PetscCall(SnapDeflationCreate(m, p->coarse_p, &st->dfl));
   PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->J));
   PetscCall(MatShellSetOperation(st->J, MATOP_MULT, (void (*)(void))JacobianMult));
@@ -362,6 +365,8 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(VecDestroy(&(*st)->tmp));
   PetscCall(VecDestroy(&(*st)->y1));
   PetscCall(VecDestroy(&(*st)->r1));
+  PetscCall(VecDestroy(&(*st)->ubak));
+  PetscCall(VecDestroy(&(*st)->ubak_ptc));
   PetscCall(SnapDeflationDestroy(&(*st)->dfl));
   PetscCall(PetscFree2((*st)->kmult, (*st)->pcmult));
   PetscCall(PetscFree(*st));
@@ -402,12 +407,11 @@ static PetscErrorCode NewtonSolve(SnapStatic st, Vec u, PetscInt maxit, PetscBoo
 static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
 {
   PetscReal shift = st->p.ptc_shift0 * st->m->czm->kmax, dumax;
-  Vec       ubak;
+  Vec       ubak  = st->ubak_ptc; /* work vector owned by st: no allocation per snap */
   PetscBool conv;
 
   PetscFunctionBegin;
   *ok = PETSC_FALSE;
-  PetscCall(VecDuplicate(u, &ubak));
   for (PetscInt it = 0; it < 2000; it++) {
     PetscCall(VecCopy(u, st->uprev));
     st->shift = shift;
@@ -436,19 +440,17 @@ static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
     PetscCall(VecCopy(ubak, u));
   }
   st->shift = 0;
-  PetscCall(VecDestroy(&ubak));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *converged)
 {
-  Vec ubak;
+  Vec ubak = st->ubak; /* work vector owned by st: no allocation per solve */
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(st->ev_solve, 0, 0, 0, 0));
   st->z     = z;
   st->shift = 0;
-  PetscCall(VecDuplicate(u, &ubak));
   PetscCall(VecCopy(u, ubak));
   PetscCall(NewtonSolve(st, u, st->maxit, converged));
   if (!*converged) {
@@ -458,7 +460,6 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
       if (*converged) PetscCall(NewtonSolve(st, u, st->maxit, converged)); /* polish to the SNES tolerance */
     } else PetscCall(PseudoTransient(st, u, converged));
   }
-  PetscCall(VecDestroy(&ubak));
   PetscCall(PetscLogEventEnd(st->ev_solve, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
