@@ -114,3 +114,4 @@ snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # 
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)
 set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 ENVIRONMENT "${SNAPOFF_TEST_ENV}")
 snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # explicit GFMD vs IDA 1e-8: step halving, first order, Richardson
+snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused

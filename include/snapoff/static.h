@@ -18,15 +18,16 @@
 #include <snapoff/output.h>
 
 typedef struct {
-  PetscReal dz;         /* continuation step [length] (0: automatic) */
-  PetscReal ztol;       /* tolerance in z of the located maximum [length] (0: automatic) */
-  PetscReal dmax;       /* give up past this pulled distance [length] (0: automatic) */
-  PetscInt  maxsteps;   /* continuation steps at most */
-  PetscReal rtol;       /* residual tolerance relative to sigma_c */
-  PetscInt  coarse_p;   /* coarse hat half-width [grid spacings], 0: none */
-  PetscReal ptc_shift0; /* first pseudo-transient shift / kmax */
-  PetscBool snap_tao;   /* snaps by TAO energy minimisation (else pseudo-transient) */
-  PetscInt  fine_n;     /* points of the fine scan around the maximum */
+  PetscReal dz;                        /* continuation step [length] (0: automatic) */
+  PetscReal ztol;                      /* tolerance in z of the located maximum [length] (0: automatic) */
+  PetscReal dmax;                      /* give up past this pulled distance [length] (0: automatic) */
+  PetscInt  maxsteps;                  /* continuation steps at most */
+  PetscReal rtol;                      /* residual tolerance relative to sigma_c */
+  PetscInt  coarse_p;                  /* coarse hat half-width [grid spacings], 0: none */
+  PetscReal ptc_shift0;                /* first pseudo-transient shift / kmax */
+  PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
+  PetscInt  fine_n;                    /* points of the fine scan around the maximum */
+  char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */
 } SnapStaticParams;
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p);
@@ -39,8 +40,18 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st);
  * solution. converged is false only if even the pseudo-transient fallback
  * failed. */
 PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *converged);
-/* Force-free state: brings the tip into contact and adjusts z until F = 0. */
+/* Force-free state: brings the tip into contact and adjusts z until F = 0.
+ * With -static_state FILE (p->state): loaded from FILE if it exists and was
+ * made for this scene (fingerprint below), else computed and saved there. */
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0);
+/* Whether the last SnapStaticForceFree loaded its state from the cache. */
+PetscBool SnapStaticForceFreeLoaded(SnapStatic st);
+/* The cache itself (src/static/state_file.c). The fingerprint is N, L, dx, R0,
+ * the relaxed modulus, dgamma, gc, the static tolerance, the geometry and
+ * czm types; a file of another scene is a PETSC_ERR_USER error naming the
+ * first difference. found is false when the file does not exist. */
+PetscErrorCode SnapStaticStateLoad(SnapModel m, PetscReal E_relaxed, PetscReal rtol, const char *path, Vec u, PetscReal *z0, PetscBool *found);
+PetscErrorCode SnapStaticStateSave(SnapModel m, PetscReal E_relaxed, PetscReal rtol, const char *path, Vec u, PetscReal z0);
 
 typedef struct {
   PetscReal Fp_tooth;                         /* highest saw-tooth top found: golden-section maximum on the branch */

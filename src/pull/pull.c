@@ -138,6 +138,7 @@ typedef struct {
   PetscReal      vp;
   PetscBool      energy;
   PetscInt64     pairs_static; /* transform pairs spent before the pull (static solver) */
+  PetscBool      state_loaded; /* force-free state read from -static_state */
 } Ctx;
 
 /* Energy integrals of a time interval (or cumulative from t = 0). */
@@ -429,6 +430,7 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryString(s, "geometry", scene->geometry));
   PetscCall(SnapSummaryString(s, "czm", scene->czm));
   PetscCall(SnapSummaryString(s, "rheology", scene->rheology));
+  PetscCall(SnapSummaryString(s, "force_free_state", c->state_loaded ? "loaded" : "computed"));
   PetscCall(SnapSummaryReal(s, "R0", scene->R0));
   PetscCall(SnapSummaryReal(s, "L", scene->L));
   PetscCall(SnapSummaryReal(s, "dx", scene->dx));
@@ -571,6 +573,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   c.vp           = scene->vp;
   c.energy       = pp.energy;
   c.pairs_static = SnapSpectralPairs(m->sp);
+  c.state_loaded = SnapStaticForceFreeLoaded(st);
   PetscCall(VecDuplicate(Y0, &c.Y));
   PetscCall(VecDuplicate(Y0, &c.Yd));
   PetscCall(SnapModelCreateVec(m, &c.u));

@@ -39,6 +39,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryString(sum, "program", "snapoff " SNAPOFF_VERSION " (git " SNAPOFF_GIT_HASH ")"));
   PetscCall(SnapSummaryString(sum, "mode", "static"));
   PetscCall(SnapSummaryString(sum, "geometry", scene->geometry));
+  PetscCall(SnapSummaryString(sum, "force_free_state", SnapStaticForceFreeLoaded(st) ? "loaded" : "computed"));
   PetscCall(SnapSummaryReal(sum, "R0", scene->R0));
   PetscCall(SnapSummaryReal(sum, "L", scene->L));
   PetscCall(SnapSummaryReal(sum, "dx", scene->dx));

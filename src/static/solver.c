@@ -18,6 +18,7 @@ struct _p_SnapStatic {
   PetscReal        z, shift, cbar, E, atol;
   PetscReal       *kmult, *pcmult;
   PetscInt         newton, krylov, ptc_steps;
+  PetscBool        ff_loaded;          /* last force-free state came from -static_state */
   PetscInt         maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
   PetscLogEvent    ev_solve;
 };
@@ -34,6 +35,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->ptc_shift0 = 0.1;
   p->snap_tao   = PETSC_TRUE;
   p->fine_n     = 64;
+  p->state[0]   = 0;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
                              NULL, p->dz, &p->dz, NULL));
@@ -55,7 +57,12 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
+  PetscCall(PetscOptionsString("-static_state",
+                               "Force-free state cache FILE (PETSc binary): loaded if it exists and was made for this scene (N, L, dx, R0, E0, "
+                               "dgamma, gc, static_rtol, geometry, czm), else computed and saved there; E1, tau and vp do not enter",
+                               NULL, p->state, p->state, sizeof(p->state), NULL));
   PetscOptionsEnd();
+  if (p->state[0]) PetscCall(SnapCheckWritable("-static_state", p->state));
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
   PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -static_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0", p->coarse_p);
@@ -464,7 +471,21 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0);
+
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapStaticStateLoad(st->m, st->E, st->p.rtol, st->p.state, u, z0, &st->ff_loaded));
+  if (st->ff_loaded) PetscFunctionReturn(0);
+  PetscCall(ForceFreeSolve(st, u, z0));
+  PetscCall(SnapStaticStateSave(st->m, st->E, st->p.rtol, st->p.state, u, *z0));
+  PetscFunctionReturn(0);
+}
+
+PetscBool SnapStaticForceFreeLoaded(SnapStatic st) { return st->ff_loaded; }
+
+static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
 {
   SnapModel m = st->m;
   PetscReal z = 0, F, Fscale, Fb, bb;
