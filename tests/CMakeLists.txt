@@ -115,3 +115,4 @@ add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TAR
 set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 ENVIRONMENT "${SNAPOFF_TEST_ENV}")
 snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # explicit GFMD vs IDA 1e-8: step halving, first order, Richardson
 snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused
+snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
