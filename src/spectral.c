@@ -21,12 +21,12 @@ struct _p_SnapSpectral {
   PetscReal     L;
   PetscReal    *qabs;
   double       *rbuf;
-  fftw_complex *cbuf;
+  fftw_complex *cbuf, *cbuf2; /* cbuf2: second spectrum of SnapSpectralApply2 */
   fftw_plan     fwd, bwd;
   Vec           layout; /* template distributed Vec */
   Vec           full;   /* gathered copy (only when size > 1) */
   VecScatter    toall;
-  PetscInt64    pairs;
+  PetscInt64    transforms; /* single r2c or c2r transforms */
   PetscLogEvent event;
 };
 
@@ -56,9 +56,10 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
   PetscCallMPI(MPI_Comm_size(comm, &sp->size));
   PetscCall(PetscMalloc1(sp->nmodes, &sp->qabs));
   for (PetscInt k = 0; k < sp->nmodes; k++) sp->qabs[k] = 2.0 * PETSC_PI * (PetscReal)k / L;
-  sp->rbuf = (double *)fftw_malloc(sizeof(double) * (size_t)N);
-  sp->cbuf = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
-  PetscCheck(sp->rbuf && sp->cbuf, PETSC_COMM_SELF, PETSC_ERR_MEM, "FFTW could not allocate buffers for N = %" PetscInt_FMT, N);
+  sp->rbuf  = (double *)fftw_malloc(sizeof(double) * (size_t)N);
+  sp->cbuf  = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
+  sp->cbuf2 = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
+  PetscCheck(sp->rbuf && sp->cbuf && sp->cbuf2, PETSC_COMM_SELF, PETSC_ERR_MEM, "FFTW could not allocate buffers for N = %" PetscInt_FMT, N);
   /* Planner effort (-fftw_planner): FFTW_MEASURE plans run 1.2-1.9x faster
    * than FFTW_ESTIMATE ones for N = 4096..262144 (bench/bench_spectral), at a
    * planning cost of a fraction of a second, once. Rank 0 plans and its
@@ -118,6 +119,7 @@ PetscErrorCode SnapSpectralDestroy(SnapSpectral *sp)
   fftw_destroy_plan((*sp)->bwd);
   fftw_free((*sp)->rbuf);
   fftw_free((*sp)->cbuf);
+  fftw_free((*sp)->cbuf2);
   PetscCall(PetscFree((*sp)->qabs));
   PetscCall(VecDestroy(&(*sp)->layout));
   PetscCall(VecDestroy(&(*sp)->full));
@@ -135,7 +137,7 @@ PetscErrorCode SnapSpectralCreateVec(SnapSpectral sp, Vec *v)
 
 PetscInt         SnapSpectralNumModes(SnapSpectral sp) { return sp->nmodes; }
 const PetscReal *SnapSpectralAbsQ(SnapSpectral sp) { return sp->qabs; }
-PetscInt64       SnapSpectralPairs(SnapSpectral sp) { return sp->pairs; }
+PetscReal        SnapSpectralPairs(SnapSpectral sp) { return 0.5 * (PetscReal)sp->transforms; }
 PetscInt         SnapSpectralN(SnapSpectral sp) { return sp->N; }
 PetscReal        SnapSpectralL(SnapSpectral sp) { return sp->L; }
 
@@ -172,8 +174,32 @@ PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, 
   PetscCall(VecGetArray(y, &ya));
   PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
   PetscCall(VecRestoreArray(y, &ya));
-  sp->pairs++;
+  sp->transforms += 2;
   PetscCall(PetscLogFlops(5.0 * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * sp->nmodes));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, const PetscReal *m2, Vec x2, Vec y)
+{
+  PetscScalar *ya;
+  const double inv = 1.0 / (double)sp->N;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
+  /* the plans were made for rbuf -> cbuf; the second spectrum goes to cbuf2
+   * through the new-array interface (same size, same fftw_malloc alignment) */
+  PetscCall(SnapSpectralGather(sp, x2, sp->rbuf));
+  fftw_execute_dft_r2c(sp->fwd, sp->rbuf, sp->cbuf2);
+  PetscCall(SnapSpectralGather(sp, x1, sp->rbuf));
+  fftw_execute(sp->fwd);
+  for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] = (m1[k] * sp->cbuf[k] + m2[k] * sp->cbuf2[k]) * inv;
+  fftw_execute(sp->bwd);
+  PetscCall(VecGetArray(y, &ya));
+  PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
+  PetscCall(VecRestoreArray(y, &ya));
+  sp->transforms += 3;
+  PetscCall(PetscLogFlops(7.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 6.0 * sp->nmodes));
   PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -38,7 +38,7 @@ typedef struct {
   PetscInt64 jac_vecs;       /* J v */
   PetscInt64 pc_setups;
   PetscInt64 pc_solves;
-  PetscInt64 fft_pairs; /* transform pairs spent by the four operations above */
+  PetscReal  fft_pairs; /* transform pairs spent by the four operations above (single transforms / 2) */
 } SnapDAECounters;
 
 /* eta < 0 is not allowed; z(t) = z0 + vp t. */

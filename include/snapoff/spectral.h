@@ -24,10 +24,15 @@ PetscInt         SnapSpectralNumModes(SnapSpectral sp);
 const PetscReal *SnapSpectralAbsQ(SnapSpectral sp);
 /* y = F^-1 [ mult(k) F[x] ] for k = 0..N/2 (x and y may be the same Vec). */
 PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, Vec y);
+/* y = F^-1 [ m1(k) F[x1] + m2(k) F[x2] ]: two forward transforms and one
+ * inverse (1.5 pairs) where two SnapSpectralApply calls would cost 2 pairs.
+ * y may be x1 or x2. */
+PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, const PetscReal *m2, Vec x2, Vec y);
 /* Copies the whole field x (N values, in grid order) into full, on every rank. */
 PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full);
-/* Counter of transform pairs (one r2c + one c2r) applied so far. */
-PetscInt64 SnapSpectralPairs(SnapSpectral sp);
+/* Transform pairs (one r2c + one c2r) applied so far: single transforms / 2,
+ * so SnapSpectralApply2 counts 1.5. */
+PetscReal SnapSpectralPairs(SnapSpectral sp);
 /* Grid size and cell length. */
 PetscInt  SnapSpectralN(SnapSpectral sp);
 PetscReal SnapSpectralL(SnapSpectral sp);

@@ -22,6 +22,7 @@ struct _p_SnapDAE {
   Vec             S, T, cJ, tmp;
   PetscReal      *kmult; /* |q|/2, 0 at q = 0 */
   PetscReal      *dinv;  /* preconditioner multiplier at (pc_alpha, cbar) */
+  PetscReal      *dkmul; /* -dinv kmult: the internal-variable part of the preconditioner, fused */
   PetscReal       cbar, pc_alpha;
   PetscBool       dinv_valid;
   SnapDAECounters cnt;
@@ -110,7 +111,7 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(SnapModelCreateVec(m, &d->T));
   PetscCall(SnapModelCreateVec(m, &d->cJ));
   PetscCall(SnapModelCreateVec(m, &d->tmp));
-  PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->dinv));
+  PetscCall(PetscMalloc3(nm, &d->kmult, nm, &d->dinv, nm, &d->dkmul));
   d->kmult[0] = 0.0;
   for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
   *out = d;
@@ -131,7 +132,7 @@ PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
   PetscCall(VecDestroy(&d->T));
   PetscCall(VecDestroy(&d->cJ));
   PetscCall(VecDestroy(&d->tmp));
-  PetscCall(PetscFree2(d->kmult, d->dinv));
+  PetscCall(PetscFree3(d->kmult, d->dinv, d->dkmul));
   PetscCall(SnapDeflationDestroy(&d->dfl));
   PetscCall(VecDestroy(&d->cP));
   PetscCall(VecDestroy(&d->y1));
@@ -290,6 +291,7 @@ static void PCMultiplier(SnapDAE d, PetscReal alpha)
 
   d->dinv[0] = 1.0 / (alpha * d->eta + d->m->k0);
   for (PetscInt k = 1; k < nm; k++) d->dinv[k] = 1.0 / (alpha * d->eta + 0.5 * q[k] * Eeff + d->cbar);
+  for (PetscInt k = 0; k < nm; k++) d->dkmul[k] = -d->dinv[k] * d->kmult[k];
   if (d->amult) {
     d->amult[0] = d->m->k0 + alpha * d->eta;
     for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
@@ -351,16 +353,24 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
   if (!d->dinv_valid || alpha != d->pc_alpha) PCMultiplier(d, alpha);
   PetscCall(BlocksGetRead(d, r, &d->A));
   PetscCall(BlocksGetWrite(d, z, &d->C));
+  const PetscBool coarse = d->dfl && SnapDeflationSize(d->dfl) > 0 ? PETSC_TRUE : PETSC_FALSE;
   if (d->nb > 1) {
     /* rhs = r_u - K sum_i b_i r_i/(alpha tau_i - d_i) */
     PetscCall(VecSet(d->T, 0.0));
     for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->T, rh->b[i] / (alpha * rh->tau[i] - rh->d[i]), d->A.b[1 + i]));
+    if (!coarse) {
+      /* du = D^-1 (r_u - K T) in one go: F^-1[dinv F r_u - dinv kmult F T],
+       * two forward transforms and one inverse (1.5 pairs instead of 2) */
+      PetscCall(SnapSpectralApply2(m->sp, d->dinv, d->A.b[0], d->dkmul, d->T, d->C.b[0]));
+      d->cnt.fft_pairs += 1.5;
+      goto internal;
+    }
     PetscCall(SnapSpectralApply(m->sp, d->kmult, d->T, d->S));
     d->cnt.fft_pairs++;
     PetscCall(VecAYPX(d->S, -1.0, d->A.b[0]));
     rhs = d->S;
   } else rhs = d->A.b[0];
-  if (d->dfl && SnapDeflationSize(d->dfl) > 0) {
+  if (coarse) {
     /* two-level: y1 = Z (Z^T A Z)^-1 Z^T rhs, du = y1 + D^-1 (rhs - A y1) */
     PetscCall(SnapDeflationApply(d->dfl, rhs, d->y1));
     PetscCall(SchurApply(d, d->y1, d->r1));
@@ -369,6 +379,7 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
     PetscCall(VecAXPY(d->C.b[0], 1.0, d->y1));
   } else PetscCall(SnapSpectralApply(m->sp, d->dinv, rhs, d->C.b[0]));
   d->cnt.fft_pairs++;
+internal:
   for (PetscInt i = 0; i < d->nb - 1; i++) {
     Vec zw = d->C.b[1 + i];
     PetscCall(VecWAXPY(zw, rh->c[i], d->C.b[0], d->A.b[1 + i]));

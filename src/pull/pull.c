@@ -137,7 +137,7 @@ typedef struct {
   PetscReal     *gfull, *gdfull;
   PetscReal      vp;
   PetscBool      energy;
-  PetscInt64     pairs_static; /* transform pairs spent before the pull (static solver) */
+  PetscReal      pairs_static; /* transform pairs spent before the pull (static solver) */
   PetscBool      state_loaded; /* force-free state read from -static_state */
 } Ctx;
 
@@ -414,7 +414,7 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   SnapIntegratorStats is;
   SnapDAECounters     dc;
   PetscReal           Fth, bth;
-  PetscInt64          pairs = SnapSpectralPairs(c->m->sp);
+  PetscReal           pairs = SnapSpectralPairs(c->m->sp);
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(&is, sizeof(is)));
@@ -497,10 +497,10 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryInt(s, "jac_vecs", dc.jac_vecs));
   PetscCall(SnapSummaryInt(s, "pc_setups", dc.pc_setups));
   PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
-  PetscCall(SnapSummaryInt(s, "fft_pairs", pairs));
-  PetscCall(SnapSummaryInt(s, "fft_pairs_dae", dc.fft_pairs));
-  PetscCall(SnapSummaryInt(s, "fft_pairs_static", c->pairs_static));
-  PetscCall(SnapSummaryInt(s, "fft_pairs_pull", pairs - c->pairs_static));
+  PetscCall(SnapSummaryReal(s, "fft_pairs", pairs));
+  PetscCall(SnapSummaryReal(s, "fft_pairs_dae", dc.fft_pairs));
+  PetscCall(SnapSummaryReal(s, "fft_pairs_static", c->pairs_static));
+  PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - c->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));

@@ -207,7 +207,8 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
     PetscCall(SnapDAEGetCounters(dae, &c0));
     PetscCall(SnapDAEPCApply(dae, alpha, Jv, z));
     PetscCall(SnapDAEGetCounters(dae, &c1));
-    SNAP_CHECK(c1.fft_pairs - c0.fft_pairs == (rh->m > 0 ? 2 : 1), "%s: PC used %d FFT pairs", rheo, (int)(c1.fft_pairs - c0.fft_pairs));
+    /* with internal variables: two forward transforms and one inverse (SnapSpectralApply2) */
+    SNAP_CHECK(c1.fft_pairs - c0.fft_pairs == (rh->m > 0 ? 1.5 : 1), "%s: PC used %g FFT pairs", rheo, (double)(c1.fft_pairs - c0.fft_pairs));
     PetscCall(VecNorm(v, NORM_2, &nrm));
     PetscCall(VecAXPY(z, -1.0, v));
     PetscCall(VecNorm(z, NORM_2, &err));

@@ -52,7 +52,7 @@ static PetscErrorCode TestSpectral(void)
   SnapSpectral    sp;
   PetscReal       mult[N / 2 + 1], d, nx;
   Vec             x, y, acc;
-  PetscInt64      pairs = 0;
+  PetscReal       pairs = 0; /* SnapSpectralApply counts 1, SnapSpectralApply2 1.5 */
   const PetscInt  ns[]  = {0, 1, 2, 3, 7, 16, 31, 32};
 
   PetscFunctionBegin;
@@ -61,7 +61,7 @@ static PetscErrorCode TestSpectral(void)
   SNAP_CHECK(SnapSpectralL(sp) == L, "SnapSpectralL = %g", (double)SnapSpectralL(sp));
   SNAP_CHECK(SnapSpectralNumModes(sp) == N / 2 + 1, "SnapSpectralNumModes = %d, expected N/2+1 = %d", (int)SnapSpectralNumModes(sp),
              (int)(N / 2 + 1));
-  SNAP_CHECK(SnapSpectralPairs(sp) == 0, "pair counter starts at %lld", (long long)SnapSpectralPairs(sp));
+  SNAP_CHECK(SnapSpectralPairs(sp) == 0, "pair counter starts at %g", (double)SnapSpectralPairs(sp));
   for (PetscInt k = 0; k <= N / 2; k++) SNAP_CHECK_CLOSE(SnapSpectralAbsQ(sp)[k], 2.0 * PETSC_PI * k / L, 1e-15, 0, "|q_%d| = 2 pi k/L", (int)k);
   mult[0] = m0; /* the mean mode gets mult[0], whatever it is */
   for (PetscInt k = 1; k <= N / 2; k++) mult[k] = 0.5 * E * (2.0 * PETSC_PI * (PetscReal)k / L);
@@ -88,7 +88,7 @@ static PetscErrorCode TestSpectral(void)
       PetscCall(MaxDiffScaled(y, mult[n], x, &d));
       SNAP_CHECK(d <= 1e-12 * mult[n] * nx, "%s(2 pi %d x/L): max |y - m(n) x| = %.3g > 1e-12 m(n) max|x| = %.3g", s ? "sin" : "cos", (int)n,
                  (double)d, (double)(1e-12 * mult[n] * nx));
-      SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %lld after %lld applications", (long long)SnapSpectralPairs(sp), (long long)pairs);
+      SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs", (double)SnapSpectralPairs(sp), (double)pairs);
     }
   }
 
@@ -118,8 +118,36 @@ static PetscErrorCode TestSpectral(void)
     PetscCall(VecNorm(want, NORM_INFINITY, &nw));
     PetscCall(MaxDiffScaled(acc, 1.0, want, &d));
     SNAP_CHECK(d <= 1e-12 * nw, "sum of modes: max |y - sum m(n) x_n| = %.3g > 1e-12 max|want| = %.3g", (double)d, (double)(1e-12 * nw));
-    SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %lld after %lld applications", (long long)SnapSpectralPairs(sp), (long long)pairs);
+    SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs", (double)SnapSpectralPairs(sp), (double)pairs);
     PetscCall(VecDestroy(&mode));
+    PetscCall(VecDestroy(&want));
+  }
+
+  /* ---- fused y = F^-1[m1 F x1 + m2 F x2] on single modes, also in place
+   * (y = x1, y = x2): expected m1(n1) x1 + m2(n2) x2 exactly (analytic) */
+  {
+    PetscReal m2[N / 2 + 1];
+    Vec       x2, want;
+    PetscReal nw;
+    for (PetscInt k = 0; k <= N / 2; k++) m2[k] = -0.7 * mult[k] + 0.3;
+    PetscCall(VecDuplicate(x, &x2));
+    PetscCall(VecDuplicate(x, &want));
+    for (int place = 0; place < 3; place++) {
+      const PetscInt n1 = 5, n2 = place == 1 ? 5 : 12;
+      PetscCall(FillMode(x, N, n1, PETSC_FALSE, 1.1));
+      PetscCall(FillMode(x2, N, n2, PETSC_TRUE, -0.4));
+      PetscCall(VecCopy(x, want));
+      PetscCall(VecScale(want, mult[n1]));
+      PetscCall(VecAXPY(want, m2[n2], x2));
+      PetscCall(SnapSpectralApply2(sp, mult, x, m2, x2, place == 0 ? y : (place == 1 ? x : x2)));
+      pairs += 1.5;
+      PetscCall(VecNorm(want, NORM_INFINITY, &nw));
+      PetscCall(MaxDiffScaled(place == 0 ? y : (place == 1 ? x : x2), 1.0, want, &d));
+      SNAP_CHECK(d <= 1e-12 * nw, "SnapSpectralApply2 (output %s): max |y - m1 x1 - m2 x2| = %.3g > 1e-12 max|want|",
+                 place == 0 ? "separate" : (place == 1 ? "= x1" : "= x2"), (double)d);
+      SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs (Apply2 counts 1.5)", (double)SnapSpectralPairs(sp), (double)pairs);
+    }
+    PetscCall(VecDestroy(&x2));
     PetscCall(VecDestroy(&want));
   }
 
