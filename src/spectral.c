@@ -160,9 +160,25 @@ PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, Vec y)
+/* Common tail of the applications: inverse transform of cbuf, this rank's
+ * part of the result into y, counters and log (ntrans transforms in all). */
+static PetscErrorCode InverseToVec(SnapSpectral sp, Vec y, PetscInt ntrans)
 {
   PetscScalar *ya;
+
+  PetscFunctionBegin;
+  fftw_execute(sp->bwd);
+  PetscCall(VecGetArray(y, &ya));
+  PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
+  PetscCall(VecRestoreArray(y, &ya));
+  sp->transforms += ntrans;
+  PetscCall(PetscLogFlops(2.5 * ntrans * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * (ntrans - 1) * sp->nmodes));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, Vec y)
+{
   const double inv = 1.0 / (double)sp->N;
 
   PetscFunctionBegin;
@@ -170,19 +186,12 @@ PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, 
   PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
   fftw_execute(sp->fwd);
   for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] *= mult[k] * inv;
-  fftw_execute(sp->bwd);
-  PetscCall(VecGetArray(y, &ya));
-  PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
-  PetscCall(VecRestoreArray(y, &ya));
-  sp->transforms += 2;
-  PetscCall(PetscLogFlops(5.0 * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * sp->nmodes));
-  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscCall(InverseToVec(sp, y, 2));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, const PetscReal *m2, Vec x2, Vec y)
 {
-  PetscScalar *ya;
   const double inv = 1.0 / (double)sp->N;
 
   PetscFunctionBegin;
@@ -194,12 +203,6 @@ PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, 
   PetscCall(SnapSpectralGather(sp, x1, sp->rbuf));
   fftw_execute(sp->fwd);
   for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] = (m1[k] * sp->cbuf[k] + m2[k] * sp->cbuf2[k]) * inv;
-  fftw_execute(sp->bwd);
-  PetscCall(VecGetArray(y, &ya));
-  PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
-  PetscCall(VecRestoreArray(y, &ya));
-  sp->transforms += 3;
-  PetscCall(PetscLogFlops(7.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 6.0 * sp->nmodes));
-  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscCall(InverseToVec(sp, y, 3));
   PetscFunctionReturn(0);
 }
