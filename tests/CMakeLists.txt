@@ -93,6 +93,12 @@ snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
 snapoff_integration_test(static_R1 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 1 0.005)
 snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015)
 snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001)
+# The same tolerance on the grid halved (dx = 1/2048, gc held fixed, N = 65536,
+# about 4 min): at dx = 1/1024 static_R8 misses 0.15 % by the discretisation
+# error (+0.161 %, order ~2.7 in dx); at 1/2048 +0.024 % was measured
+# (docs/validation.md section 1). Both are kept: this one shows the solver
+# converges to the continuum value, static_R8 what the spec's grid gives.
+snapoff_integration_test(static_R8_dx2048 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015 -dx 0.00048828125)
 # Order of convergence of F_p(0) in dx (gc fixed): convergence study 1/256..1/1024.
 snapoff_integration_test(static_convergence static_convergence.sh LABELS static TIMEOUT 900)
 
