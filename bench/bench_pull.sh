@@ -14,7 +14,10 @@
 # static solver's pairs are not included), Fp, W.
 #
 # Usage: bench/bench_pull.sh SNAPOFF_BINARY SOURCE_DIR [-r "1 8"] [-v "0.01 1"]
-#                            [-o OUTDIR] [-- extra snapoff options]
+#                            [-o OUTDIR] [-s STATEDIR] [-- extra snapoff options]
+# -s STATEDIR: cache the force-free state of each scene in
+# STATEDIR/forcefree_R<R0>.bin (-static_state): the first run of a scene
+# computes it (its static_s is the solve), later runs load it (static_s ~ 0).
 # Defaults: -r "1 8" (R0 = 64: add -r "1 8 64"; its N = 262144), -v "0.01 1",
 # OUTDIR a temporary folder (removed at the end).
 set -euo pipefail
@@ -24,12 +27,14 @@ shift 2
 r0s="1 8"
 vps="0.01 1"
 out=""
+statedir=""
 extra=()
 while [[ $# -gt 0 ]]; do
   case $1 in
     -r) r0s=$2; shift 2 ;;
     -v) vps=$2; shift 2 ;;
     -o) out=$2; shift 2 ;;
+    -s) statedir=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
     *) echo "bench_pull.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -47,7 +52,9 @@ for r0 in $r0s; do
   for vp in $vps; do
     js=$out/R${r0}_vp${vp}.json
     rc=0
-    "$exe" -options_file "$src/options/cylinder-R${r0}.opts" -mode pull -vp "$vp" -quiet -summary "$js" "${extra[@]}" \
+    state=()
+    if [[ -n $statedir ]]; then mkdir -p "$statedir"; state=(-static_state "$statedir/forcefree_R${r0}.bin"); fi
+    "$exe" -options_file "$src/options/cylinder-R${r0}.opts" -mode pull -vp "$vp" -quiet -summary "$js" "${state[@]}" "${extra[@]}" \
       > "$out/R${r0}_vp${vp}.out" 2> "$out/R${r0}_vp${vp}.err" || rc=$?
     python3 - "$js" "$r0" "$vp" "$rc" "$out/R${r0}_vp${vp}.err" <<'PY'
 import json, os, sys
