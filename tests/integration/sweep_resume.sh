@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# scripts/sweep.sh (docs/sweeps.md): a sweep collects what the single runs
+# give, resumes without redoing finished points, and two sweeps can share one
+# output folder. Scene: options/cylinder-R1.opts at dx = 1/512 (-x, g_c held
+# fixed), E1/E0 = 100, v_p = 0.1, 1, 10 (each run about 1 s).
+#
+# Expected values and why:
+#  1. Collection = the runs: F_p, W and d_max of sweep.csv equal those of a
+#     separate direct `snapoff -mode pull` run at v_p = 1 (second method: no
+#     sweep machinery) to 1e-5 relative. Not bit-identical: FFTW_MEASURE may
+#     pick other plans, so the adaptive steps differ at round-off level and
+#     the results at the integrator's tolerance (rtol 1e-6). F_p/F_p(0) equals
+#     F_p / (Fp of static.json) to 1e-8 (printed with 8 digits).
+#  2. Every point separated, sweep.csv has one row per point and the
+#     documented columns; the kept series (-k 1) and snapshots (-p 1) exist;
+#     the force-free state is cached (forcefree.bin) and loaded by the points
+#     run after the first.
+#  3. Resume: a second call runs nothing ("0 to run") and leaves every
+#     summary untouched (same mtime); after deleting one summary, leaving a
+#     stale .tmp of it and marking another "failed", exactly those 2 points
+#     rerun and the third stays untouched.
+#  4. Sharing: while another process holds the lock of a point
+#     (flock vp_<vp>.lock), a sweep skips it and does not write its summary.
+# Cost: about 10 runs of 1-2 s.
+# Usage: sweep_resume.sh SNAPOFF_BINARY SOURCE_DIR
+set -euo pipefail
+exe=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+sw="$src/scripts/sweep.sh"
+opts="$src/options/cylinder-R1.opts"
+x="-dx 0.001953125"
+out=$tmp/sw
+fail=0
+ok() { echo "ok   $*"; }
+bad() { echo "FAIL $*"; fail=1; }
+
+# 1 + 2: fresh sweep, and a direct run
+bash "$sw" -j 2 -b "$exe" -x "$x" -k 1 -p 1 "$opts" 100 0.1,1,10 "$out" 2>"$tmp/e1"
+# shellcheck disable=SC2086  # $x is two words on purpose
+"$exe" -options_file "$opts" $x -mode pull -E1 100 -vp 1 -summary "$tmp/direct.json" -quiet
+python3 - "$out" "$tmp/direct.json" <<'PY' || fail=1
+import json, os, sys
+out, direct = sys.argv[1:3]
+fail = 0
+def check(cond, msg):
+    global fail
+    print(("ok   " if cond else "FAIL ") + msg)
+    fail |= not cond
+lines = [l for l in open(os.path.join(out, "sweep.csv")) if not l.startswith("#")]
+hdr = lines[0].strip().split(",")
+want = ("vp,Fp,Fp_over_Fp0,v_at_max,w_at_max,d_max,W,steps,wall_s,status,sigma_c_w,rejected_steps,"
+        "newton_iters,krylov_iters,residual_evals,fft_pairs,fft_pairs_pull,wall_static_s,cpu_s,proc_wall_s").split(",")
+check(hdr == want, "sweep.csv columns: %s" % ",".join(hdr))
+rows = [dict(zip(hdr, l.strip().split(","))) for l in lines[1:]]
+check([r["vp"] for r in rows] == ["0.1", "1", "10"], "one row per point, sorted: %s" % [r["vp"] for r in rows])
+check(all(r["status"] == "separated" for r in rows), "every point separated")
+check(all(int(r["steps"]) > 0 and int(r["fft_pairs"]) > 0 and int(r["residual_evals"]) > 0 for r in rows),
+      "solver counts present")
+fp0 = json.load(open(os.path.join(out, "static.json")))["Fp"]
+d = json.load(open(direct))
+r1 = [r for r in rows if r["vp"] == "1"][0]
+for k in ("Fp", "W", "d_max"):
+    rel = abs(float(r1[k]) / d[k] - 1)
+    check(rel < 1e-5, "v_p = 1: %s sweep %s, direct run %.10g (rel. diff %.2g < 1e-5)" % (k, r1[k], d[k], rel))
+rel = max(abs(float(r["Fp_over_Fp0"]) / (float(r["Fp"]) / fp0) - 1) for r in rows)
+check(rel < 1e-8, "Fp_over_Fp0 = Fp/Fp0(static.json) (max rel. diff %.2g)" % rel)
+for f in ("vp_1.csv", "vp_1_snap_t0.csv", "vp_1_snap_tmax.csv", "vp_1_snap_rup.csv", "forcefree.bin"):
+    check(os.path.getsize(os.path.join(out, f)) > 0, "%s written" % f)
+check(not os.path.exists(os.path.join(out, "vp_0.1.csv")), "no series where none was asked for")
+src = [json.load(open(os.path.join(out, "vp_%s.json" % v))).get("force_free_state") for v in ("0.1", "1", "10")]
+check(src.count("computed") == 1 and src.count("loaded") == 2, "force-free state computed once, loaded twice: %s" % src)
+sys.exit(fail)
+PY
+
+# 3: resume
+stamp() { stat -c %Y.%y "$out"/vp_0.1.json "$out"/vp_1.json "$out"/vp_10.json; }
+s0=$(stamp)
+sleep 1
+bash "$sw" -j 2 -b "$exe" -x "$x" -k 1 -p 1 "$opts" 100 0.1,1,10 "$out" 2>"$tmp/e2"
+if grep -q "3 points, 0 to run" "$tmp/e2" && [[ "$(stamp)" == "$s0" ]]; then
+  ok "rerun: 0 to run, summaries untouched"
+else
+  bad "rerun redid work: $(grep 'to run' "$tmp/e2")"
+fi
+m10=$(stat -c %y "$out/vp_10.json")
+rm "$out/vp_1.json"
+echo '{"status": "runn' > "$out/vp_1.json.tmp"          # a killed run's leftover
+python3 -c 'import json,sys; p=sys.argv[1]; s=json.load(open(p)); s["status"]="failed"; json.dump(s, open(p, "w"))' "$out/vp_0.1.json"
+bash "$sw" -j 2 -b "$exe" -x "$x" -k 1 -p 1 "$opts" 100 0.1,1,10 "$out" 2>"$tmp/e3"
+st=$(python3 -c 'import json,sys; print(" ".join(json.load(open(sys.argv[1]+"/vp_%s.json" % v))["status"] for v in ("0.1","1","10")))' "$out")
+if grep -q "3 points, 2 to run" "$tmp/e3" && [[ "$(stat -c %y "$out/vp_10.json")" == "$m10" ]] &&
+   [[ "$st" == "separated separated separated" ]] && [[ ! -e "$out/vp_1.json.tmp" ]]; then
+  ok "interrupted/failed points rerun (2 to run), the finished one untouched, all separated"
+else
+  bad "resume after interruption: $(grep 'to run' "$tmp/e3"), status: $st"
+fi
+
+# 4: a point locked by another process is skipped
+rm "$out/vp_10.json"
+flock "$out/vp_10.lock" sleep 30 &
+holder=$!
+sleep 0.5
+bash "$sw" -j 2 -b "$exe" -x "$x" "$opts" 100 10 "$out" 2>"$tmp/e4"
+kill "$holder" 2>/dev/null || true
+wait "$holder" 2>/dev/null || true
+if grep -q "vp=10 is being run by another sweep, skipped" "$tmp/e4" && [[ ! -e "$out/vp_10.json" ]]; then
+  ok "locked point skipped, not written"
+else
+  bad "locked point: $(cat "$tmp/e4")"
+fi
+exit $fail
