@@ -7,10 +7,13 @@
 # Expected values and why:
 #  1. Collection = the runs: F_p, W and d_max of sweep.csv equal those of a
 #     separate direct `snapoff -mode pull` run at v_p = 1 (second method: no
-#     sweep machinery) to 1e-5 relative. Not bit-identical: FFTW_MEASURE may
-#     pick other plans, so the adaptive steps differ at round-off level and
-#     the results at the integrator's tolerance (rtol 1e-6). F_p/F_p(0) equals
-#     F_p / (Fp of static.json) to 1e-8 (printed with 8 digits).
+#     sweep machinery) up to the printed digits of sweep.csv (1e-9 for F_p,
+#     1e-7 for W and d_max): both use deterministic FFTW plans
+#     (-fftw_measure 0; with FFTW_MEASURE other plans change the adaptive
+#     steps at round-off level and the results by up to ~1e-5) and the loaded
+#     force-free state is the computed one bit for bit (static_state.sh).
+#     F_p/F_p(0) equals F_p / (Fp of static.json) to 1e-7 (the ratio is
+#     printed with 8 significant digits: rounding up to 5e-8 relative).
 #  2. Every point separated, sweep.csv has one row per point and the
 #     documented columns; the kept series (-k 1) and snapshots (-p 1) exist;
 #     the force-free state is cached (forcefree.bin) and loaded by the points
@@ -30,7 +33,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 sw="$src/scripts/sweep.sh"
 opts="$src/options/cylinder-R1.opts"
-x="-dx 0.001953125"
+x="-dx 0.001953125 -fftw_measure 0"
 out=$tmp/sw
 fail=0
 ok() { echo "ok   $*"; }
@@ -63,9 +66,10 @@ d = json.load(open(direct))
 r1 = [r for r in rows if r["vp"] == "1"][0]
 for k in ("Fp", "W", "d_max"):
     rel = abs(float(r1[k]) / d[k] - 1)
-    check(rel < 1e-5, "v_p = 1: %s sweep %s, direct run %.10g (rel. diff %.2g < 1e-5)" % (k, r1[k], d[k], rel))
+    tol = 1e-9 if k == "Fp" else 1e-7   # sweep.csv prints Fp with 10, W and d_max with 8 significant digits
+    check(rel < tol, "v_p = 1: %s sweep %s, direct run %.10g (rel. diff %.2g < %g)" % (k, r1[k], d[k], rel, tol))
 rel = max(abs(float(r["Fp_over_Fp0"]) / (float(r["Fp"]) / fp0) - 1) for r in rows)
-check(rel < 1e-8, "Fp_over_Fp0 = Fp/Fp0(static.json) (max rel. diff %.2g)" % rel)
+check(rel < 1e-7, "Fp_over_Fp0 = Fp/Fp0(static.json) (max rel. diff %.2g)" % rel)
 for f in ("vp_1.csv", "vp_1_snap_t0.csv", "vp_1_snap_tmax.csv", "vp_1_snap_rup.csv", "forcefree.bin"):
     check(os.path.getsize(os.path.join(out, f)) > 0, "%s written" % f)
 check(not os.path.exists(os.path.join(out, "vp_0.1.csv")), "no series where none was asked for")
