@@ -317,7 +317,10 @@ static PetscErrorCode Step_GFMD(SnapIntegrator in, SnapStepInfo *info)
     const PetscBool alt   = (PetscBool)(osc < 0 && dumax > d->dumax_prev && dumax > floor);
     d->nosc               = alt ? d->nosc + 1 : 0;
     d->oscgrowth          = alt ? d->oscgrowth * dumax / d->dumax_prev : 1;
-    if (d->started && dumax > floor && (d->oscgrowth > d->growth || d->nosc >= d->osc_steps)) {
+    /* the growth criterion needs two consecutive alternations: a single sign
+     * flip with a large jump happens in the first steps of a stable run
+     * (start-up transient of the filter), an instability keeps alternating */
+    if (d->started && dumax > floor && ((d->nosc >= 2 && d->oscgrowth > d->growth) || d->nosc >= d->osc_steps)) {
       info->failed = PETSC_TRUE;
       info->t = info->t_prev = d->t;
       snprintf(info->reason, sizeof(info->reason),
@@ -415,8 +418,8 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
                              "[dimensionless]; 0: no filter",
                              "", d->lpf, &d->lpf, NULL));
   PetscCall(PetscOptionsReal("-gfmd_growth",
-                             "Stop as unstable when max|u_n+1 - u_n| grows by more than this factor over consecutive sign-alternating steps "
-                             "[dimensionless]",
+                             "Stop as unstable when max|u_n+1 - u_n| grows by more than this factor over two or more consecutive sign-alternating "
+                             "steps [dimensionless]",
                              "", d->growth, &d->growth, NULL));
   PetscCall(PetscOptionsInt("-gfmd_osc_steps", "Stop as unstable after this many consecutive sign-alternating, growing steps", "", d->osc_steps,
                             &d->osc_steps, NULL));
