@@ -124,3 +124,6 @@ snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
 snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU
+# --- issue 4: adaptive-tolerance regression (stored reference tests/regression/pull_R1_vp0.1.ref) and the extremes
+snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %
+snapoff_integration_test(extremes extremes.sh LABELS long NP 2 TIMEOUT 3600)  # E1/E0 1e4, vp 1e-4/100, rtol 1e-2/1e-10: implicit separate, explicit separate or stop with the stability message
