@@ -49,7 +49,9 @@ PetscBool SnapStaticForceFreeLoaded(SnapStatic st);
 /* The cache itself (src/static/state_file.c). The fingerprint is N, L, dx, R0,
  * the relaxed modulus, dgamma, gc, the static tolerance, the geometry and
  * czm types; a file of another scene is a PETSC_ERR_USER error naming the
- * first difference. found is false when the file does not exist. */
+ * first difference. found is false when the file does not exist. With u = NULL
+ * only the header is read and checked (SnapStaticCreate does this, so that a
+ * wrong file is refused before any output file is opened). */
 PetscErrorCode SnapStaticStateLoad(SnapModel m, PetscReal E_relaxed, PetscReal rtol, const char *path, Vec u, PetscReal *z0, PetscBool *found);
 PetscErrorCode SnapStaticStateSave(SnapModel m, PetscReal E_relaxed, PetscReal rtol, const char *path, Vec u, PetscReal z0);
 

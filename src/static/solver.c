@@ -283,6 +283,11 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   st->m = m;
   st->p = *p;
   st->E = m->rheo->E_relaxed;
+  if (p->state[0]) { /* a cache of another scene is refused now, before any output file is opened */
+    PetscReal z0;
+    PetscBool found;
+    PetscCall(SnapStaticStateLoad(m, st->E, p->rtol, p->state, NULL, &z0, &found));
+  }
   /* 2-norm of the residual over N points: RMS tolerance times sqrt(N) */
   st->atol = p->rtol * m->czm->sigma_c * PetscSqrtReal((PetscReal)m->N);
   PetscCall(PetscMalloc2(nmodes, &st->kmult, nmodes, &st->pcmult));

@@ -98,7 +98,7 @@ PetscErrorCode SnapStaticStateLoad(SnapModel m, PetscReal E_relaxed, PetscReal r
   PetscCheck(!strcmp(names + SNAP_STATE_NAME, m->czm->type), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_state: '%s' holds the force-free state of another scene (czm %s there, %s here); remove it or name another file", path,
              names + SNAP_STATE_NAME, m->czm->type);
-  PetscCall(VecLoad(u, v));
+  if (u) PetscCall(VecLoad(u, v)); /* u = NULL: only the header is checked */
   PetscCall(PetscViewerDestroy(&v));
   *z0    = hdr[11];
   *found = PETSC_TRUE;

@@ -5,7 +5,8 @@
 # a loaded state is the computed one bit for bit, so F_p, W, z0 of the pull
 # and of the static pull-off must be identical; a file of another scene
 # (other gc, other R0) and a file that is not a state are refused with one
-# stderr line naming -static_state, before the summary is written.
+# stderr line naming -static_state, before the summary is written and
+# before an earlier -output file is touched.
 # Cost: a few seconds (R0 = 1 on dx = 1/512).
 # Usage: static_state.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
@@ -46,11 +47,12 @@ refuse() {
   local what=$1
   shift
   rm -f out.json
-  if "$exe" "${base[@]}" "$@" -summary out.json >out.txt 2>err.txt; then
+  echo "earlier output" >out.csv
+  if "$exe" "${base[@]}" "$@" -summary out.json -output out.csv >out.txt 2>err.txt; then
     echo "FAIL $what: exit status 0"
     exit 1
   fi
-  if [[ $(wc -l <err.txt) -ne 1 ]] || ! grep -q -- "-static_state" err.txt || [[ -e out.json ]]; then
+  if [[ $(wc -l <err.txt) -ne 1 ]] || ! grep -q -- "-static_state" err.txt || [[ -e out.json ]] || [[ "$(cat out.csv)" != "earlier output" ]]; then
     echo "FAIL $what: stderr:"
     cat err.txt
     exit 1
