@@ -127,3 +127,4 @@ snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIM
 # --- issue 4: adaptive-tolerance regression (stored reference tests/regression/pull_R1_vp0.1.ref) and the extremes
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %
 snapoff_integration_test(extremes extremes.sh LABELS long NP 2 TIMEOUT 3600)  # E1/E0 1e4, vp 1e-4/100, rtol 1e-2/1e-10: implicit separate, explicit separate or stop with the stability message
+snapoff_integration_test(regression_tol_reference regression_tol.sh LABELS pull long TIMEOUT 1800 ARGS ida reference)  # re-runs the stored reference (IDA 1e-12) and its TSBDF5 check to 1e-8
