@@ -39,6 +39,7 @@
 #include <string.h>
 
 #define TSI_MAXNODES 8
+#define TSI_KSP_MAX_IT 50 /* default Krylov cap per linear solve (see SetUp_TS) */
 
 typedef enum { TSI_DENSE_AUTO, TSI_DENSE_TS, TSI_DENSE_LAGRANGE } TSIDense;
 static const char *const TSIDenseTypes[] = {"auto", "ts", "lagrange", "TSIDense", "TSI_DENSE_", NULL};
@@ -322,6 +323,13 @@ static PetscErrorCode SetUp_TS(SnapIntegrator in, SnapDAE dae, PetscReal t0, Vec
   PetscCall(SNESSetTolerances(snes, snes_atol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
   PetscCall(SNESGetKSP(snes, &ksp));
   PetscCall(KSPSetType(ksp, KSPGMRES));
+  /* Krylov cap (as IDA's -ida_maxl 30 without restarts): with the long steps
+   * a loose -ts_rtol allows, the Fourier-diagonal preconditioner is poor and
+   * uncapped GMRES ground on (TS, rtol 1e-2, v_p 1e-4: 620 iterations per
+   * Newton iteration, 157 s CPU); a capped solve that fails fails the SNES
+   * solve and TSAdapt shrinks the step (8.3 s, same accuracy;
+   * docs/robustness.md section 3). -ksp_max_it overrides. */
+  PetscCall(KSPSetTolerances(ksp, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, TSI_KSP_MAX_IT));
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCSHELL));
   PetscCall(PCShellSetContext(pc, d));
@@ -487,7 +495,7 @@ PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator in)
   PetscOptionsBegin(
       comm, NULL,
       "PETSc TS integrator (-integrator ts): TSBDF order 2 by default; every -ts_*, -ts_adapt_*, -snes_*, -ksp_* option applies (defaults: -ts_rtol "
-      "1e-6, -ts_atol rtol * gc [length], -ts_dt 1e-3 of the shortest physical time scale [time], -ts_max_reject 20)",
+      "1e-6, -ts_atol rtol * gc [length], -ts_dt 1e-3 of the shortest physical time scale [time], -ts_max_reject 20, -ksp_max_it 50)",
       NULL);
   PetscCall(PetscOptionsEnum("-tsi_dense",
                              "Dense output: auto (TSInterpolate if the TS type has it, else lagrange), ts (TSInterpolate), lagrange (polynomial "
