@@ -396,8 +396,10 @@ for R0, E1 in ((1, 100), (1, 1000), (1, 10), (8, 100), (64, 100)):
     mono = all(b > a for a, b in zip(fps, fps[1:]))
     mid = [x for x in devs if x[0] <= 1.0]
     lines = [
-        "W maximal at v_p = %s (W = %.5f); W = %.5f at v_p = %s, %.5f at v_p = %s; static W = %.5f"
-        % (wmax[1], wmax[0], W[0][0], W[0][1], W[-1][0], W[-1][1], st.get("W_static", float("nan"))),
+        "W maximal at v_p = %s (W = %.5f); W = %.5f at v_p = %s, %.5f at v_p = %s; static W = %s"
+        % (wmax[1], wmax[0], W[0][0], W[0][1], W[-1][0], W[-1][1],
+           # a static run started near the maximum (-static_start near_max) has no W_static
+           "%.5f" % st["W_static"] if "W_static" in st else "not computed (static run started near the maximum)"),
         "F_p increases monotonically with v_p: %s" % ("yes" if mono else "NO"),
         "largest v_p = %s: F_p/F_p(0) = %.4f, G/G0 = (F_p/F_p(0))^(3/2) = %.2f = %.3f E1/E0 (PB plateaus: G/G0 = E1/E0 = %g, F_p/F_p(0) = (E1/E0)^(2/3) = %.3f)"
         % (ok[-1]["vp"], float(ok[-1]["Fp_over_Fp0"]), float(ok[-1]["Fp_over_Fp0"]) ** 1.5,

@@ -10,11 +10,14 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   PetscFunctionBegin;
   PetscCall(PetscNew(&m));
   m->scene = *scene;
-  m->N     = scene->N;
+  m->Nside = scene->N;
   m->dx    = scene->dx;
   m->L     = scene->L;
-  PetscCall(SnapSpectralCreate(PETSC_COMM_WORLD, m->N, m->L, &m->sp));
   PetscCall(SnapGeometryCreate(scene->geometry, scene->R0, &m->geo));
+  m->dim = m->geo->dim;
+  PetscCall(SnapSpectralCreateDim(PETSC_COMM_WORLD, m->dim, m->Nside, m->L, &m->sp));
+  m->N  = SnapSpectralN(m->sp);
+  m->dA = m->dim == 1 ? m->dx : m->dx * m->dx; /* = SnapSpectralCellMeasure(m->sp) */
   PetscCall(SnapCZMCreate(scene->czm, scene->dgamma, scene->gc, &m->czm));
   rp.E0  = scene->E0;
   rp.E1  = scene->E1;
@@ -25,9 +28,18 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   PetscCall(SnapSpectralCreateVec(m->sp, &m->x));
   PetscCall(VecGetLocalSize(m->x, &m->nlocal));
   PetscCall(VecGetOwnershipRange(m->x, &m->rstart, NULL));
-  /* Grid x_i = -L/2 + i dx: the tip's lowest point x = 0 sits on grid point N/2. */
+  /* Grid x_i = -L/2 + i dx: the tip's lowest point x = 0 sits on grid point N/2.
+   * 2-D: r = |(x, y)| with x, y on that grid, the axis on point (N/2, N/2). */
   PetscCall(VecGetArray(m->x, &xa));
-  for (PetscInt i = 0; i < m->nlocal; i++) xa[i] = -0.5 * m->L + (PetscReal)(m->rstart + i) * m->dx;
+  if (m->dim == 1) {
+    for (PetscInt i = 0; i < m->nlocal; i++) xa[i] = -0.5 * m->L + (PetscReal)(m->rstart + i) * m->dx;
+  } else {
+    for (PetscInt i = 0; i < m->nlocal; i++) {
+      const PetscInt  k = m->rstart + i, ix = k % m->Nside, iy = k / m->Nside;
+      const PetscReal x = -0.5 * m->L + (PetscReal)ix * m->dx, y = -0.5 * m->L + (PetscReal)iy * m->dx;
+      xa[i] = PetscSqrtReal(x * x + y * y);
+    }
+  }
   PetscCall(VecDuplicate(m->x, &m->h));
   {
     PetscScalar *ha;
@@ -127,7 +139,7 @@ PetscErrorCode SnapModelForce(SnapModel m, PetscReal z, Vec u, PetscReal *F)
   PetscFunctionBegin;
   PetscCall(SnapModelInterface(m, z, u));
   PetscCall(VecSum(m->s, &sum));
-  *F = m->dx * PetscRealPart(sum);
+  *F = m->dA * PetscRealPart(sum);
   PetscFunctionReturn(0);
 }
 
@@ -166,6 +178,16 @@ void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscR
   } else t->xr = 0.5 * L - dx;
 }
 
+PetscInt SnapModelCutOffset(SnapModel m) { return m->dim == 1 ? 0 : (m->Nside / 2) * m->Nside; }
+
+PetscReal SnapModelContactArea(SnapModel m, const PetscReal *g, PetscReal gp)
+{
+  PetscInt n = 0;
+  for (PetscInt i = 0; i < m->N; i++)
+    if (g[i] < gp) n++;
+  return m->dA * (PetscReal)n;
+}
+
 PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables *obs)
 {
   const PetscScalar *ga;
@@ -182,21 +204,22 @@ PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables
   PetscCall(VecRestoreArray(m->w, &va));
   PetscCall(VecRestoreArrayRead(m->g, &ga));
   PetscCall(VecSum(m->w, &sum));
-  obs->E_int = m->dx * PetscRealPart(sum);
+  obs->E_int = m->dA * PetscRealPart(sum);
   PetscCall(VecMin(m->g, NULL, &gmin));
   obs->gmin      = gmin;
   obs->separated = (gmin >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
   PetscCall(SnapSpectralGather(m->sp, m->g, m->full));
   {
     SnapCrackTipInfo tips;
-    SnapCrackTips(m->full, NULL, m->N, m->dx, m->L, m->czm->g_peak, &tips);
+    SnapCrackTips(m->full + SnapModelCutOffset(m), NULL, m->Nside, m->dx, m->L, m->czm->g_peak, &tips);
     obs->x_lc    = tips.xl;
     obs->x_rc    = tips.xr;
     obs->contact = tips.contact;
   }
-  obs->w = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
+  obs->w    = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
+  obs->area = SnapModelContactArea(m, m->full, m->czm->g_peak);
   PetscCall(SnapModelElasticStress(m, m->scene.E0, u, m->w));
   PetscCall(VecDot(m->w, u, &uKu));
-  obs->E_el = 0.5 * m->dx * PetscRealPart(uKu);
+  obs->E_el = 0.5 * m->dA * PetscRealPart(uKu);
   PetscFunctionReturn(0);
 }

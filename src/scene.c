@@ -90,7 +90,17 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
              (double)s->L, (double)s->dx, (double)ratio);
   s->N = (PetscInt)PetscFloorReal(ratio + 0.5);
   PetscCheck(s->N >= 8 && s->N % 2 == 0, comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points; it must be even and >= 8", s->N);
+  {
+    SnapGeometry geo;
+    PetscCall(SnapGeometryCreate(s->geometry, s->R0, &geo));
+    s->dim = geo->dim;
+    PetscCall(SnapGeometryDestroy(&geo));
+  }
   PetscCheck(s->N <= (1 << 26), comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points is more than the allowed 2^26", s->N);
+  PetscCheck(s->dim == 1 || s->N <= (1 << 13), comm, PETSC_ERR_USER,
+             "option -L: L/dx = %" PetscInt_FMT
+             " points per side of the 2-D interface of -geometry %s (%g points in all) is more than the allowed 2^13 per side",
+             s->N, s->geometry, (double)s->N * (double)s->N);
   s->dx = s->L / (PetscReal)s->N; /* exactly consistent */
   PetscCheck(s->E0 > 0, comm, PETSC_ERR_USER, "option -E0: value %g is not allowed; the relaxed modulus must be > 0", (double)s->E0);
   PetscCheck(s->E1 >= s->E0, comm, PETSC_ERR_USER, "option -E1: value %g is not allowed; the instantaneous modulus must be >= E0 = %g", (double)s->E1,

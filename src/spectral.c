@@ -1,6 +1,7 @@
-/* Spectral operator on a 1-D periodic grid (see include/snapoff/spectral.h).
+/* Spectral operator on a 1-D or 2-D periodic grid (see include/snapoff/spectral.h).
  *
- * The transform is FFTW's r2c/c2r pair on N points, planned once. On several
+ * The transform is FFTW's r2c/c2r pair on N points (1-D) or on the
+ * n x n square grid (2-D, N = n^2, row-major: y slow, x fast), planned once. On several
  * ranks the distributed field is gathered on every rank (VecScatter to all),
  * transformed redundantly, and each rank keeps its own slice of the result:
  * the result is bit-identical to the one-rank result, which is what the MPI
@@ -17,6 +18,7 @@ static PetscLogEvent SnapSpectralEvent = 0;
 struct _p_SnapSpectral {
   MPI_Comm      comm;
   PetscMPIInt   size;
+  PetscInt      dim, n; /* interface dimension (1 or 2) and points per side */
   PetscInt      N, nmodes, rstart, nlocal;
   PetscReal     L;
   PetscReal    *qabs;
@@ -43,19 +45,56 @@ PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
 
 PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSpectral *out)
 {
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralCreateDim(comm, 1, N, L, out));
+  PetscFunctionReturn(0);
+}
+
+/* Plans of the dimension of sp (rbuf -> cbuf forward, cbuf -> rbuf inverse). */
+static fftw_plan PlanFwd(SnapSpectral sp, unsigned flags)
+{
+  return sp->dim == 1 ? fftw_plan_dft_r2c_1d((int)sp->n, sp->rbuf, sp->cbuf, flags)
+                      : fftw_plan_dft_r2c_2d((int)sp->n, (int)sp->n, sp->rbuf, sp->cbuf, flags);
+}
+static fftw_plan PlanBwd(SnapSpectral sp, unsigned flags)
+{
+  return sp->dim == 1 ? fftw_plan_dft_c2r_1d((int)sp->n, sp->cbuf, sp->rbuf, flags)
+                      : fftw_plan_dft_c2r_2d((int)sp->n, (int)sp->n, sp->cbuf, sp->rbuf, flags);
+}
+
+PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, PetscReal L, SnapSpectral *out)
+{
   SnapSpectral sp;
   PetscClassId cid;
+  PetscInt     N;
 
   PetscFunctionBegin;
-  PetscCheck(N >= 4 && N % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", N);
+  PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "spectral operator: interface dimension %" PetscInt_FMT " not supported (1 or 2)", dim);
+  PetscCheck(n >= 4 && n % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", n);
+  N = dim == 1 ? n : n * n;
   PetscCall(PetscNew(&sp));
   sp->comm   = comm;
+  sp->dim    = dim;
+  sp->n      = n;
   sp->N      = N;
   sp->L      = L;
-  sp->nmodes = N / 2 + 1;
+  sp->nmodes = dim == 1 ? n / 2 + 1 : n * (n / 2 + 1);
   PetscCallMPI(MPI_Comm_size(comm, &sp->size));
   PetscCall(PetscMalloc1(sp->nmodes, &sp->qabs));
-  for (PetscInt k = 0; k < sp->nmodes; k++) sp->qabs[k] = 2.0 * PETSC_PI * (PetscReal)k / L;
+  if (dim == 1) {
+    for (PetscInt k = 0; k < sp->nmodes; k++) sp->qabs[k] = 2.0 * PETSC_PI * (PetscReal)k / L;
+  } else {
+    /* r2c_2d layout: mode (j, i) at j (n/2+1) + i, q_x = 2 pi i/L for
+     * i = 0..n/2, q_y = 2 pi j'/L with j' = j for j <= n/2, j - n above. */
+    const PetscInt nh = n / 2 + 1;
+    for (PetscInt j = 0; j < n; j++) {
+      const PetscReal qy = 2.0 * PETSC_PI * (PetscReal)(j <= n / 2 ? j : j - n) / L;
+      for (PetscInt i = 0; i < nh; i++) {
+        const PetscReal qx   = 2.0 * PETSC_PI * (PetscReal)i / L;
+        sp->qabs[j * nh + i] = PetscSqrtReal(qx * qx + qy * qy);
+      }
+    }
+  }
   sp->rbuf  = (double *)fftw_malloc(sizeof(double) * (size_t)N);
   sp->cbuf  = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
   sp->cbuf2 = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
@@ -78,7 +117,7 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
       char *wis = NULL;
       int   len = 0;
       if (!rank) {
-        fftw_plan a = fftw_plan_dft_r2c_1d((int)N, sp->rbuf, sp->cbuf, flags), b = fftw_plan_dft_c2r_1d((int)N, sp->cbuf, sp->rbuf, flags);
+        fftw_plan a = PlanFwd(sp, flags), b = PlanBwd(sp, flags);
         fftw_destroy_plan(a);
         fftw_destroy_plan(b);
         wis = fftw_export_wisdom_to_string();
@@ -94,8 +133,8 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
       } else free(wis);
     }
     /* planning with MEASURE overwrites the buffers: they hold no data yet */
-    sp->fwd = fftw_plan_dft_r2c_1d((int)N, sp->rbuf, sp->cbuf, flags);
-    sp->bwd = fftw_plan_dft_c2r_1d((int)N, sp->cbuf, sp->rbuf, flags);
+    sp->fwd = PlanFwd(sp, flags);
+    sp->bwd = PlanBwd(sp, flags);
   }
   PetscCheck(sp->fwd && sp->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not plan a transform of size %" PetscInt_FMT, N);
   PetscCall(VecCreateMPI(comm, PETSC_DECIDE, N, &sp->layout));
@@ -140,6 +179,12 @@ const PetscReal *SnapSpectralAbsQ(SnapSpectral sp) { return sp->qabs; }
 PetscReal        SnapSpectralPairs(SnapSpectral sp) { return 0.5 * (PetscReal)sp->transforms; }
 PetscInt         SnapSpectralN(SnapSpectral sp) { return sp->N; }
 PetscReal        SnapSpectralL(SnapSpectral sp) { return sp->L; }
+PetscInt         SnapSpectralDim(SnapSpectral sp) { return sp->dim; }
+PetscInt         SnapSpectralNSide(SnapSpectral sp) { return sp->n; }
+PetscReal        SnapSpectralCellMeasure(SnapSpectral sp)
+{
+  return sp->dim == 1 ? sp->L / (PetscReal)sp->n : (sp->L / (PetscReal)sp->n) * (sp->L / (PetscReal)sp->n);
+}
 
 PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full)
 {

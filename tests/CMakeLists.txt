@@ -77,6 +77,8 @@ endfunction()
 snapoff_unit_test(test_czm)        # Wang CZM: FD of V, V'; continuity at 0; closed-form values
 snapoff_unit_test(test_spectral)   # spectral operator on single modes, linearity, counter; model stress
 snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, gathered transform)
+snapoff_unit_test(test_spectral2d)        # 2-D operator (sphere) on single modes cos/sin(q.r): sigma = |q| E/2 u; sphere grid, h, total force
+snapoff_unit_test(test_spectral2d NP 2)   # the same on 2 ranks
 snapoff_unit_test(test_rheology)   # complex/effective moduli against the spec's closed form
 
 # ---------------------------------------------------------------- integration tests
@@ -91,14 +93,17 @@ snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
 # --- static solver tests (owned by the lead)
 # Continuum F_p(0) (spec section 7) within the issue's tolerances, at dx = 1/1024.
 snapoff_integration_test(static_R1 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 1 0.005)
-snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015)
-snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001)
+snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015 -static_start near_max)
+# R0 = 64 at dx = 1/2048 (N = 524288), started near the maximum: > 1 h CPU, not run to its end yet (docs/static-pulloff.md)
+snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001 -dx 0.00048828125 -static_start near_max -static_start_b 1.04 -static_dz 0.004 -static_stop_drop 0.001)
 # The same tolerance on the grid halved (dx = 1/2048, gc held fixed, N = 65536,
 # about 4 min): at dx = 1/1024 static_R8 misses 0.15 % by the discretisation
 # error (+0.161 %, order ~2.7 in dx); at 1/2048 +0.024 % was measured
 # (docs/validation.md section 1). Both are kept: this one shows the solver
 # converges to the continuum value, static_R8 what the spec's grid gives.
-snapoff_integration_test(static_R8_dx2048 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015 -dx 0.00048828125)
+snapoff_integration_test(static_R8_dx2048 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015 -dx 0.00048828125 -static_start near_max)
+snapoff_integration_test(static_nearmax static_nearmax.sh LABELS static TIMEOUT 600 ARGS 1)       # near_max start = full continuation within h/4 (h the tooth height), R0 = 1
+snapoff_integration_test(static_nearmax_R8 static_nearmax.sh LABELS static long TIMEOUT 3600 ARGS 8)
 # Order of convergence of F_p(0) in dx (gc fixed): convergence study 1/256..1/1024.
 snapoff_integration_test(static_convergence static_convergence.sh LABELS static TIMEOUT 900)
 
@@ -124,6 +129,8 @@ snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
 snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU
+snapoff_integration_test(sphere_pull sphere_pull.sh LABELS pull TIMEOUT 600)         # sphere pull 128^2/256^2: separates, energy balance, a_0 vs JKR, JKR < Fp <= sigma_c A, grid agreement (~30 s CPU)
+snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 3600)   # sphere v_p scan: exponents of the Fp, W excess in the 'roughly sqrt' band [0.35, 0.75]
 # --- issue 4: adaptive-tolerance regression (stored reference tests/regression/pull_R1_vp0.1.ref) and the extremes
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %
 snapoff_integration_test(extremes extremes.sh LABELS long NP 2 TIMEOUT 3600)  # E1/E0 1e4, vp 1e-4/100, rtol 1e-2/1e-10: implicit separate, explicit separate or stop with the stability message

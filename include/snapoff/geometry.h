@@ -2,14 +2,18 @@
 /* Indenter geometry: the rigid tip's profile h(x) [length] above its lowest
  * point, centred in the periodic cell (x in [-L/2, L/2)). The gap is
  * g = h(x) + z - u(x). Implementations are registered by name and chosen with
- * -geometry NAME; a later 2-D scene (sphere) adds dim = 2 types. */
+ * -geometry NAME. dim = 1: line contact, height() gets the signed coordinate
+ * x; dim = 2: axisymmetric tip over the L x L cell (sphere), height() gets the
+ * distance r from the tip axis. */
 #include <petscsys.h>
 
 typedef struct _p_SnapGeometry *SnapGeometry;
 
 typedef struct {
   PetscErrorCode (*height)(SnapGeometry geo, PetscInt n, const PetscReal *x, PetscReal *h);
-  /* Continuum static pull-off force of this tip (spec section 7), or NAN. */
+  /* Continuum static pull-off force of this tip (spec section 7), or NAN;
+   * per unit length for dim = 1, total for dim = 2; half_width: the contact
+   * half-width (dim 1) or radius (dim 2) at pull-off. */
   PetscErrorCode (*pulloff_theory)(SnapGeometry geo, PetscReal Estar, PetscReal dgamma, PetscReal *Fp, PetscReal *half_width);
   PetscErrorCode (*destroy)(SnapGeometry geo);
 } SnapGeometryOps;
@@ -17,7 +21,7 @@ typedef struct {
 struct _p_SnapGeometry {
   char            type[64];
   SnapGeometryOps ops;
-  PetscInt        dim; /* interface dimension: 1 for line contacts */
+  PetscInt        dim; /* interface dimension: 1 for line contacts, 2 for the sphere */
   PetscReal       R0;  /* radius of curvature [length] */
   void           *data;
 };
@@ -29,3 +33,4 @@ PetscErrorCode SnapGeometryDestroy(SnapGeometry *geo);
 PetscErrorCode SnapGeometryTypes(char *buf, size_t len);
 
 PetscErrorCode SnapGeometryCreate_Cylinder(SnapGeometry);
+PetscErrorCode SnapGeometryCreate_Sphere(SnapGeometry);

@@ -11,7 +11,16 @@
  * stiffness of the lowest mode, so the row is scaled like its neighbours).
  *
  * Units as in the spec: stress E0*, length R0 (smallest), time tau. Force is
- * per unit length of the line contact: F = dx sum_i V'(g_i). */
+ * per unit length of the line contact, F = dx sum_i V'(g_i), and the total
+ * force for a 2-D interface (sphere), F = dx^2 sum_i V'(g_i): F = dA sum_i
+ * V'(g_i) with dA the cell measure of the spectral operator. Energies
+ * likewise (per length, or total).
+ *
+ * 2-D interface (geometry dim = 2): N = Nside^2 points, row-major (x fast),
+ * point (ix, iy) at x = -L/2 + ix dx, y = -L/2 + iy dx; the tip axis passes
+ * through grid point (Nside/2, Nside/2). The vector x then holds the distance
+ * r from the axis (the argument of the axisymmetric height profile); the
+ * crack tips are taken on the x axis through the centre (row iy = Nside/2). */
 #include <petscvec.h>
 #include <snapoff/scene.h>
 #include <snapoff/spectral.h>
@@ -27,12 +36,14 @@ struct _p_SnapModel {
   SnapGeometry geo;
   SnapCZM      czm;
   SnapRheology rheo;
-  PetscInt     N, nlocal, rstart;
-  PetscReal    dx, L, k0;
-  Vec          x, h;       /* grid coordinates and tip profile */
-  Vec          g, s, c, w; /* work: gap, V'(g), V''(g), scratch */
-  PetscReal   *mult;       /* scratch multiplier array, N/2+1 */
-  PetscReal   *full;       /* scratch gathered field, N */
+  PetscInt     N, nlocal, rstart; /* N: all grid points (Nside^dim) */
+  PetscInt     dim, Nside;        /* interface dimension, points per side */
+  PetscReal    dx, L, k0;         /* dx: grid spacing [length] */
+  PetscReal    dA;                /* cell measure dx^dim: weight of one point in interface integrals */
+  Vec          x, h;              /* grid coordinate (1-D: x; 2-D: distance r from the tip axis) and tip profile */
+  Vec          g, s, c, w;        /* work: gap, V'(g), V''(g), scratch */
+  PetscReal   *mult;              /* scratch multiplier array, SnapSpectralNumModes */
+  PetscReal   *full;              /* scratch gathered field, N */
 };
 
 PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *model);
@@ -49,12 +60,13 @@ PetscErrorCode SnapModelInterface(SnapModel model, PetscReal z, Vec u);
 
 /* Observables (spec section 6) of the displacement u at indenter height z. */
 typedef struct {
-  PetscReal F;         /* tensile force per unit length [stress*length] */
-  PetscReal x_lc;      /* left crack tip (outermost g = g_peak) [length] */
+  PetscReal F;         /* tensile force per unit length [stress*length] (2-D: total force [stress*length^2]) */
+  PetscReal x_lc;      /* left crack tip (outermost g = g_peak; 2-D: on the x axis through the centre) [length] */
   PetscReal x_rc;      /* right crack tip [length] */
-  PetscReal w;         /* contact width x_rc - x_lc (0 when no contact) */
-  PetscReal E_el;      /* elastic energy at the relaxed modulus, (dx/2) u.K_E0 u */
-  PetscReal E_int;     /* interfacial energy dx sum V(g) */
+  PetscReal w;         /* contact width x_rc - x_lc (0 when no contact; 2-D: contact diameter along x) */
+  PetscReal area;      /* contact area dA #{g < g_peak} (1-D: contact length) */
+  PetscReal E_el;      /* elastic energy at the relaxed modulus, (dA/2) u.K_E0 u */
+  PetscReal E_int;     /* interfacial energy dA sum V(g) */
   PetscReal gmin;      /* smallest gap */
   PetscBool contact;   /* some g < g_peak */
   PetscBool separated; /* every g >= gc: F = 0 exactly */
@@ -69,6 +81,13 @@ typedef struct {
   PetscBool contact;
 } SnapCrackTipInfo;
 void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, SnapCrackTipInfo *tips);
+
+/* Offset, in a gathered field, of the cut on which the crack tips are taken
+ * (0 in 1-D; the row iy = Nside/2 through the tip axis in 2-D); the cut has
+ * Nside points. */
+PetscInt SnapModelCutOffset(SnapModel model);
+/* Contact area dA #{g_i < gp} of a gathered gap field (1-D: contact length). */
+PetscReal SnapModelContactArea(SnapModel model, const PetscReal *g, PetscReal gp);
 
 PetscErrorCode SnapModelObserve(SnapModel model, PetscReal z, Vec u, SnapObservables *obs);
 /* Only the force (cheap: no FFT). */

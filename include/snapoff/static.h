@@ -28,7 +28,21 @@ typedef struct {
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
   char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */
+  PetscInt  start;                     /* -mode static only: SNAP_STATIC_START_FORCEFREE or _NEAR_MAX */
+  PetscReal start_b;                   /* near_max: half-width of the conforming start / continuum b_c */
+  PetscReal stop_drop;                 /* near_max: stop the continuation once F < (1 - stop_drop) x best sample */
 } SnapStaticParams;
+
+/* Where -mode static starts its continuation (-static_start):
+ * FORCEFREE: the force-free state z0 of spec section 5, continued through
+ *   every lattice hop to the maximum and on to separation (d, d_max, W are
+ *   relative to z0);
+ * NEAR_MAX: an equilibrium found from a surface conforming to the tip over
+ *   the half-width start_b * b_c (continuum b_c of spec section 7), on the
+ *   rising branch before the maximum; the continuation stops once F has
+ *   fallen stop_drop below its best sample. z0, d_max, d_sep and W are not
+ *   computed; d in the CSV is z - z_start. */
+enum { SNAP_STATIC_START_FORCEFREE = 0, SNAP_STATIC_START_NEAR_MAX = 1 };
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p);
 
@@ -44,6 +58,15 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
  * With -static_state FILE (p->state): loaded from FILE if it exists and was
  * made for this scene (fingerprint below), else computed and saved there. */
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0);
+/* Near-maximum start (-static_start near_max): u receives an equilibrium on
+ * the rising branch of F(z), found from a surface conforming to the tip over
+ * the half-width s * b_c; z_start its height, b_start the half-width of its
+ * g = gc/2 points, F_start its force. ok is false when the equilibrium found
+ * has b_start <= b_c (possibly past the maximum): start further back. (Whether
+ * F rises after the start is checked by SnapStaticPulloff.) */
+PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscReal *z_start, PetscReal *b_start, PetscReal *F_start, PetscBool *ok);
+/* Overrides the start recorded in the params (the fallback of -mode static). */
+PetscErrorCode SnapStaticSetStart(SnapStatic st, PetscInt start);
 /* Whether the last SnapStaticForceFree loaded its state from the cache. */
 PetscBool SnapStaticForceFreeLoaded(SnapStatic st);
 /* The cache itself (src/static/state_file.c). The fingerprint is N, L, dx, R0,
@@ -65,9 +88,14 @@ typedef struct {
   PetscReal W;                                /* work of separation: integral of F dd to separation (trapezoid) */
   PetscInt  steps, newton_its, krylov_its, snaps;
   PetscBool separated;
+  PetscBool start_past_max; /* near_max: F did not rise after the start (the start may lie past the maximum) */
+  PetscReal F_start;        /* force at the start of the continuation */
 } SnapStaticResult;
 
-/* Quasi-static pull-off from the force-free state u (at z0) to separation;
+/* Quasi-static pull-off from the state u at z0 (force-free state, or with
+ * st's start = NEAR_MAX the near-maximum start) to separation (near_max: until
+ * F has fallen past the maximum; res->start_past_max says when the maximum
+ * was not preceded by a rise, and then nothing else in res is valid);
  * writes one CSV row per continuation point if csv is not NULL. */
 PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res);
 /* Counters. */

@@ -591,7 +591,7 @@ PetscErrorCode SnapDAEStoredEnergy(SnapDAE d, Vec Y, PetscReal *E)
     e += C * PetscRealPart(dot);
   }
   PetscCall(BlocksRestore(d, &d->A));
-  *E = 0.5 * m->dx * e;
+  *E = 0.5 * m->dA * e;
   PetscFunctionReturn(0);
 }
 
@@ -615,8 +615,8 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *vis
   }
   if (d->eta > 0) PetscCall(VecNorm(d->B.b[0], NORM_2, &nrm));
   PetscCall(BlocksRestore(d, &d->B));
-  *visc = m->dx * dv;
-  *reg  = m->dx * d->eta * nrm * nrm;
+  *visc = m->dA * dv;
+  *reg  = m->dA * d->eta * nrm * nrm;
   PetscFunctionReturn(0);
 }
 

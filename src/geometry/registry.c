@@ -18,6 +18,7 @@ PetscErrorCode SnapGeometryRegisterAll(void)
   if (SnapGeometryRegistered) PetscFunctionReturn(0);
   SnapGeometryRegistered = PETSC_TRUE;
   PetscCall(SnapGeometryRegister("cylinder", SnapGeometryCreate_Cylinder));
+  PetscCall(SnapGeometryRegister("sphere", SnapGeometryCreate_Sphere));
   PetscFunctionReturn(0);
 }
 

@@ -120,6 +120,7 @@ PetscErrorCode SnapPullOptionsHelp(const SnapScene *scene)
 
 typedef struct {
   PetscReal t, d, F, dFdt, xl, xr, w, v, gmin;
+  PetscReal area;        /* contact area (2-D; 1-D: contact length), with EV_TIPS */
   PetscReal E_el, E_int; /* stored elastic and interfacial energy (EV_ENERGY) [stress*length^2] */
   PetscReal Pvisc, Preg; /* dissipation rates of the rheology and of eta (EV_DISS) [stress*length^2/time] */
   PetscBool contact, separated;
@@ -190,11 +191,11 @@ static PetscErrorCode Observe(Ctx *c, PetscReal t, int what, Rec *r)
   PetscCall(VecMin(m->g, NULL, &r->gmin));
   r->t         = t;
   r->d         = c->vp * t;
-  r->F         = m->dx * PetscRealPart(s);
-  r->dFdt      = m->dx * PetscRealPart(cd);
+  r->F         = m->dA * PetscRealPart(s);
+  r->dFdt      = m->dA * PetscRealPart(cd);
   r->separated = r->gmin >= m->czm->gc ? PETSC_TRUE : PETSC_FALSE;
   r->contact   = PETSC_FALSE;
-  r->xl = r->xr = r->w = r->v = 0;
+  r->xl = r->xr = r->w = r->v = r->area = 0;
   r->E_el = r->E_int = r->Pvisc = r->Preg = 0;
   if (what & EV_ENERGY) {
     const PetscScalar *ga;
@@ -205,14 +206,16 @@ static PetscErrorCode Observe(Ctx *c, PetscReal t, int what, Rec *r)
     PetscCall(VecRestoreArray(c->V, &va));
     PetscCall(VecRestoreArrayRead(m->g, &ga));
     PetscCall(VecSum(c->V, &sv));
-    r->E_int = m->dx * PetscRealPart(sv);
+    r->E_int = m->dA * PetscRealPart(sv);
     PetscCall(SnapDAEStoredEnergy(c->dae, c->Y, &r->E_el));
   }
   if (what & EV_DISS) PetscCall(SnapDAEDissipationRate(c->dae, c->Y, c->Yd, &r->Pvisc, &r->Preg));
   if (what & EV_TIPS) {
     PetscCall(SnapSpectralGather(m->sp, m->g, c->gfull));
     PetscCall(SnapSpectralGather(m->sp, c->gd, c->gdfull));
-    Tips(c->gfull, c->gdfull, m->N, m->dx, m->L, m->czm->g_peak, r);
+    const PetscInt off = SnapModelCutOffset(m);
+    Tips(c->gfull + off, c->gdfull + off, m->Nside, m->dx, m->L, m->czm->g_peak, r);
+    r->area = SnapModelContactArea(m, c->gfull, m->czm->g_peak);
   }
   PetscFunctionReturn(0);
 }
@@ -373,9 +376,11 @@ static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suff
   PetscReal      smean, *full, row[7];
   char           path[PETSC_MAX_PATH_LEN + 16];
   const char    *cols[7] = {"x", "u", "g", "sigma_int", "sigma_el", "sigma_el_inst", "sigma_ve"};
-  const PetscInt N       = m->N;
+  const PetscInt N = m->N, off = SnapModelCutOffset(m), nrow = m->Nside;
 
   PetscFunctionBegin;
+  /* 2-D: the row iy = Nside/2 (y = 0) through the tip axis; x recomputed
+   * (m->x holds r there) */
   snprintf(path, sizeof(path), "%s%s", prefix, suffix);
   PetscCall(PetscMalloc1(7 * N, &full));
   PetscCall(SnapDAEGetU(c->dae, Y, &v));
@@ -398,8 +403,9 @@ static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suff
   PetscCall(VecShift(c->V, smean));
   PetscCall(SnapSpectralGather(m->sp, c->V, full + 6 * N));
   PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, path, cols, 7, &csv));
-  for (PetscInt i = 0; i < N; i++) {
-    for (PetscInt k = 0; k < 7; k++) row[k] = full[k * N + i];
+  for (PetscInt i = 0; i < nrow; i++) {
+    for (PetscInt k = 0; k < 7; k++) row[k] = full[k * N + off + i];
+    if (m->dim > 1) row[0] = -0.5 * m->L + (PetscReal)i * m->dx;
     PetscCall(SnapCSVRow(csv, row));
   }
   PetscCall(SnapCSVClose(&csv));
@@ -435,6 +441,7 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryReal(s, "L", scene->L));
   PetscCall(SnapSummaryReal(s, "dx", scene->dx));
   PetscCall(SnapSummaryInt(s, "N", scene->N));
+  if (c->m->dim == 2) PetscCall(SnapSummaryInt(s, "dim", c->m->dim));
   PetscCall(SnapSummaryReal(s, "E0", scene->E0));
   PetscCall(SnapSummaryReal(s, "E1", scene->E1));
   PetscCall(SnapSummaryReal(s, "E_relaxed", c->m->rheo->E_relaxed));
@@ -457,6 +464,16 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
     PetscCall(SnapSummaryReal(s, "x_lc_at_max", res->max.xl));
     PetscCall(SnapSummaryReal(s, "x_rc_at_max", res->max.xr));
     PetscCall(SnapSummaryReal(s, "sigma_c_w_at_max", c->m->czm->sigma_c * res->max.w));
+    if (c->m->dim == 2) {
+      /* sphere: contact radius along x (w/2) and from the contact area,
+       * and the cohesive bound sigma_c * area */
+      PetscCall(SnapSummaryReal(s, "a_at_max", 0.5 * res->max.w));
+      PetscCall(SnapSummaryReal(s, "area_at_max", res->max.area));
+      PetscCall(SnapSummaryReal(s, "a_area_at_max", PetscSqrtReal(res->max.area / PETSC_PI)));
+      PetscCall(SnapSummaryReal(s, "sigma_c_area_at_max", c->m->czm->sigma_c * res->max.area));
+      PetscCall(SnapSummaryReal(s, "a_0", 0.5 * res->first.w));
+      PetscCall(SnapSummaryReal(s, "area_0", res->first.area));
+    }
   }
   PetscCall(SnapSummaryReal(s, "W", res->acc.W));
   PetscCall(SnapSummaryReal(s, "t_rup", res->rup.t));
@@ -538,6 +555,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
   PetscCall(SnapModelCreate(scene, &m));
+  PetscCheck(m->dim == 1 || pp.coarse_p == 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -dae_coarse_p: value %" PetscInt_FMT
+             " is not allowed with the 2-D interface of -geometry %s; the coarse correction is 1-D only (use 0)",
+             pp.coarse_p, scene->geometry);
   PetscCall(SnapStaticCreate(m, &sp, &st));
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);

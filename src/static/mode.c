@@ -1,5 +1,6 @@
 /* -mode static: the quasi-static pull-off of the relaxed solid, F_p(0) beside
  * the continuum value of spec section 7. */
+#include <string.h>
 #include <snapoff/modes.h>
 #include <snapoff/static.h>
 #include <snapoff/version.h>
@@ -13,7 +14,9 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   SnapCSV          csv = NULL;
   SnapSummary      sum;
   Vec              u;
-  PetscReal        z0, Fth, bth;
+  PetscReal        z0 = 0, Fth, bth, s_used = 0, b_start = 0, z_start = 0;
+  PetscBool        near;
+  PetscInt         start_used;
   PetscLogDouble   t0, t1;
   PetscLogStage    stage;
   const char      *cols[] = {"d", "z", "F", "x_lc", "x_rc", "w", "E_el", "E_int", "newton_total"};
@@ -21,6 +24,12 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &p));
+  near = (p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE;
+  PetscCheck(!(near && p.state[0]), PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -static_state: not used with -static_start near_max (the force-free state is not computed); drop one of them");
+  PetscCheck(!near || !strcmp(scene->geometry, "cylinder"), PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -static_start: near_max is implemented for -geometry cylinder only (its start is the line-contact JKR state), not '%s'",
+             scene->geometry);
   PetscCall(SnapModelCreate(scene, &m));
   PetscCall(SnapStaticCreate(m, &p, &st));
   /* every option is read and validated: only now are files created */
@@ -28,8 +37,41 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapModelCreateVec(m, &u));
   PetscCall(PetscLogStageRegister("Static pull-off", &stage));
   PetscCall(PetscLogStagePush(stage));
-  PetscCall(SnapStaticForceFree(st, u, &z0));
-  PetscCall(SnapStaticPulloff(st, u, z0, csv, &r));
+  start_used = SNAP_STATIC_START_FORCEFREE;
+  if (near) {
+    /* near-maximum start; if it turns out to lie past the maximum (too small
+     * a contact, or F does not rise after it), start further back, at most
+     * three times, then from the force-free state */
+    PetscReal s = p.start_b, F_start;
+    PetscBool ok;
+    for (PetscInt attempt = 0; attempt < 4 && start_used == SNAP_STATIC_START_FORCEFREE; attempt++, s *= 1.25) {
+      if (s >= 2.5) break; /* the force-free half-width is 2.52 b_c */
+      PetscCall(SnapStaticNearMaxStart(st, s, u, &z_start, &b_start, &F_start, &ok));
+      if (!ok) {
+        PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                              "snapoff static: near_max start at %g b_c relaxed to b = %g <= b_c (maybe past the maximum): starting further back\n",
+                              (double)s, (double)b_start));
+        continue;
+      }
+      PetscCall(SnapStaticPulloff(st, u, z_start, csv, &r));
+      if (r.start_past_max) {
+        PetscCall(
+            PetscPrintf(PETSC_COMM_WORLD,
+                        "snapoff static: F did not rise for two steps after the near_max start at %g b_c (b = %g, F = %g): starting further back\n",
+                        (double)s, (double)b_start, (double)r.F_start));
+        continue;
+      }
+      start_used = SNAP_STATIC_START_NEAR_MAX;
+      s_used     = s;
+    }
+    if (start_used != SNAP_STATIC_START_NEAR_MAX)
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "snapoff static: no near_max start before the maximum found: starting from the force-free state\n"));
+  }
+  if (start_used == SNAP_STATIC_START_FORCEFREE) {
+    PetscCall(SnapStaticSetStart(st, SNAP_STATIC_START_FORCEFREE));
+    PetscCall(SnapStaticForceFree(st, u, &z0));
+    PetscCall(SnapStaticPulloff(st, u, z0, csv, &r));
+  }
   PetscCall(PetscLogStagePop());
   PetscCall(SnapCSVClose(&csv));
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
@@ -39,7 +81,9 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryString(sum, "program", "snapoff " SNAPOFF_VERSION " (git " SNAPOFF_GIT_HASH ")"));
   PetscCall(SnapSummaryString(sum, "mode", "static"));
   PetscCall(SnapSummaryString(sum, "geometry", scene->geometry));
-  PetscCall(SnapSummaryString(sum, "force_free_state", SnapStaticForceFreeLoaded(st) ? "loaded" : "computed"));
+  PetscCall(SnapSummaryString(sum, "static_start", start_used == SNAP_STATIC_START_NEAR_MAX ? "near_max" : "forcefree"));
+  PetscCall(SnapSummaryString(sum, "force_free_state",
+                              start_used == SNAP_STATIC_START_NEAR_MAX ? "not computed" : (SnapStaticForceFreeLoaded(st) ? "loaded" : "computed")));
   PetscCall(SnapSummaryReal(sum, "R0", scene->R0));
   PetscCall(SnapSummaryReal(sum, "L", scene->L));
   PetscCall(SnapSummaryReal(sum, "dx", scene->dx));
@@ -54,15 +98,23 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryReal(sum, "Fp_tooth", r.Fp_tooth));
   PetscCall(SnapSummaryReal(sum, "Fp_tooth_rel_dev", (r.Fp_tooth - Fth) / Fth));
   PetscCall(SnapSummaryReal(sum, "tooth_height", r.tooth_height));
-  PetscCall(SnapSummaryReal(sum, "d_max_envelope", r.z_envelope - z0));
+  PetscCall(SnapSummaryReal(sum, "z_envelope", r.z_envelope));
+  if (start_used == SNAP_STATIC_START_FORCEFREE) PetscCall(SnapSummaryReal(sum, "d_max_envelope", r.z_envelope - z0));
   PetscCall(SnapSummaryReal(sum, "b_at_Fp", r.b_at_Fp));
   PetscCall(SnapSummaryReal(sum, "b_theory", bth));
   PetscCall(SnapSummaryReal(sum, "w_at_Fp", r.w_at_Fp));
   PetscCall(SnapSummaryReal(sum, "z_at_Fp", r.z_at_Fp));
-  PetscCall(SnapSummaryReal(sum, "d_max", r.d_max));
-  PetscCall(SnapSummaryReal(sum, "z0", z0));
-  PetscCall(SnapSummaryReal(sum, "d_sep", r.d_sep));
-  PetscCall(SnapSummaryReal(sum, "W_static", r.W));
+  if (start_used == SNAP_STATIC_START_FORCEFREE) {
+    PetscCall(SnapSummaryReal(sum, "d_max", r.d_max));
+    PetscCall(SnapSummaryReal(sum, "z0", z0));
+    PetscCall(SnapSummaryReal(sum, "d_sep", r.d_sep));
+    PetscCall(SnapSummaryReal(sum, "W_static", r.W));
+  } else { /* z0, d_max, d_sep, W need the force-free state: not computed */
+    PetscCall(SnapSummaryReal(sum, "start_b", s_used));
+    PetscCall(SnapSummaryReal(sum, "z_start", z_start));
+    PetscCall(SnapSummaryReal(sum, "b_start", b_start));
+    PetscCall(SnapSummaryReal(sum, "F_start", r.F_start));
+  }
   PetscCall(SnapSummaryInt(sum, "steps", r.steps));
   PetscCall(SnapSummaryInt(sum, "snaps", r.snaps));
   PetscCall(SnapSummaryInt(sum, "newton_iters", r.newton_its));

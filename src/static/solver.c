@@ -36,6 +36,9 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->snap_tao   = PETSC_TRUE;
   p->fine_n     = 64;
   p->state[0]   = 0;
+  p->start      = SNAP_STATIC_START_FORCEFREE;
+  p->start_b    = 1.1;
+  p->stop_drop  = 0.005;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
                              NULL, p->dz, &p->dz, NULL));
@@ -61,7 +64,28 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                                "Force-free state cache FILE (PETSc binary): loaded if it exists and was made for this scene (N, L, dx, R0, E0, "
                                "dgamma, gc, static_rtol, geometry, czm), else computed and saved there; E1, tau and vp do not enter",
                                NULL, p->state, p->state, sizeof(p->state), NULL));
+  {
+    const char *starts[] = {"forcefree", "near_max"};
+    PetscCall(PetscOptionsEList(
+        "-static_start",
+        "-mode static only: where the quasi-static continuation starts; forcefree: the force-free state z0 (spec section 5), "
+        "continued to separation; near_max: an equilibrium on the rising branch just before the maximum (relaxed continuum JKR state of half-width "
+        "-static_start_b x b_c; cylinder only), continued only across the maximum (z0, d_max, W not computed)",
+        NULL, starts, 2, starts[p->start], &p->start, NULL));
+  }
+  PetscCall(PetscOptionsReal("-static_start_b",
+                             "near_max: half-width of the JKR start in units of the continuum b_c [dimensionless]; must lie before the maximum "
+                             "(> 1); moved back by 1.25x automatically if F does not rise after it",
+                             NULL, p->start_b, &p->start_b, NULL));
+  PetscCall(PetscOptionsReal("-static_stop_drop",
+                             "near_max: stop the continuation once F has fallen this fraction below its best sample [dimensionless]", NULL,
+                             p->stop_drop, &p->stop_drop, NULL));
   PetscOptionsEnd();
+  PetscCheck(p->start_b > 1.0 && p->start_b < 2.5, comm, PETSC_ERR_USER,
+             "option -static_start_b: value %g is not allowed; must be in (1, 2.5) (the start lies between the maximum and the force-free state)",
+             (double)p->start_b);
+  PetscCheck(p->stop_drop > 0 && p->stop_drop < 0.5, comm, PETSC_ERR_USER, "option -static_stop_drop: value %g is not allowed; must be in (0, 0.5)",
+             (double)p->stop_drop);
   if (p->state[0]) PetscCall(SnapCheckWritable("-static_state", p->state));
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
@@ -300,6 +324,11 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(SnapModelCreateVec(m, &st->r1));
   PetscCall(SnapModelCreateVec(m, &st->ubak));
   PetscCall(SnapModelCreateVec(m, &st->ubak_ptc));
+  /* the coarse hats are 1-D translates on the contact interval (deflation.h) */
+  PetscCheck(p->coarse_p == 0 || m->dim == 1, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -static_coarse_p: value %" PetscInt_FMT " is not allowed with a %" PetscInt_FMT
+             "-D interface (geometry %s); the coarse-space correction is 1-D only, use 0",
+             p->coarse_p, m->dim, m->scene.geometry);
   if (p->coarse_p > 0) PetscCall(SnapDeflationCreate(m, p->coarse_p, &st->dfl));
   PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->J));
   PetscCall(MatShellSetOperation(st->J, MATOP_MULT, (void (*)(void))JacobianMult));
@@ -490,6 +519,13 @@ PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
 
 PetscBool SnapStaticForceFreeLoaded(SnapStatic st) { return st->ff_loaded; }
 
+PetscErrorCode SnapStaticSetStart(SnapStatic st, PetscInt start)
+{
+  PetscFunctionBegin;
+  st->p.start = start;
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
 {
   SnapModel m = st->m;
@@ -586,6 +622,89 @@ static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
     PetscCall(VecDestroy(&ubest));
   }
   *z0 = z;
+  PetscFunctionReturn(0);
+}
+
+/* Near-maximum start. On the receding branch under displacement control each
+ * contact edge stays on its grid site until that site becomes unstable and
+ * then hops; the state at a given z therefore does not depend on where the
+ * continuation began once each edge has hopped (docs/static-pulloff.md, where
+ * this is checked against the full continuation from z0). So the continuation
+ * can begin at any equilibrium on the rising branch a few hops before the
+ * maximum. Initial guess: the continuum JKR state of contact half-width
+ * b = s b_c (spec section 7's F(b)): contact pressure
+ *   p(x) = (E/2R) sqrt(b^2 - x^2) - P_F / (pi sqrt(b^2 - x^2)),  P_F = sqrt(2 pi E b dgamma),
+ * averaged over each grid cell (exact integrals, so the edge singularity is
+ * integrable), mean removed, u = K^-1 (-p) by one spectral solve, and z the
+ * mean of u - h over the inner contact |x| < b/2 (where the gap is 0). Only
+ * the contact edges then need relaxing. A surface conforming to the tip with
+ * a flat outside (the force-free start) would not do: at R0 = 1 it relaxes
+ * to b = 2.2 b_c whatever its width. */
+static PetscReal CellIntSqrt(PetscReal b, PetscReal x) /* int_0^x sqrt(b^2 - t^2) dt */
+{
+  x = PetscMax(-b, PetscMin(b, x));
+  return 0.5 * (x * PetscSqrtReal(PetscMax(b * b - x * x, 0.0)) + b * b * PetscAsinReal(x / b));
+}
+static PetscReal CellIntInvSqrt(PetscReal b, PetscReal x) /* int_0^x dt / sqrt(b^2 - t^2) */
+{
+  x = PetscMax(-b, PetscMin(b, x));
+  return PetscAsinReal(x / b);
+}
+
+PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscReal *z_start, PetscReal *b_start, PetscReal *F_start, PetscBool *ok)
+{
+  SnapModel          m = st->m;
+  const PetscReal    E = st->E, R = m->scene.R0, dx = m->scene.dx;
+  PetscReal          Fb, bc, b, PF, z;
+  const PetscScalar *xa, *ha;
+  PetscScalar       *sa, *ma, *ua, mean, zsum, cnt;
+  const PetscInt     n = SnapSpectralNumModes(m->sp);
+  SnapObservables    o;
+  PetscBool          conv;
+
+  PetscFunctionBegin;
+  PetscCall(m->geo->ops.pulloff_theory(m->geo, E, m->scene.dgamma, &Fb, &bc));
+  b  = s * bc;
+  PF = PetscSqrtReal(2.0 * PETSC_PI * E * b * m->scene.dgamma);
+  /* surface stress (tensile positive) = -p, cell averages */
+  PetscCall(VecGetArrayRead(m->x, &xa));
+  PetscCall(VecGetArray(st->tmp, &sa));
+  PetscCall(VecGetArray(st->y1, &ma));
+  for (PetscInt i = 0; i < m->nlocal; i++) {
+    const PetscReal xl = xa[i] - 0.5 * dx, xr = xa[i] + 0.5 * dx;
+    PetscReal       p = 0;
+    if (xr > -b && xl < b)
+      p = (E / (2.0 * R)) * (CellIntSqrt(b, xr) - CellIntSqrt(b, xl)) - (PF / PETSC_PI) * (CellIntInvSqrt(b, xr) - CellIntInvSqrt(b, xl));
+    sa[i] = -p / dx;
+    ma[i] = (PetscAbsReal(xa[i]) < 0.5 * b) ? 1.0 : 0.0;
+  }
+  PetscCall(VecRestoreArray(st->y1, &ma));
+  PetscCall(VecRestoreArray(st->tmp, &sa));
+  PetscCall(VecRestoreArrayRead(m->x, &xa));
+  PetscCall(VecSum(st->tmp, &mean));
+  PetscCall(VecShift(st->tmp, -PetscRealPart(mean) / (PetscReal)m->N));
+  for (PetscInt k = 0; k < n; k++) st->pcmult[k] = 1.0 / st->kmult[k]; /* K^-1; pcmult is reset by the next linearisation */
+  PetscCall(SnapSpectralApply(m->sp, st->pcmult, st->tmp, u));
+  /* z = mean of u - h over the inner contact */
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  PetscCall(VecGetArrayRead(u, (const PetscScalar **)&ua));
+  PetscCall(VecGetArray(st->y1, &ma));
+  PetscCall(VecGetArray(st->tmp, &sa));
+  for (PetscInt i = 0; i < m->nlocal; i++) sa[i] = ma[i] * (ua[i] - ha[i]);
+  PetscCall(VecRestoreArray(st->tmp, &sa));
+  PetscCall(VecRestoreArray(st->y1, &ma));
+  PetscCall(VecRestoreArrayRead(u, (const PetscScalar **)&ua));
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecSum(st->tmp, &zsum));
+  PetscCall(VecSum(st->y1, &cnt));
+  z = PetscRealPart(zsum) / PetscRealPart(cnt);
+  PetscCall(SnapStaticSolve(st, z, u, &conv));
+  PetscCheck(conv, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at the near-maximum start z = %g", (double)z);
+  PetscCall(SnapModelObserve(m, z, u, &o));
+  *z_start = z;
+  *b_start = 0.5 * o.w;
+  *F_start = o.F;
+  *ok      = (o.contact && 0.5 * o.w > bc) ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -709,7 +828,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscReal       Fb, bb, dscale, dz, ztol, dmax, z, F, Fprev, Fprev2 = -PETSC_MAX_REAL, zprev, zprev2 = z0, bestF = -PETSC_MAX_REAL;
   PetscReal       ba = 0, bbk = 0, bc = 0, Fbk = 0, W = 0;
   Vec             uold, uold2, ua, ub, ux, du;
-  PetscBool       ok, have = PETSC_FALSE;
+  PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE;
   PetscInt        snaps0;
 
   PetscFunctionBegin;
@@ -727,9 +846,10 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscCall(VecDuplicate(u, &du));
   z = z0;
   PetscCall(Row(st, csv, z, z0, u, &o));
-  F     = o.F;
-  Fprev = F;
-  zprev = z;
+  F            = o.F;
+  Fprev        = F;
+  zprev        = z;
+  res->F_start = F;
   PetscCall(VecCopy(u, uold));
   PetscCall(VecCopy(u, uold2));
   snaps0 = st->ptc_steps;
@@ -768,11 +888,21 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
     Fprev  = F;
     zprev  = z;
     if (o.separated) break;
+    /* near_max: past the maximum by stop_drop; the rest of the branch (final
+     * snap, separation) is not needed for F_p */
+    if (near && have && F < (1.0 - st->p.stop_drop) * bestF) break;
     PetscCheck(z - z0 < dmax, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after pulling d = %g (-static_dmax); F = %g",
                (double)(z - z0), (double)F);
   }
-  PetscCheck(o.separated, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)",
-             res->steps);
+  PetscCheck(o.separated || near, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED,
+             "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)", res->steps);
+  res->separated = o.separated;
+  res->d_sep     = z - z0;
+  if (near && (!have || ba <= z0 || bestF <= res->F_start)) {
+    /* the highest sampled maximum is the start itself: F did not rise */
+    res->start_past_max = PETSC_TRUE;
+    goto done;
+  }
   PetscCheck(have, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no force maximum found on the pull-off branch; decrease -static_dz");
   (void)snaps0;
   PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
@@ -792,13 +922,12 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
     }
     PetscCall(SawtoothEnvelope(st, za, za + 2 * hw, uold, res));
   }
-  res->w_at_Fp    = o.w;
-  res->b_at_Fp    = 0.5 * o.w;
-  res->d_max      = res->z_at_Fp - z0;
-  res->z0         = z0;
-  res->d_sep      = z - z0;
-  res->W          = W;
-  res->separated  = PETSC_TRUE;
+  res->w_at_Fp = o.w;
+  res->b_at_Fp = 0.5 * o.w;
+  res->d_max   = res->z_at_Fp - z0;
+  res->z0      = z0;
+  res->W       = W;
+done:
   res->newton_its = st->newton;
   res->krylov_its = st->krylov;
   PetscCall(VecDestroy(&uold));

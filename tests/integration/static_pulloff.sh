@@ -7,6 +7,10 @@
 # discretisation error at dx = 1/1024 (measured: docs/validation.md) and the
 # finite range of the cohesive law. The program's own Fp_theory is checked
 # against an independent evaluation of the formula here, too.
+# With -static_start near_max among the extra options the continuation starts
+# just before the maximum and stops past it (docs/static-pulloff.md): then the
+# separation check is replaced by "F rose from the start and fell past the
+# maximum"; the other checks are the same.
 # Usage: static_pulloff.sh SNAPOFF SOURCE_DIR R0 REL_TOL [extra options]
 set -euo pipefail
 exe=$1 src=$2 R0=$3 tol=$4
@@ -35,7 +39,10 @@ check("Fp_tooth >= sampled max", s["Fp_tooth"] >= max(F) - 1e-12, f"located {s['
 th = s["tooth_height"]
 check("envelope below tooth top", s["Fp_tooth"] - th <= s["Fp"] <= s["Fp_tooth"], f"Fp = {s['Fp']:.8g}, Fp_tooth = {s['Fp_tooth']:.8g}, tooth height {th:.3g}")
 check("tooth height", 0 <= th < 5e-3 * Fth, f"{th / Fth:.3%} of F_p (< 0.5 %)")
-check("separated", F[-1] == 0.0, f"last F = {F[-1]}")
+if s.get("static_start", "forcefree") == "forcefree":
+    check("separated", F[-1] == 0.0, f"last F = {F[-1]}")
+else:  # -static_start near_max stops once F has fallen past the maximum
+    check("stopped past the maximum", 0.0 < F[-1] < max(F) and F[0] < max(F), f"first F = {F[0]:.8g}, last F = {F[-1]:.8g}, best {max(F):.8g}")
 # half-width at the maximum near the continuum b_c (the g = gc/2 points sit
 # slightly outside the contact of a short-range law): within 10 %
 bc = (2 * 0.01 * R0**2 / math.pi) ** (1 / 3)
