@@ -362,7 +362,7 @@ for R0, E1 in ((1, 100), (1, 1000), (1, 10), (8, 100), (64, 100)):
     t = theory(E1, [float(r["v_at_max"]) for r in ok], "tab_R%g_E%g" % (R0, E1))
     slow = [r for r in ok if float(r["Fp_over_Fp0"]) < 1.15]   # linear response
     fit = None
-    if len(slow) >= 2:
+    if len(slow) >= 1:   # one point determines q0 (no redundancy); the line below says how many
         fj = os.path.join(tmp, "fit_R%g_E%g.json" % (R0, E1))
         try:
             subprocess.run([snapoff, "-mode", "theory", "-E1", "%g" % E1,
