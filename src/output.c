@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <math.h>
+#include <sys/resource.h>
 
 static char SnapCmdLine[8192] = "";
 
@@ -212,5 +213,19 @@ PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[],
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: error writing '%s'", tmp);
     PetscCheck(rename(tmp, path) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: cannot rename '%s' to '%s'", tmp, path);
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryCPU(SnapSummary s, MPI_Comm comm)
+{
+  struct rusage ru;
+  PetscReal     mine, all;
+
+  PetscFunctionBegin;
+  PetscCheck(getrusage(RUSAGE_SELF, &ru) == 0, comm, PETSC_ERR_SYS, "getrusage failed: CPU time of the run unavailable");
+  mine =
+      (PetscReal)ru.ru_utime.tv_sec + 1e-6 * (PetscReal)ru.ru_utime.tv_usec + (PetscReal)ru.ru_stime.tv_sec + 1e-6 * (PetscReal)ru.ru_stime.tv_usec;
+  PetscCall(MPIU_Allreduce(&mine, &all, 1, MPIU_REAL, MPIU_SUM, comm));
+  PetscCall(SnapSummaryReal(s, "cpu_s", all));
   PetscFunctionReturn(0);
 }

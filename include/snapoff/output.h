@@ -23,6 +23,9 @@ PetscErrorCode SnapSummaryRealArray(SnapSummary s, const char key[], PetscInt n,
 PetscErrorCode SnapSummaryInt(SnapSummary s, const char key[], PetscInt64 v);
 PetscErrorCode SnapSummaryString(SnapSummary s, const char key[], const char v[]);
 /* Writes to path (if path non-empty) and prints to stdout unless quiet. */
+/* Adds "cpu_s": user + system CPU seconds of the process so far (getrusage),
+ * summed over the ranks of comm; set-up and FFTW planning included. */
+PetscErrorCode SnapSummaryCPU(SnapSummary s, MPI_Comm comm);
 PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[], PetscBool print);
 PetscErrorCode SnapSummaryDestroy(SnapSummary *s);
 

@@ -522,6 +522,7 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
   PetscCall(SnapSummaryReal(s, "wall_s", wall));
+  PetscCall(SnapSummaryCPU(s, PETSC_COMM_WORLD));
   PetscCall(SnapSummaryWrite(s, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SnapSummaryDestroy(&s));
   PetscFunctionReturn(0);

@@ -121,6 +121,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryInt(sum, "krylov_iters", r.krylov_its));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));
   PetscCall(SnapSummaryReal(sum, "wall_s", (PetscReal)(t1 - t0)));
+  PetscCall(SnapSummaryCPU(sum, PETSC_COMM_WORLD));
   PetscCall(SnapSummaryWrite(sum, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SnapSummaryDestroy(&sum));
   PetscCall(VecDestroy(&u));

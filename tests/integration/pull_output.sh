@@ -37,11 +37,13 @@ def check(ok, msg):
     fail |= not ok
 s = json.load(open("ok.json"))
 keys = ["Fp", "t_max", "d_max", "w_at_max", "v_at_max", "W", "t_rup", "d_rup", "steps", "rejected_steps",
-        "newton_iters", "krylov_iters", "residual_evals", "fft_pairs", "wall_s", "R0", "E0", "E1", "vp",
+        "newton_iters", "krylov_iters", "residual_evals", "fft_pairs", "wall_s", "cpu_s", "R0", "E0", "E1", "vp",
         "rheology", "integrator", "rtol", "status"]
 missing = [k for k in keys if k not in s]
 check(not missing, f"summary keys present (missing: {missing})")
 check(s["status"] == "separated", f"status {s['status']}")
+# cpu_s: user + system CPU of the whole process (getrusage, set-up included): positive and finite
+check(0 < s["cpu_s"] < 1e6, f"cpu_s = {s['cpu_s']} positive and finite")
 rows = [r for r in csv.reader(l for l in open("ok.csv") if not l.startswith("#"))]
 head, data = rows[0], [[float(x) for x in r] for r in rows[1:]]
 col = {n: i for i, n in enumerate(head)}
