@@ -27,6 +27,7 @@ typedef struct {
   PetscReal ptc_shift0;                /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
+  PetscInt  newton_stall;              /* Newton gives up after this many non-contracting iterations (0: never) */
   char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */
   PetscInt  start;                     /* -mode static only: SNAP_STATIC_START_FORCEFREE or _NEAR_MAX */
   PetscReal start_b;                   /* near_max: half-width of the conforming start / continuum b_c */

@@ -20,25 +20,28 @@ struct _p_SnapStatic {
   PetscInt         newton, krylov, ptc_steps;
   PetscBool        ff_loaded;          /* last force-free state came from -static_state */
   PetscInt         maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
+  PetscReal        fnorm_prev;         /* residual norm of the previous Newton iteration (stall test) */
+  PetscInt         stalled;            /* consecutive non-contracting Newton iterations */
   PetscLogEvent    ev_solve;
 };
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
 {
   PetscFunctionBegin;
-  p->dz         = 0;
-  p->ztol       = 0;
-  p->dmax       = 0;
-  p->maxsteps   = 100000;
-  p->rtol       = 1e-10;
-  p->coarse_p   = 0;
-  p->ptc_shift0 = 0.1;
-  p->snap_tao   = PETSC_TRUE;
-  p->fine_n     = 64;
-  p->state[0]   = 0;
-  p->start      = SNAP_STATIC_START_FORCEFREE;
-  p->start_b    = 1.1;
-  p->stop_drop  = 0.005;
+  p->dz           = 0;
+  p->ztol         = 0;
+  p->dmax         = 0;
+  p->maxsteps     = 100000;
+  p->rtol         = 1e-10;
+  p->coarse_p     = 0;
+  p->ptc_shift0   = 0.1;
+  p->snap_tao     = PETSC_TRUE;
+  p->fine_n       = 64;
+  p->newton_stall = 0; /* off: see NewtonConverged */
+  p->state[0]     = 0;
+  p->start        = SNAP_STATIC_START_FORCEFREE;
+  p->start_b      = 1.1;
+  p->stop_drop    = 0.005;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
                              NULL, p->dz, &p->dz, NULL));
@@ -60,6 +63,11 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
+  PetscCall(PetscOptionsInt("-static_newton_stall",
+                            "Hand a solve to the trust-region minimiser after this many consecutive Newton iterations that reduce the residual "
+                            "by less than 2x (a fold: no root nearby) [count]; 0: only after -static_snes_max_it. 3 saves 6-13 percent of the work "
+                            "(R0 = 1, 8), but the branch followed becomes sensitive to rounding (docs/numerics.md)",
+                            NULL, p->newton_stall, &p->newton_stall, NULL));
   PetscCall(PetscOptionsString("-static_state",
                                "Force-free state cache FILE (PETSc binary): loaded if it exists and was made for this scene (N, L, dx, R0, E0, "
                                "dgamma, gc, static_rtol, geometry, czm), else computed and saved there; E1, tau and vp do not enter",
@@ -88,6 +96,8 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
              (double)p->stop_drop);
   if (p->state[0]) PetscCall(SnapCheckWritable("-static_state", p->state));
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
+  PetscCheck(p->newton_stall >= 0, comm, PETSC_ERR_USER, "option -static_newton_stall: value %" PetscInt_FMT " is not allowed; must be >= 0",
+             p->newton_stall);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
   PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -static_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0", p->coarse_p);
   PetscCheck(p->dz >= 0, comm, PETSC_ERR_USER, "option -static_dz: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dz);
@@ -154,6 +164,35 @@ static PetscErrorCode Linearise(SnapStatic st, Vec u)
   st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
   st->pcmult[0] = 1.0 / (st->kmult[0] + st->shift);
   for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar + st->shift);
+  PetscFunctionReturn(0);
+}
+
+/* Newton convergence test: PETSc's default, plus a stall test. Across a fold
+ * (a lattice hop or the final snap) Newton has no root nearby and, left to
+ * run, spends its full iteration budget with near-singular Krylov solves
+ * (GMRES up to its cap each) before the trust-region minimiser takes over;
+ * at R0 = 64 that dominated the cost. Iterations that do not halve the
+ * residual norm are counted; after newton_stall of them in a row the solve
+ * is declared diverged (SNES_DIVERGED_LOCAL_MIN, "stagnated") and handed on.
+ * Off by default: a damped Newton step of length 1/2 reduces the residual by
+ * almost exactly 2x, so the decision can flip with rounding (FFTW plans
+ * chosen by measurement differ between runs), and Newton and the minimiser
+ * can then end on different lattice-trapped equilibria: F differs at the
+ * 1e-7 level (measured at R0 = 1, dx = 1/256: 1 run in 5), which breaks the
+ * bit-level reproducibility the 1-vs-2-rank test relies on. */
+static PetscErrorCode NewtonConverged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal snorm, PetscReal fnorm, SNESConvergedReason *reason,
+                                      void *ctx)
+{
+  SnapStatic st = (SnapStatic)ctx;
+
+  PetscFunctionBegin;
+  PetscCall(SNESConvergedDefault(snes, it, xnorm, snorm, fnorm, reason, NULL));
+  if (it == 0) st->stalled = 0;
+  else if (*reason == SNES_CONVERGED_ITERATING && st->p.newton_stall > 0) {
+    st->stalled = (fnorm > 0.5 * st->fnorm_prev) ? st->stalled + 1 : 0;
+    if (st->stalled >= st->p.newton_stall) *reason = SNES_DIVERGED_LOCAL_MIN;
+  }
+  st->fnorm_prev = fnorm;
   PetscFunctionReturn(0);
 }
 
@@ -350,6 +389,7 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
    * measured on the R0 = 1 scene: 2.3x fewer Krylov iterations, F_p changed
    * by 5e-10 relative (-static_snes_ksp_ew false restores fixed rtol) */
   PetscCall(SNESKSPSetUseEW(st->snes, PETSC_TRUE));
+  PetscCall(SNESSetConvergenceTest(st->snes, NewtonConverged, st, NULL));
   PetscCall(SNESSetFromOptions(st->snes));
   {
     PetscInt mx;
