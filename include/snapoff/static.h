@@ -7,7 +7,10 @@
  * is applied matrix-free with one FFT pair, and preconditioned by the inverse
  * of the Fourier-diagonal operator with the cohesive curvature replaced by its
  * grid mean (exact when the curvature is uniform). Where Newton alone fails
- * (first contact, snaps between equilibria) the solver falls back to
+ * (first contact, snaps between equilibria: after -static_snes_max_it
+ * iterations, or sooner with -static_newton_stall) the solver falls back to
+ * trust-region minimisation of the energy (TAO NTR, descending from the
+ * previous state to the next minimum), or with -static_snap_tao false to
  * pseudo-transient continuation, i.e. implicit steps of the damped dynamics
  *   eta du/dt = -R(u; z), which follow the physical jump to the next minimum.
  *

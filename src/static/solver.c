@@ -170,8 +170,9 @@ static PetscErrorCode Linearise(SnapStatic st, Vec u)
 /* Newton convergence test: PETSc's default, plus a stall test. Across a fold
  * (a lattice hop or the final snap) Newton has no root nearby and, left to
  * run, spends its full iteration budget with near-singular Krylov solves
- * (GMRES up to its cap each) before the trust-region minimiser takes over;
- * at R0 = 64 that dominated the cost. Iterations that do not halve the
+ * (GMRES up to its cap each) before the trust-region minimiser takes over
+ * (6-13 % of the work at R0 = 1 and 8; the trust-region solves themselves
+ * dominate, 85 % of the time at R0 = 64). Iterations that do not halve the
  * residual norm are counted; after newton_stall of them in a row the solve
  * is declared diverged (SNES_DIVERGED_LOCAL_MIN, "stagnated") and handed on.
  * Off by default: a damped Newton step of length 1/2 reduces the residual by
