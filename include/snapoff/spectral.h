@@ -14,8 +14,10 @@
  * 2-D layout: the field is row-major, point (ix, iy) at index iy n + ix, x
  * fast; the modes are FFTW's r2c_2d half spectrum, mode (j, i) at index
  * j (n/2+1) + i with q_x = 2 pi i/L (i = 0..n/2) and q_y = 2 pi j'/L,
- * j' = j (j <= n/2) or j - n. Index 0 is the mean mode in both dimensions. The field lives in a distributed PETSc Vec; the transform
- * is applied redundantly on every rank to the gathered field (a 1-D
+ * j' = j (j <= n/2) or j - n. Index 0 is the mean mode in both dimensions.
+ *
+ * The field lives in a distributed PETSc Vec; the transform is applied
+ * redundantly on every rank to the gathered field (a 1-D
  * transform of at most a few 10^5 points is cheaper to replicate than to
  * distribute: FFTW-MPI has no distributed 1-D r2c transform). FFTW plans are
  * made once, at creation, and reused for every application. */

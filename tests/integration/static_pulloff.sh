@@ -3,9 +3,10 @@
 # the continuum short-range formula of spec section 7 (Barquins 1988):
 #   F_p(0) = (27 pi dgamma^2 E* R0 / 16)^(1/3)  = 0.08093, 0.16187, 0.32374
 # for R0 = 1, 8, 64 (E* = 1, dgamma = 0.01). The expected value is analytic;
-# the tolerance is the (0.5 %, 0.15 %, 0.1 %), which covers the
-# discretisation error at dx = 1/1024 (measured: docs/validation.md) and the
-# finite range of the cohesive law. The program's own Fp_theory is checked
+# the tolerance is the (0.5 %, 0.15 %, 0.1 %), which must cover the
+# discretisation error of the grid the test runs on (dx = 1/1024 for R0 = 1;
+# -dx 1/2048 for R0 = 8 and 64, where 1/1024 gives +0.16 % and +0.18 %:
+# docs/static-pulloff.md section 4) and the finite range of the cohesive law. The program's own Fp_theory is checked
 # against an independent evaluation of the formula here, too.
 # With -static_start near_max among the extra options the continuation starts
 # just before the maximum and stops past it (docs/static-pulloff.md): then the
