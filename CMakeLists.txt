@@ -58,6 +58,10 @@ find_library(LAPACK_LIB lapack)
 if(NOT LAPACK_LIB)
   message(FATAL_ERROR "LAPACK not found: install the Debian package 'liblapack-dev' (pulled in by 'petsc-dev')")
 endif()
+find_library(BLAS_LIB blas)
+if(NOT BLAS_LIB)
+  message(FATAL_ERROR "BLAS not found: install the Debian package 'libblas-dev' (pulled in by 'petsc-dev')")
+endif()
 find_library(MATH_LIB m)
 
 # ---------------------------------------------------------------- provenance
@@ -80,7 +84,7 @@ add_library(snapoffcore STATIC ${SNAPOFF_LIB_SOURCES})
 target_include_directories(snapoffcore PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
                            ${SUNDIALS_INCLUDE_DIR})
 target_compile_options(snapoffcore PRIVATE ${SNAPOFF_WARN})
-target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${MATH_LIB})
+target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
 
 add_executable(snapoff src/main.c)
 target_compile_options(snapoff PRIVATE ${SNAPOFF_WARN})

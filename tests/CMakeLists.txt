@@ -113,6 +113,8 @@ snapoff_integration_test(static_convergence static_convergence.sh LABELS static 
 snapoff_unit_test(test_theory)     # Persson-Brener I(omega), q_c(v), G/G0, q0 fit; static pull-off formulas
 
 # --- dynamic pull-off (-mode pull)
+snapoff_unit_test(test_contact)      # contact operator: woodbury exact (1 GMRES iteration) in 1-D and 2-D, SPD surrogate, reuse, fallback, residual
+snapoff_unit_test(test_contact NP 2) # the same on 2 ranks (replicated zone solve)
 snapoff_unit_test(test_dae)   # DAE: residual on one mode, J v vs central difference, P^-1 J v = v for uniform V'', FFT counts
 snapoff_integration_test(pull_output pull_output.sh)                        # CSV/summary contract, failure path
 snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6

@@ -20,16 +20,20 @@
  * FFT pair:
  *   J_u  = alpha eta du + K(a du + sum b_i dw_i) + k0 <du> + V''(g) du - <V''(g) du>
  *   J_wi = (alpha tau_i - d_i) dw_i - c_i du
- * Preconditioner: eliminate dw_i, replace V'' by its nonnegative grid mean
- * cbar and invert the Fourier-diagonal remainder
- *   [alpha eta + (|q|/2) E_eff(alpha) + cbar] du = r_u - K sum_i b_i r_i/(alpha tau_i - d_i)
- *   (q = 0: (alpha eta + k0) du = <r_u>), dw_i = (r_i + c_i du)/(alpha tau_i - d_i):
- * the exact inverse when V'' is uniform (two FFT pairs when m > 0, one for m = 0).
+ * Preconditioner: eliminate dw_i = (r_i + c_i du)/(alpha tau_i - d_i); the
+ * u block's Schur complement is a contact operator (include/snapoff/contact.h)
+ *   A(alpha) du = F^-1[a(q) F du] + P V'' du,
+ *   a(q) = alpha eta + (|q|/2) E_eff(alpha)  (q = 0: alpha eta + k0),
+ * with right-hand side r_u - K sum_i b_i r_i/(alpha tau_i - d_i), solved by the
+ * contact preconditioner: exactly with -contact_pc_type woodbury (the
+ * default; 2.5 FFT pairs per apply with m > 0, 2 with m = 0), or with V''
+ * replaced by its nonnegative grid mean (fourier: 1.5 and 1 pairs).
  *
  * The object knows nothing about the time integrator; the integrators
  * (include/snapoff/integrator.h) know nothing about the rheology or the
  * cohesive law: they see only this interface. */
 #include <snapoff/model.h>
+#include <snapoff/contact.h>
 
 typedef struct _p_SnapDAE *SnapDAE;
 
@@ -62,16 +66,14 @@ PetscReal SnapDAETimeScale(SnapDAE dae);
 PetscErrorCode SnapDAEResidual(SnapDAE dae, PetscReal t, Vec Y, Vec Ydot, Vec F);
 /* Jv = J(t, Y; alpha) v, with V''(g) evaluated at Y (exact Jacobian). */
 PetscErrorCode SnapDAEJacobianApply(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha, Vec v, Vec Jv);
-/* Stores cbar = max(<V''(g(Y))>, 0) for the preconditioner. */
+/* Linearises the contact operator at Y and sets up its preconditioner
+ * (include/snapoff/contact.h, -contact_pc_type) for the u block's Schur
+ * complement at alpha (internal variables eliminated, below). */
 PetscErrorCode SnapDAEPCSetup(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha);
-/* Optional coarse-space correction of the preconditioner (include/snapoff/
- * deflation.h): hats of half-width p grid spacings on the interacting zone
- * g < gc, Galerkin matrix of the Schur complement in u at set-up; the apply
- * becomes y1 = Z (Z^T A Z)^-1 Z^T rhs, du = y1 + D^-1 (rhs - A y1)
- * (one FFT pair more per apply, one per set-up). p = 0 (default): off. */
-PetscErrorCode SnapDAESetCoarse(SnapDAE dae, PetscInt p);
 /* z = P(alpha)^-1 r (r and z distinct). */
 PetscErrorCode SnapDAEPCApply(SnapDAE dae, PetscReal alpha, Vec r, Vec z);
+/* The contact operator (its preconditioner statistics). */
+SnapContact SnapDAEContact(SnapDAE dae);
 /* id = 1 for differential, 0 for algebraic components. */
 PetscErrorCode SnapDAEDifferentialIds(SnapDAE dae, Vec id);
 /* Consistent initial values from the relaxed equilibrium u0 at z0:

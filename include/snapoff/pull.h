@@ -14,7 +14,6 @@ typedef struct {
   char      integrator[SNAP_NAME_LEN];
   PetscBool energy;                        /* energies and their balance in the CSV and summary */
   char      snapshots[PETSC_MAX_PATH_LEN]; /* prefix of the snapshot CSV files; "" for none */
-  PetscInt  coarse_p;                      /* coarse-space correction of the DAE preconditioner: hat half-width [grid spacings]; 0: off */
 } SnapPullParams;
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p);

@@ -4,9 +4,9 @@
  *   R(u; z) = K_E0 u - V'(g) + <V'(g)> = 0   (q = 0 row: k0 <u> = 0),
  * by Newton-Krylov (PETSc SNES, options prefix -static_): the Jacobian
  *   J v = K_E0 v + V''(g) v - <V''(g) v>
- * is applied matrix-free with one FFT pair, and preconditioned by the inverse
- * of the Fourier-diagonal operator with the cohesive curvature replaced by its
- * grid mean (exact when the curvature is uniform). Where Newton alone fails
+ * is applied matrix-free with one FFT pair, and preconditioned by the contact
+ * operator's preconditioner (include/snapoff/contact.h, -contact_pc_type:
+ * by default the exact zone inverse). Where Newton alone fails
  * (first contact, snaps between equilibria: after -static_snes_max_it
  * iterations, or sooner with -static_newton_stall) the solver falls back to
  * trust-region minimisation of the energy (TAO NTR, descending from the
@@ -19,6 +19,7 @@
  * located by golden-section search on the continuation branch. */
 #include <snapoff/model.h>
 #include <snapoff/output.h>
+#include <snapoff/contact.h>
 
 typedef struct {
   PetscReal dz;                        /* continuation step [length] (0: automatic) */
@@ -26,7 +27,6 @@ typedef struct {
   PetscReal dmax;                      /* give up past this pulled distance [length] (0: automatic) */
   PetscInt  maxsteps;                  /* continuation steps at most */
   PetscReal rtol;                      /* residual tolerance relative to sigma_c */
-  PetscInt  coarse_p;                  /* coarse hat half-width [grid spacings], 0: none */
   PetscReal ptc_shift0;                /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
@@ -102,5 +102,7 @@ typedef struct {
  * was not preceded by a rise, and then nothing else in res is valid);
  * writes one CSV row per continuation point if csv is not NULL. */
 PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res);
+/* The contact operator the solver uses (its preconditioner statistics). */
+SnapContact SnapStaticContact(SnapStatic st);
 /* Counters. */
 PetscErrorCode SnapStaticCounters(SnapStatic st, PetscInt *newton, PetscInt *krylov);

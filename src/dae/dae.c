@@ -3,7 +3,7 @@
  * include/snapoff/dae.h and docs/numerics.md). */
 #include <petscksp.h>
 #include <snapoff/dae.h>
-#include <snapoff/deflation.h>
+#include <snapoff/contact.h>
 
 /* A set of views of the 1+m blocks of one state Vec. */
 typedef struct {
@@ -19,17 +19,14 @@ struct _p_SnapDAE {
   PetscInt        nb, nl, N; /* blocks (1+m), local and global grid size */
   PetscReal       z0, vp, eta;
   Blocks          A, B, C, U;
-  Vec             S, T, cJ, tmp;
+  Vec             S, T, tmp;
   PetscReal      *kmult; /* |q|/2, 0 at q = 0 */
-  PetscReal      *dinv;  /* preconditioner multiplier at (pc_alpha, cbar) */
-  PetscReal      *dkmul; /* -dinv kmult: the internal-variable part of the preconditioner, fused */
-  PetscReal       cbar, pc_alpha;
-  PetscBool       dinv_valid;
+  PetscReal      *amult; /* Schur multiplier (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
+  PetscReal      *bmult; /* kmult: the internal-variable part of the Schur right-hand side */
+  PetscReal       pc_alpha;
+  SnapContact     ct; /* interface residual, curvature, preconditioner (include/snapoff/contact.h) */
   SnapDAECounters cnt;
-  /* optional coarse-space correction of the preconditioner (SnapDAESetCoarse) */
-  SnapDeflation dfl;
-  Vec           cP, y1, r1; /* V'' at the set-up state; work */
-  PetscReal    *amult;      /* (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
+  PetscInt64      jv_mark, ps_mark; /* jac_vecs, pc_solves at the last set-up */
 };
 
 static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
@@ -109,11 +106,11 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(BlocksCreate(d, &d->U));
   PetscCall(SnapModelCreateVec(m, &d->S));
   PetscCall(SnapModelCreateVec(m, &d->T));
-  PetscCall(SnapModelCreateVec(m, &d->cJ));
   PetscCall(SnapModelCreateVec(m, &d->tmp));
-  PetscCall(PetscMalloc3(nm, &d->kmult, nm, &d->dinv, nm, &d->dkmul));
+  PetscCall(PetscMalloc3(nm, &d->kmult, nm, &d->amult, nm, &d->bmult));
   d->kmult[0] = 0.0;
   for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
+  PetscCall(SnapContactCreate(m, &d->ct));
   *out = d;
   PetscFunctionReturn(0);
 }
@@ -130,14 +127,9 @@ PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
   PetscCall(BlocksDestroy(d, &d->U));
   PetscCall(VecDestroy(&d->S));
   PetscCall(VecDestroy(&d->T));
-  PetscCall(VecDestroy(&d->cJ));
   PetscCall(VecDestroy(&d->tmp));
-  PetscCall(PetscFree3(d->kmult, d->dinv, d->dkmul));
-  PetscCall(SnapDeflationDestroy(&d->dfl));
-  PetscCall(VecDestroy(&d->cP));
-  PetscCall(VecDestroy(&d->y1));
-  PetscCall(VecDestroy(&d->r1));
-  PetscCall(PetscFree(d->amult));
+  PetscCall(PetscFree3(d->kmult, d->amult, d->bmult));
+  PetscCall(SnapContactDestroy(&d->ct));
   PetscCall(PetscFree(*dae));
   PetscFunctionReturn(0);
 }
@@ -153,7 +145,8 @@ PetscErrorCode SnapDAECreateState(SnapDAE d, Vec *Y)
 PetscInt  SnapDAENumInternal(SnapDAE d) { return d->nb - 1; }
 PetscReal SnapDAEEta(SnapDAE d) { return d->eta; }
 PetscReal SnapDAEHeight(SnapDAE d, PetscReal t) { return d->z0 + d->vp * t; }
-SnapModel SnapDAEModel(SnapDAE d) { return d->m; }
+SnapModel   SnapDAEModel(SnapDAE d) { return d->m; }
+SnapContact SnapDAEContact(SnapDAE d) { return d->ct; }
 PetscReal SnapDAEStateScale(SnapDAE d) { return d->m->czm->gc; }
 PetscReal SnapDAETimeScale(SnapDAE d) { return SnapModelPhysicalTimeScale(d->m, d->vp); }
 
@@ -195,7 +188,7 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
 {
   SnapModel    m     = d->m;
   SnapRheology rh    = d->rh;
-  PetscReal    umean = 0, smean = 0;
+  PetscReal    umean = 0;
 
   PetscFunctionBegin;
   PetscCall(BlocksGetRead(d, Y, &d->A));
@@ -206,10 +199,8 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
   PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &umean));
-  PetscCall(SnapModelInterface(m, SnapDAEHeight(d, t), d->A.b[0]));
-  PetscCall(Mean(m->s, (PetscReal)d->N, &smean));
-  PetscCall(VecAXPY(d->C.b[0], -1.0, m->s));
-  PetscCall(VecShift(d->C.b[0], m->k0 * umean + smean));
+  PetscCall(SnapContactInterfaceResidual(d->ct, SnapDAEHeight(d, t), d->A.b[0], PETSC_TRUE, d->C.b[0])); /* - P V'(g) */
+  PetscCall(VecShift(d->C.b[0], m->k0 * umean));
   if (d->eta > 0) PetscCall(VecAXPY(d->C.b[0], d->eta, d->B.b[0]));
   /* F_wi = tau_i dw_i/dt - c_i u - d_i w_i */
   for (PetscInt i = 0; i < d->nb - 1; i++) {
@@ -225,14 +216,13 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
   PetscFunctionReturn(0);
 }
 
-/* cJ = V''(g(Y)) at time t */
+/* linearisation of the contact operator at Y, time t: V''(g(Y)) */
 static PetscErrorCode Curvature(SnapDAE d, PetscReal t, Vec Y)
 {
   PetscFunctionBegin;
   PetscCall(BlocksGetRead(d, Y, &d->A));
-  PetscCall(SnapModelInterface(d->m, SnapDAEHeight(d, t), d->A.b[0]));
+  PetscCall(SnapContactLinearise(d->ct, SnapDAEHeight(d, t), d->A.b[0]));
   PetscCall(BlocksRestore(d, &d->A));
-  PetscCall(VecCopy(d->m->c, d->cJ));
   PetscFunctionReturn(0);
 }
 
@@ -240,7 +230,7 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
 {
   SnapModel    m     = d->m;
   SnapRheology rh    = d->rh;
-  PetscReal    vmean = 0, cmean = 0;
+  PetscReal    vmean = 0;
 
   PetscFunctionBegin;
   PetscCall(Curvature(d, t, Y));
@@ -250,10 +240,9 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
   PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &vmean));
-  PetscCall(VecPointwiseMult(d->tmp, d->cJ, d->A.b[0]));
-  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
-  PetscCall(VecAXPBYPCZ(d->C.b[0], 1.0, alpha * d->eta, 1.0, d->tmp, d->A.b[0]));
-  PetscCall(VecShift(d->C.b[0], m->k0 * vmean - cmean));
+  if (d->eta > 0) PetscCall(VecAXPY(d->C.b[0], alpha * d->eta, d->A.b[0]));
+  PetscCall(VecShift(d->C.b[0], m->k0 * vmean));
+  PetscCall(SnapContactCurvatureAdd(d->ct, d->A.b[0], d->C.b[0])); /* + P V'' v */
   for (PetscInt i = 0; i < d->nb - 1; i++) {
     Vec Jw = d->C.b[1 + i];
     PetscCall(VecCopy(d->A.b[1 + i], Jw));
@@ -266,120 +255,62 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapDAESetCoarse(SnapDAE d, PetscInt p)
-{
-  PetscFunctionBegin;
-  PetscCheck(p >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = Fourier-diagonal preconditioner only)", p);
-  PetscCall(SnapDeflationDestroy(&d->dfl));
-  if (p == 0) PetscFunctionReturn(0);
-  PetscCall(SnapDeflationCreate(d->m, p, &d->dfl));
-  if (!d->cP) {
-    PetscCall(SnapModelCreateVec(d->m, &d->cP));
-    PetscCall(SnapModelCreateVec(d->m, &d->y1));
-    PetscCall(SnapModelCreateVec(d->m, &d->r1));
-    PetscCall(PetscMalloc1(SnapSpectralNumModes(d->m->sp), &d->amult));
-  }
-  PetscFunctionReturn(0);
-}
-
-static void PCMultiplier(SnapDAE d, PetscReal alpha)
+/* Schur multiplier of the u block at alpha: a(q) = (|q|/2) E_eff(alpha) +
+ * alpha eta, q = 0: k0 + alpha eta (dae.h) */
+static void SchurMultiplier(SnapDAE d, PetscReal alpha)
 {
   const PetscReal *q    = SnapSpectralAbsQ(d->m->sp);
   const PetscInt   nm   = SnapSpectralNumModes(d->m->sp);
   const PetscReal  Eeff = SnapRheologyEffectiveModulus(d->rh, alpha);
 
-  d->dinv[0] = 1.0 / (alpha * d->eta + d->m->k0);
-  for (PetscInt k = 1; k < nm; k++) d->dinv[k] = 1.0 / (alpha * d->eta + 0.5 * q[k] * Eeff + d->cbar);
-  for (PetscInt k = 0; k < nm; k++) d->dkmul[k] = -d->dinv[k] * d->kmult[k];
-  if (d->amult) {
-    d->amult[0] = d->m->k0 + alpha * d->eta;
-    for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
-  }
-  d->pc_alpha   = alpha;
-  d->dinv_valid = PETSC_TRUE;
+  d->amult[0] = d->m->k0 + alpha * d->eta;
+  for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
+  d->pc_alpha = alpha;
 }
 
 PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
 {
-  PetscReal cmean = 0;
+  PetscReal p0 = SnapSpectralPairs(d->m->sp);
 
   PetscFunctionBegin;
-  PetscCall(Curvature(d, t, Y));
-  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
-  d->cbar       = PetscMax(cmean, 0.0);
-  d->pc_alpha   = alpha;
-  d->dinv_valid = PETSC_FALSE;
-  if (d->dfl) {
-    /* coarse Galerkin matrix of the Schur complement in u (w eliminated):
-     * A = (|q|/2) E_eff(alpha) + alpha eta + V'' - <V'' .>, k0 at q = 0 */
-    const PetscReal *q    = SnapSpectralAbsQ(d->m->sp);
-    const PetscInt   nm   = SnapSpectralNumModes(d->m->sp);
-    const PetscReal  Eeff = SnapRheologyEffectiveModulus(d->rh, alpha);
-    PetscCall(VecCopy(d->cJ, d->cP));
-    d->amult[0] = d->m->k0;
-    for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff;
-    PetscCall(SnapDeflationSetup(d->dfl, d->m->g, d->cP, d->amult, alpha * d->eta));
-    d->cnt.fft_pairs++;
-    PCMultiplier(d, alpha);
+  {
+    /* Krylov iterations per Newton iteration since the last set-up, from the
+     * counters: with left-preconditioned GMRES each Newton iteration costs one
+     * preconditioner solve more than it has Krylov iterations (J v each) */
+    const PetscInt64 jv = d->cnt.jac_vecs - d->jv_mark, ps = d->cnt.pc_solves - d->ps_mark;
+    if (ps > jv && d->cnt.pc_setups > 0) PetscCall(SnapContactPCSetQuality(d->ct, (PetscReal)jv / (PetscReal)(ps - jv)));
+    d->jv_mark = d->cnt.jac_vecs;
+    d->ps_mark = d->cnt.pc_solves;
   }
+  PetscCall(Curvature(d, t, Y));
+  SchurMultiplier(d, alpha);
+  PetscCall(SnapContactPCSetUp(d->ct, d->amult));
+  d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
   d->cnt.pc_setups++;
-  PetscFunctionReturn(0);
-}
-
-/* y = A x with the set-up curvature (A as in SnapDAEPCSetup, at pc_alpha) */
-static PetscErrorCode SchurApply(SnapDAE d, Vec x, Vec y)
-{
-  PetscReal cmean = 0;
-
-  PetscFunctionBegin;
-  PetscCall(SnapSpectralApply(d->m->sp, d->amult, x, y));
-  d->cnt.fft_pairs++;
-  PetscCall(VecPointwiseMult(d->tmp, d->cP, x));
-  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
-  PetscCall(VecAXPY(y, 1.0, d->tmp));
-  PetscCall(VecShift(y, -cmean));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
 {
-  SnapModel    m  = d->m;
   SnapRheology rh = d->rh;
-  Vec          rhs;
+  PetscReal    p0 = SnapSpectralPairs(d->m->sp);
 
   PetscFunctionBegin;
   PetscCheck(r != z, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapDAEPCApply: r and z must differ");
-  if (!d->dinv_valid || alpha != d->pc_alpha) PCMultiplier(d, alpha);
+  if (alpha != d->pc_alpha) { /* same linearisation, new alpha */
+    SchurMultiplier(d, alpha);
+    PetscCall(SnapContactPCSetMultiplier(d->ct, d->amult));
+  }
   PetscCall(BlocksGetRead(d, r, &d->A));
   PetscCall(BlocksGetWrite(d, z, &d->C));
-  const PetscBool coarse = d->dfl && SnapDeflationSize(d->dfl) > 0 ? PETSC_TRUE : PETSC_FALSE;
   if (d->nb > 1) {
-    /* rhs = r_u - K sum_i b_i r_i/(alpha tau_i - d_i) */
+    /* Schur right-hand side r_u - K sum_i b_i r_i/(alpha tau_i - d_i), the
+     * K product fused into the preconditioner's first Fourier stage */
     PetscCall(VecSet(d->T, 0.0));
     for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->T, rh->b[i] / (alpha * rh->tau[i] - rh->d[i]), d->A.b[1 + i]));
-    if (!coarse) {
-      /* du = D^-1 (r_u - K T) in one go: F^-1[dinv F r_u - dinv kmult F T],
-       * two forward transforms and one inverse (1.5 pairs instead of 2) */
-      PetscCall(SnapSpectralApply2(m->sp, d->dinv, d->A.b[0], d->dkmul, d->T, d->C.b[0]));
-      d->cnt.fft_pairs += 1.5;
-      goto internal;
-    }
-    PetscCall(SnapSpectralApply(m->sp, d->kmult, d->T, d->S));
-    d->cnt.fft_pairs++;
-    PetscCall(VecAYPX(d->S, -1.0, d->A.b[0]));
-    rhs = d->S;
-  } else rhs = d->A.b[0];
-  if (coarse) {
-    /* two-level: y1 = Z (Z^T A Z)^-1 Z^T rhs, du = y1 + D^-1 (rhs - A y1) */
-    PetscCall(SnapDeflationApply(d->dfl, rhs, d->y1));
-    PetscCall(SchurApply(d, d->y1, d->r1));
-    PetscCall(VecAYPX(d->r1, -1.0, rhs));
-    PetscCall(SnapSpectralApply(m->sp, d->dinv, d->r1, d->C.b[0]));
-    PetscCall(VecAXPY(d->C.b[0], 1.0, d->y1));
-  } else PetscCall(SnapSpectralApply(m->sp, d->dinv, rhs, d->C.b[0]));
-  d->cnt.fft_pairs++;
-internal:
+    PetscCall(SnapContactPCApply2(d->ct, d->A.b[0], d->kmult, d->T, d->C.b[0]));
+  } else PetscCall(SnapContactPCApply(d->ct, d->A.b[0], d->C.b[0]));
+  /* dw_i = (r_i + c_i du)/(alpha tau_i - d_i) */
   for (PetscInt i = 0; i < d->nb - 1; i++) {
     Vec zw = d->C.b[1 + i];
     PetscCall(VecWAXPY(zw, rh->c[i], d->C.b[0], d->A.b[1 + i]));
@@ -387,6 +318,7 @@ internal:
   }
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(BlocksRestore(d, &d->A));
+  d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
   d->cnt.pc_solves++;
   PetscFunctionReturn(0);
 }
@@ -420,28 +352,22 @@ PetscErrorCode SnapDAERestoreU(SnapDAE d, Vec Y, Vec *u)
 
 /* ------------------------------------------------ consistent initial values */
 
-/* Operator of the differentiated force balance (eta = 0):
+/* Operator of the differentiated force balance (eta = 0), a contact
+ * operator with multiplier a |q|/2 (q = 0: k0):
  *   A v = K a v + k0 <v> + V'' v - <V'' v>,
- * and its Fourier-diagonal preconditioner 1/(a|q|/2 + cbar) (q = 0: 1/k0). */
+ * preconditioned by the contact preconditioner (exact with woodbury). */
 typedef struct {
   SnapDAE    d;
-  PetscReal *amult, *ainv;
+  PetscReal *amult;
 } ICCtx;
 
 static PetscErrorCode ICMult(Mat A, Vec v, Vec y)
 {
-  ICCtx    *ic;
-  SnapDAE   d;
-  PetscReal cmean = 0;
+  ICCtx *ic;
 
   PetscFunctionBegin;
   PetscCall(MatShellGetContext(A, &ic));
-  d = ic->d;
-  PetscCall(SnapSpectralApply(d->m->sp, ic->amult, v, y));
-  PetscCall(VecPointwiseMult(d->tmp, d->cJ, v));
-  PetscCall(Mean(d->tmp, (PetscReal)d->N, &cmean));
-  PetscCall(VecAXPY(y, 1.0, d->tmp));
-  PetscCall(VecShift(y, -cmean));
+  PetscCall(SnapContactApply(ic->d->ct, ic->amult, v, y));
   PetscFunctionReturn(0);
 }
 
@@ -451,7 +377,7 @@ static PetscErrorCode ICPC(PC pc, Vec r, Vec y)
 
   PetscFunctionBegin;
   PetscCall(PCShellGetContext(pc, &ic));
-  PetscCall(SnapSpectralApply(ic->d->m->sp, ic->ainv, r, y));
+  PetscCall(SnapContactPCApply(ic->d->ct, r, y));
   PetscFunctionReturn(0);
 }
 
@@ -459,24 +385,19 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
 {
   SnapModel          m  = d->m;
   PetscInt           nm = SnapSpectralNumModes(m->sp);
-  const PetscReal   *q  = SnapSpectralAbsQ(m->sp);
   ICCtx              ic;
   Mat                A;
   KSP                ksp;
   PC                 pc;
   Vec                rhs;
-  PetscReal          cmean = 0, cbar;
   KSPConvergedReason reason;
 
   PetscFunctionBegin;
   ic.d = d;
-  PetscCall(PetscMalloc2(nm, &ic.amult, nm, &ic.ainv));
+  PetscCall(PetscMalloc1(nm, &ic.amult));
   PetscCall(SnapModelStiffnessMultiplier(m, d->rh->a, 0.0, ic.amult));
   PetscCall(Curvature(d, 0.0, Y));
-  PetscCall(Mean(d->cJ, (PetscReal)d->N, &cmean));
-  cbar       = PetscMax(cmean, 0.0);
-  ic.ainv[0] = 1.0 / m->k0;
-  for (PetscInt k = 1; k < nm; k++) ic.ainv[k] = 1.0 / (0.5 * d->rh->a * q[k] + cbar);
+  PetscCall(SnapContactPCSetUp(d->ct, ic.amult));
   /* rhs = vp (V'' - <V''>) - K sum_i b_i dw_i/dt */
   PetscCall(SnapModelCreateVec(m, &rhs));
   PetscCall(BlocksGetRead(d, Ydot, &d->B));
@@ -485,10 +406,9 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
   PetscCall(BlocksRestore(d, &d->B));
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->T, rhs));
   PetscCall(VecScale(rhs, -1.0));
-  PetscCall(VecAXPY(rhs, d->vp, d->cJ));
-  PetscCall(VecShift(rhs, -d->vp * cmean));
-  PetscCall(MatCreateShell(PETSC_COMM_WORLD, d->nl, d->nl, d->N, d->N, &ic, &A));
-  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))ICMult));
+  PetscCall(VecSet(d->tmp, d->vp));
+  PetscCall(SnapContactCurvatureAdd(d->ct, d->tmp, rhs)); /* + vp P V'' */
+  PetscCall(MatCreateShell(PETSC_COMM_WORLD, d->nl, d->nl, d->N, d->N, &ic, &A));  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))ICMult));
   PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
   PetscCall(KSPSetOptionsPrefix(ksp, "dae_ic_"));
   PetscCall(KSPSetOperators(ksp, A, A));
@@ -509,7 +429,7 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
   PetscCall(KSPDestroy(&ksp));
   PetscCall(MatDestroy(&A));
   PetscCall(VecDestroy(&rhs));
-  PetscCall(PetscFree2(ic.amult, ic.ainv));
+  PetscCall(PetscFree(ic.amult));
   PetscFunctionReturn(0);
 }
 

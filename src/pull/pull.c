@@ -49,7 +49,6 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->progress     = 5;
   p->energy       = PETSC_TRUE;
   p->snapshots[0] = 0;
-  p->coarse_p     = 0;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -75,10 +74,6 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                                "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
                                "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
-  PetscCall(PetscOptionsInt("-dae_coarse_p",
-                            "Coarse-space correction of the DAE preconditioner on the interacting zone: half-width of the hat functions [grid "
-                            "spacings]; 0: Fourier-diagonal preconditioner only",
-                            NULL, p->coarse_p, &p->coarse_p, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -90,8 +85,6 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
              (double)p->output_dd);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
-  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -dae_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = off)",
-             p->coarse_p);
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
@@ -514,6 +507,17 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryInt(s, "jac_vecs", dc.jac_vecs));
   PetscCall(SnapSummaryInt(s, "pc_setups", dc.pc_setups));
   PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
+  {
+    SnapContactStats cs;
+    PetscCall(SnapContactGetStats(SnapDAEContact(c->dae), &cs));
+    PetscCall(SnapSummaryString(s, "contact_pc_type", SnapContactPCType(SnapDAEContact(c->dae))));
+    PetscCall(SnapSummaryInt(s, "pc_factorisations", (PetscInt)cs.factorisations));
+    PetscCall(SnapSummaryInt(s, "pc_fallbacks", (PetscInt)cs.fallbacks));
+    PetscCall(SnapSummaryInt(s, "pc_basis_builds", (PetscInt)cs.basis_builds));
+    PetscCall(SnapSummaryInt(s, "pc_rank", cs.rank));
+    PetscCall(SnapSummaryInt(s, "zone_max", cs.zone_max));
+    PetscCall(SnapSummaryReal(s, "krylov_per_newton", is.newton_iters > 0 ? (PetscReal)is.krylov_iters / (PetscReal)is.newton_iters : 0.0));
+  }
   PetscCall(SnapSummaryReal(s, "fft_pairs", pairs));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae", dc.fft_pairs));
   PetscCall(SnapSummaryReal(s, "fft_pairs_static", c->pairs_static));
@@ -556,10 +560,6 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
   PetscCall(SnapModelCreate(scene, &m));
-  PetscCheck(m->dim == 1 || pp.coarse_p == 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -dae_coarse_p: value %" PetscInt_FMT
-             " is not allowed with the 2-D interface of -geometry %s; the coarse correction is 1-D only (use 0)",
-             pp.coarse_p, scene->geometry);
   PetscCall(SnapStaticCreate(m, &sp, &st));
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
@@ -579,7 +579,6 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
-  PetscCall(SnapDAESetCoarse(dae, pp.coarse_p));
   PetscCall(SnapDAECreateState(dae, &Y0));
   PetscCall(VecDuplicate(Y0, &Yd0));
   PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &ic_rms));

@@ -120,6 +120,18 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryInt(sum, "newton_iters", r.newton_its));
   PetscCall(SnapSummaryInt(sum, "krylov_iters", r.krylov_its));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));
+  {
+    SnapContactStats cs;
+    PetscCall(SnapContactGetStats(SnapStaticContact(st), &cs));
+    PetscCall(SnapSummaryString(sum, "contact_pc_type", SnapContactPCType(SnapStaticContact(st))));
+    PetscCall(SnapSummaryInt(sum, "pc_setups", (PetscInt)cs.pc_setups));
+    PetscCall(SnapSummaryInt(sum, "pc_applies", (PetscInt)cs.pc_applies));
+    PetscCall(SnapSummaryInt(sum, "pc_factorisations", (PetscInt)cs.factorisations));
+    PetscCall(SnapSummaryInt(sum, "pc_fallbacks", (PetscInt)cs.fallbacks));
+    PetscCall(SnapSummaryInt(sum, "pc_basis_builds", (PetscInt)cs.basis_builds));
+    PetscCall(SnapSummaryInt(sum, "pc_rank", cs.rank));
+    PetscCall(SnapSummaryInt(sum, "zone_max", cs.zone_max));
+  }
   PetscCall(SnapSummaryReal(sum, "wall_s", (PetscReal)(t1 - t0)));
   PetscCall(SnapSummaryCPU(sum, PETSC_COMM_WORLD));
   PetscCall(SnapSummaryWrite(sum, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));

@@ -2,21 +2,21 @@
 #include <petscsnes.h>
 #include <petsctao.h>
 #include <snapoff/static.h>
-#include <snapoff/deflation.h>
+#include <snapoff/contact.h>
 
 struct _p_SnapStatic {
   SnapModel        m;
   SnapStaticParams p;
   SNES             snes;
   Mat              J;
-  Vec              r, uprev, cJ, tmp, y1, r1;
+  Vec              r, uprev, tmp, mask;
   Vec              ubak, ubak_ptc; /* state backups of SnapStaticSolve and of the pseudo-transient loop */
-  SnapDeflation    dfl;            /* coarse-space correction (NULL: Fourier-diagonal only) */
+  SnapContact      ct;             /* interface residual, Newton-matrix action, preconditioner (contact.h) */
   Tao              tao;            /* trust-region energy minimiser for snaps */
   Mat              H;              /* its Hessian (shell) */
   Vec              Pv;
-  PetscReal        z, shift, cbar, E, atol;
-  PetscReal       *kmult, *pcmult;
+  PetscReal        z, shift, E, atol;
+  PetscReal       *kmult, *amult, *kinv; /* |q| E/2 (k0 at q = 0); the same + shift; 1/kmult */
   PetscInt         newton, krylov, ptc_steps;
   PetscBool        ff_loaded;          /* last force-free state came from -static_state */
   PetscInt         maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
@@ -33,7 +33,6 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->dmax         = 0;
   p->maxsteps     = 100000;
   p->rtol         = 1e-10;
-  p->coarse_p     = 0;
   p->ptc_shift0   = 0.1;
   p->snap_tao     = PETSC_TRUE;
   p->fine_n       = 64;
@@ -51,10 +50,6 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsInt("-static_maxsteps", "Maximum number of continuation steps", NULL, p->maxsteps, &p->maxsteps, NULL));
   PetscCall(
       PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c [dimensionless]", NULL, p->rtol, &p->rtol, NULL));
-  PetscCall(
-      PetscOptionsInt("-static_coarse_p",
-                      "Half-width of the coarse hat functions of the contact preconditioner [grid spacings]; 0: Fourier-diagonal preconditioner only",
-                      NULL, p->coarse_p, &p->coarse_p, NULL));
   PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]",
                              NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
   PetscCall(PetscOptionsBool("-static_snap_tao",
@@ -99,7 +94,6 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCheck(p->newton_stall >= 0, comm, PETSC_ERR_USER, "option -static_newton_stall: value %" PetscInt_FMT " is not allowed; must be >= 0",
              p->newton_stall);
   PetscCheck(p->ptc_shift0 > 0, comm, PETSC_ERR_USER, "option -static_ptc_shift0: value %g is not allowed; must be > 0", (double)p->ptc_shift0);
-  PetscCheck(p->coarse_p >= 0, comm, PETSC_ERR_USER, "option -static_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 0", p->coarse_p);
   PetscCheck(p->dz >= 0, comm, PETSC_ERR_USER, "option -static_dz: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dz);
   PetscCheck(p->ztol >= 0, comm, PETSC_ERR_USER, "option -static_ztol: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->ztol);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -static_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
@@ -112,17 +106,12 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
 /* R(u) = K u - V'(g) + <V'(g)> + shift (u - uprev) */
 static PetscErrorCode FormFunction(SNES snes, Vec u, Vec r, void *ctx)
 {
-  SnapStatic  st = (SnapStatic)ctx;
-  SnapModel   m  = st->m;
-  PetscScalar sum;
+  SnapStatic st = (SnapStatic)ctx;
 
   PetscFunctionBegin;
   (void)snes;
-  PetscCall(SnapModelInterface(m, st->z, u));
-  PetscCall(SnapSpectralApply(m->sp, st->kmult, u, r));
-  PetscCall(VecSum(m->s, &sum));
-  PetscCall(VecAXPY(r, -1.0, m->s));
-  PetscCall(VecShift(r, PetscRealPart(sum) / (PetscReal)m->N));
+  PetscCall(SnapSpectralApply(st->m->sp, st->kmult, u, r));
+  PetscCall(SnapContactInterfaceResidual(st->ct, st->z, u, PETSC_TRUE, r));
   if (st->shift > 0) {
     PetscCall(VecAXPY(r, st->shift, u));
     PetscCall(VecAXPY(r, -st->shift, st->uprev));
@@ -132,38 +121,26 @@ static PetscErrorCode FormFunction(SNES snes, Vec u, Vec r, void *ctx)
 
 static PetscErrorCode JacobianMult(Mat J, Vec v, Vec y)
 {
-  SnapStatic  st;
-  SnapModel   m;
-  PetscScalar sum;
+  SnapStatic st;
 
   PetscFunctionBegin;
   PetscCall(MatShellGetContext(J, &st));
-  m = st->m;
-  PetscCall(SnapSpectralApply(m->sp, st->kmult, v, y));
-  PetscCall(VecPointwiseMult(st->tmp, st->cJ, v));
-  PetscCall(VecSum(st->tmp, &sum));
-  PetscCall(VecAXPY(y, 1.0, st->tmp));
-  PetscCall(VecShift(y, -PetscRealPart(sum) / (PetscReal)m->N));
-  if (st->shift > 0) PetscCall(VecAXPY(y, st->shift, v));
+  PetscCall(SnapContactApply(st->ct, st->amult, v, y)); /* amult = kmult + shift */
   PetscFunctionReturn(0);
 }
 
 /* Linearisation at the gap of u: the curvature V''(g) for the Jacobian or
- * Hessian action, and the Fourier-diagonal preconditioner with V'' replaced
- * by its nonnegative grid mean (shift st->shift added). */
-static PetscErrorCode Linearise(SnapStatic st, Vec u)
+ * Hessian action and the contact preconditioner of K + shift + P V''
+ * (exact operator for Newton; SPD surrogate for the trust-region solver). */
+static PetscErrorCode Linearise(SnapStatic st, Vec u, PetscBool spd)
 {
-  SnapModel   m = st->m;
-  PetscScalar sum;
-  PetscInt    n = SnapSpectralNumModes(m->sp);
+  PetscInt n = SnapSpectralNumModes(st->m->sp);
 
   PetscFunctionBegin;
-  PetscCall(SnapModelInterface(m, st->z, u));
-  PetscCall(VecCopy(m->c, st->cJ));
-  PetscCall(VecSum(st->cJ, &sum));
-  st->cbar      = PetscMax(PetscRealPart(sum) / (PetscReal)m->N, 0.0);
-  st->pcmult[0] = 1.0 / (st->kmult[0] + st->shift);
-  for (PetscInt k = 1; k < n; k++) st->pcmult[k] = 1.0 / (st->kmult[k] + st->cbar + st->shift);
+  for (PetscInt k = 0; k < n; k++) st->amult[k] = st->kmult[k] + st->shift;
+  PetscCall(SnapContactLinearise(st->ct, st->z, u));
+  if (spd) PetscCall(SnapContactPCSetUpSPD(st->ct, st->amult));
+  else PetscCall(SnapContactPCSetUp(st->ct, st->amult));
   PetscFunctionReturn(0);
 }
 
@@ -205,32 +182,19 @@ static PetscErrorCode FormJacobian(SNES snes, Vec u, Mat J, Mat P, void *ctx)
   (void)snes;
   (void)J;
   (void)P;
-  PetscCall(Linearise(st, u));
-  if (st->dfl) PetscCall(SnapDeflationSetup(st->dfl, st->m->g, st->cJ, st->kmult, st->shift));
+  PetscCall(Linearise(st, u, PETSC_FALSE));
   PetscFunctionReturn(0);
 }
 
-/* Preconditioner: inverse of the Fourier-diagonal part, K + mean(V'') + shift,
- * after a coarse-space correction on the interacting zone (deflation.h):
- * y1 = Z E^-1 Z^T r, y = y1 + M^-1 (r - J y1). */
-static PetscErrorCode PCApplySpectral(PC pc, Vec r, Vec y)
+/* Preconditioner of the Newton matrix and of the trust-region Hessian: the
+ * contact operator's (-contact_pc_type, include/snapoff/contact.h). */
+static PetscErrorCode PCApplyContact(PC pc, Vec r, Vec y)
 {
   SnapStatic st;
 
   PetscFunctionBegin;
   PetscCall(PCShellGetContext(pc, &st));
-  if (st->dfl && SnapDeflationSize(st->dfl) > 0) {
-    PetscCall(SnapDeflationApply(st->dfl, r, st->y1));
-    PetscCall(MatMult(st->J, st->y1, st->r1));
-    PetscCall(VecAYPX(st->r1, -1.0, r));
-    PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, st->r1, y));
-    PetscCall(VecAXPY(y, 1.0, st->y1));
-    /* post-correction: y += Q (r - J y), symmetric two-level cycle */
-    PetscCall(MatMult(st->J, y, st->r1));
-    PetscCall(VecAYPX(st->r1, -1.0, r));
-    PetscCall(SnapDeflationApply(st->dfl, st->r1, st->y1));
-    PetscCall(VecAXPY(y, 1.0, st->y1));
-  } else PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, r, y));
+  PetscCall(SnapContactPCApply(st->ct, r, y));
   PetscFunctionReturn(0);
 }
 
@@ -283,10 +247,7 @@ static PetscErrorCode TaoHessMult(Mat H, Vec v, Vec y)
   PetscCall(VecSum(v, &mean));
   PetscCall(VecCopy(v, st->Pv));
   PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
-  PetscCall(VecPointwiseMult(st->Pv, st->cJ, st->Pv));
-  PetscCall(VecSum(st->Pv, &mean));
-  PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
-  PetscCall(VecAXPY(y, 1.0, st->Pv));
+  PetscCall(SnapContactCurvatureAdd(st->ct, st->Pv, y)); /* + P C P v */
   PetscFunctionReturn(0);
 }
 
@@ -302,17 +263,7 @@ static PetscErrorCode TaoHessian(Tao tao, Vec u, Mat H, Mat P, void *ctx)
   PetscCall(VecSum(u, &sum)); /* the objective's gap uses P u */
   PetscCall(VecCopy(u, st->Pv));
   PetscCall(VecShift(st->Pv, -PetscRealPart(sum) / (PetscReal)st->m->N));
-  PetscCall(Linearise(st, st->Pv));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode TaoPCApply(PC pc, Vec r, Vec y)
-{
-  SnapStatic st;
-
-  PetscFunctionBegin;
-  PetscCall(PCShellGetContext(pc, &st));
-  PetscCall(SnapSpectralApply(st->m->sp, st->pcmult, r, y));
+  PetscCall(Linearise(st, st->Pv, PETSC_TRUE));
   PetscFunctionReturn(0);
 }
 
@@ -354,22 +305,16 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   }
   /* 2-norm of the residual over N points: RMS tolerance times sqrt(N) */
   st->atol = p->rtol * m->czm->sigma_c * PetscSqrtReal((PetscReal)m->N);
-  PetscCall(PetscMalloc2(nmodes, &st->kmult, nmodes, &st->pcmult));
+  PetscCall(PetscMalloc3(nmodes, &st->kmult, nmodes, &st->amult, nmodes, &st->kinv));
   PetscCall(SnapModelStiffnessMultiplier(m, st->E, 0.0, st->kmult));
+  for (PetscInt k = 0; k < nmodes; k++) st->kinv[k] = 1.0 / st->kmult[k];
+  PetscCall(SnapContactCreate(m, &st->ct));
   PetscCall(SnapModelCreateVec(m, &st->r));
   PetscCall(SnapModelCreateVec(m, &st->uprev));
-  PetscCall(SnapModelCreateVec(m, &st->cJ));
   PetscCall(SnapModelCreateVec(m, &st->tmp));
-  PetscCall(SnapModelCreateVec(m, &st->y1));
-  PetscCall(SnapModelCreateVec(m, &st->r1));
+  PetscCall(SnapModelCreateVec(m, &st->mask));
   PetscCall(SnapModelCreateVec(m, &st->ubak));
   PetscCall(SnapModelCreateVec(m, &st->ubak_ptc));
-  /* the coarse hats are 1-D translates on the contact interval (deflation.h) */
-  PetscCheck(p->coarse_p == 0 || m->dim == 1, PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -static_coarse_p: value %" PetscInt_FMT " is not allowed with a %" PetscInt_FMT
-             "-D interface (geometry %s); the coarse-space correction is 1-D only, use 0",
-             p->coarse_p, m->dim, m->scene.geometry);
-  if (p->coarse_p > 0) PetscCall(SnapDeflationCreate(m, p->coarse_p, &st->dfl));
   PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->J));
   PetscCall(MatShellSetOperation(st->J, MATOP_MULT, (void (*)(void))JacobianMult));
   PetscCall(SNESCreate(PETSC_COMM_WORLD, &st->snes));
@@ -384,8 +329,8 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCSHELL));
   PetscCall(PCShellSetContext(pc, st));
-  PetscCall(PCShellSetApply(pc, PCApplySpectral));
-  PetscCall(PCShellSetName(pc, "snapoff spectral (K + mean V'')^-1"));
+  PetscCall(PCShellSetApply(pc, PCApplyContact));
+  PetscCall(PCShellSetName(pc, "snapoff contact preconditioner (-contact_pc_type)"));
   /* Eisenstat-Walker inexact Newton: loose Krylov solves far from the root;
    * measured on the R0 = 1 scene: 2.3x fewer Krylov iterations, F_p changed
    * by 5e-10 relative (-static_snes_ksp_ew false restores fixed rtol) */
@@ -422,8 +367,8 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     PetscCall(KSPGetPC(tksp, &tpc));
     PetscCall(PCSetType(tpc, PCSHELL));
     PetscCall(PCShellSetContext(tpc, st));
-    PetscCall(PCShellSetApply(tpc, TaoPCApply));
-    PetscCall(PCShellSetName(tpc, "snapoff spectral (K + mean V'')^-1"));
+    PetscCall(PCShellSetApply(tpc, PCApplyContact));
+    PetscCall(PCShellSetName(tpc, "snapoff contact preconditioner, SPD surrogate (-contact_pc_type)"));
     PetscCall(TaoSetFromOptions(st->tao));
   }
   PetscCall(PetscClassIdRegister("SnapStatic", &cid));
@@ -443,17 +388,17 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(MatDestroy(&(*st)->J));
   PetscCall(VecDestroy(&(*st)->r));
   PetscCall(VecDestroy(&(*st)->uprev));
-  PetscCall(VecDestroy(&(*st)->cJ));
   PetscCall(VecDestroy(&(*st)->tmp));
-  PetscCall(VecDestroy(&(*st)->y1));
-  PetscCall(VecDestroy(&(*st)->r1));
+  PetscCall(VecDestroy(&(*st)->mask));
   PetscCall(VecDestroy(&(*st)->ubak));
   PetscCall(VecDestroy(&(*st)->ubak_ptc));
-  PetscCall(SnapDeflationDestroy(&(*st)->dfl));
-  PetscCall(PetscFree2((*st)->kmult, (*st)->pcmult));
+  PetscCall(SnapContactDestroy(&(*st)->ct));
+  PetscCall(PetscFree3((*st)->kmult, (*st)->amult, (*st)->kinv));
   PetscCall(PetscFree(*st));
   PetscFunctionReturn(0);
 }
+
+SnapContact SnapStaticContact(SnapStatic st) { return st->ct; }
 
 PetscErrorCode SnapStaticCounters(SnapStatic st, PetscInt *newton, PetscInt *krylov)
 {
@@ -699,7 +644,6 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
   PetscReal          Fb, bc, b, PF, z;
   const PetscScalar *xa, *ha;
   PetscScalar       *sa, *ma, *ua, mean, zsum, cnt;
-  const PetscInt     n = SnapSpectralNumModes(m->sp);
   SnapObservables    o;
   PetscBool          conv;
 
@@ -710,7 +654,7 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
   /* surface stress (tensile positive) = -p, cell averages */
   PetscCall(VecGetArrayRead(m->x, &xa));
   PetscCall(VecGetArray(st->tmp, &sa));
-  PetscCall(VecGetArray(st->y1, &ma));
+  PetscCall(VecGetArray(st->mask, &ma));
   for (PetscInt i = 0; i < m->nlocal; i++) {
     const PetscReal xl = xa[i] - 0.5 * dx, xr = xa[i] + 0.5 * dx;
     PetscReal       p = 0;
@@ -719,25 +663,24 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
     sa[i] = -p / dx;
     ma[i] = (PetscAbsReal(xa[i]) < 0.5 * b) ? 1.0 : 0.0;
   }
-  PetscCall(VecRestoreArray(st->y1, &ma));
+  PetscCall(VecRestoreArray(st->mask, &ma));
   PetscCall(VecRestoreArray(st->tmp, &sa));
   PetscCall(VecRestoreArrayRead(m->x, &xa));
   PetscCall(VecSum(st->tmp, &mean));
   PetscCall(VecShift(st->tmp, -PetscRealPart(mean) / (PetscReal)m->N));
-  for (PetscInt k = 0; k < n; k++) st->pcmult[k] = 1.0 / st->kmult[k]; /* K^-1; pcmult is reset by the next linearisation */
-  PetscCall(SnapSpectralApply(m->sp, st->pcmult, st->tmp, u));
+  PetscCall(SnapSpectralApply(m->sp, st->kinv, st->tmp, u)); /* u = K^-1 (-p) */
   /* z = mean of u - h over the inner contact */
   PetscCall(VecGetArrayRead(m->h, &ha));
   PetscCall(VecGetArrayRead(u, (const PetscScalar **)&ua));
-  PetscCall(VecGetArray(st->y1, &ma));
+  PetscCall(VecGetArray(st->mask, &ma));
   PetscCall(VecGetArray(st->tmp, &sa));
   for (PetscInt i = 0; i < m->nlocal; i++) sa[i] = ma[i] * (ua[i] - ha[i]);
   PetscCall(VecRestoreArray(st->tmp, &sa));
-  PetscCall(VecRestoreArray(st->y1, &ma));
+  PetscCall(VecRestoreArray(st->mask, &ma));
   PetscCall(VecRestoreArrayRead(u, (const PetscScalar **)&ua));
   PetscCall(VecRestoreArrayRead(m->h, &ha));
   PetscCall(VecSum(st->tmp, &zsum));
-  PetscCall(VecSum(st->y1, &cnt));
+  PetscCall(VecSum(st->mask, &cnt));
   z = PetscRealPart(zsum) / PetscRealPart(cnt);
   PetscCall(SnapStaticSolve(st, z, u, &conv));
   PetscCheck(conv, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at the near-maximum start z = %g", (double)z);

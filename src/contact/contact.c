@@ -1,0 +1,313 @@
+/* The contact operator: interface residual, Newton-matrix action and the
+ * preconditioner registry (equations in include/snapoff/contact.h). */
+#include "contact_impl.h"
+#include <snapoff/registry.h>
+
+static PetscFunctionList SnapContactPCList       = NULL;
+static PetscBool         SnapContactPCRegistered = PETSC_FALSE;
+
+static PetscErrorCode SnapContactPCRegisterAll(void)
+{
+  PetscFunctionBegin;
+  if (SnapContactPCRegistered) PetscFunctionReturn(0);
+  SnapContactPCRegistered = PETSC_TRUE;
+  PetscCall(PetscFunctionListAdd(&SnapContactPCList, "woodbury", SnapContactPCCreate_Woodbury));
+  PetscCall(PetscFunctionListAdd(&SnapContactPCList, "nystrom", SnapContactPCCreate_Nystrom));
+  PetscCall(PetscFunctionListAdd(&SnapContactPCList, "fourier", SnapContactPCCreate_Fourier));
+  PetscCall(PetscFunctionListAdd(&SnapContactPCList, "deflation", SnapContactPCCreate_Deflation));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCTypes(char *buf, size_t len)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapContactPCRegisterAll());
+  PetscCall(SnapRegistryNames(SnapContactPCList, buf, len));
+  PetscFunctionReturn(0);
+}
+
+/* Makes pc[k] the current preconditioner (ops, data) of ct. */
+static void Select(SnapContact ct, PetscInt k)
+{
+  ct->ops  = ct->pc[k].ops;
+  ct->data = ct->pc[k].data;
+}
+
+static PetscErrorCode SetType(SnapContact ct, PetscInt k, const char option[], const char type[])
+{
+  PetscErrorCode (*create)(SnapContact) = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(SnapContactPCRegisterAll());
+  PetscCall(SnapRegistryFind(SnapContactPCList, option, type, &create));
+  Select(ct, k);
+  if (ct->ops.destroy) PetscCall((*ct->ops.destroy)(ct));
+  PetscCall(PetscMemzero(&ct->ops, sizeof(ct->ops)));
+  ct->data = NULL;
+  PetscCall((*create)(ct));
+  PetscCall(PetscStrncpy(ct->pc[k].type, type, sizeof(ct->pc[k].type)));
+  ct->pc[k].ops  = ct->ops;
+  ct->pc[k].data = ct->data;
+  Select(ct, 0);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactSetPCType(SnapContact ct, const char type[])
+{
+  PetscFunctionBegin;
+  PetscCall(SetType(ct, 0, "-contact_pc_type", type));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[])
+{
+  PetscFunctionBegin;
+  PetscCall(SetType(ct, 1, "-contact_spd_pc_type", type));
+  PetscFunctionReturn(0);
+}
+
+const char *SnapContactPCType(SnapContact ct) { return ct->pc[0].type; }
+
+PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
+{
+  SnapContact ct;
+  char        type[32] = "nystrom", spdtype[32] = "fourier", types[128];
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&ct));
+  ct->m           = m;
+  ct->nm          = SnapSpectralNumModes(m->sp);
+  ct->coarse_p    = 8;
+  ct->wb_max      = 4000;
+  ct->wb_refactor = 3;
+  ct->quality     = -1;
+  ct->wb_aratio   = 2.0;
+  ct->ny_eps      = 0.3;
+  ct->ny_rmax     = 800;
+  ct->ny_maxfrac  = 0.2;
+  PetscCall(SnapContactPCTypes(types, sizeof(types)));
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
+  PetscCall(PetscOptionsString("-contact_pc_type",
+                               "Preconditioner of the contact problem: woodbury (exact inverse on the interacting zone g < gc by Sherman-Morrison-"
+                               "Woodbury, dense LAPACK), nystrom (the same with a low-rank zone Green's matrix: scales to large zones), fourier (Fourier-diagonal, cohesive curvature replaced by its grid mean), deflation (coarse "
+                               "hats on the zone, then fourier; 1-D only)",
+                               types, type, type, sizeof(type), NULL));
+  PetscCall(PetscOptionsString("-contact_spd_pc_type",
+                               "Preconditioner of the symmetric surrogate K + P max(V'', 0) P that the static solver's trust-region steps use "
+                               "(snaps across folds): fourier keeps the branch of lattice-trapped minima of the Fourier-diagonal era (woodbury "
+                               "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it)",
+                               types, spdtype, spdtype, sizeof(spdtype), NULL));
+  PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, ct->coarse_p,
+                            &ct->coarse_p, NULL));
+  PetscCall(PetscOptionsInt("-contact_woodbury_max",
+                            "woodbury: largest interacting zone factorised densely [grid points]; a larger zone is preconditioned by fourier "
+                            "(memory 8 n^2 bytes, time ~ n^3)",
+                            NULL, ct->wb_max, &ct->wb_max, NULL));
+  PetscCall(PetscOptionsReal("-contact_woodbury_refactor",
+                             "woodbury: keep the zone factorisation across set-ups (Newton iterations, time steps) while the linear solves since "
+                             "the last set-up needed at most this many Krylov iterations each on average; 0: refactorise at every set-up [count]",
+                             NULL, ct->wb_refactor, &ct->wb_refactor, NULL));
+  PetscCall(PetscOptionsReal("-contact_woodbury_aratio",
+                             "woodbury: refactorise when the multiplier a(q) of the Newton matrix (the DAE's alpha) moved by more than this factor "
+                             "since the factorisation [dimensionless, > 1]",
+                             NULL, ct->wb_aratio, &ct->wb_aratio, NULL));
+  PetscCall(PetscOptionsReal("-contact_nystrom_eps",
+                             "nystrom: eigenvalues of C G (cohesive curvature times zone Green's matrix) below this are left to the Krylov "
+                             "solver; the rank follows from it [dimensionless]",
+                             NULL, ct->ny_eps, &ct->ny_eps, NULL));
+  PetscCall(PetscOptionsInt("-contact_nystrom_rmax", "nystrom: largest rank of the zone basis (eps is raised until it fits) [count]", NULL,
+                            ct->ny_rmax, &ct->ny_rmax, NULL));
+  PetscCall(PetscOptionsReal("-contact_nystrom_max_fraction",
+                             "nystrom: an interacting zone larger than this fraction of the cell is preconditioned by fourier (the grid mean "
+                             "of V'' is then a good stand-in) [dimensionless]",
+                             NULL, ct->ny_maxfrac, &ct->ny_maxfrac, NULL));
+  PetscOptionsEnd();
+  PetscCheck(ct->ny_maxfrac > 0 && ct->ny_maxfrac <= 1, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -contact_nystrom_max_fraction: value %g is not allowed; must be in (0, 1]", (double)ct->ny_maxfrac);
+  PetscCheck(ct->ny_eps > 0 && PetscIsNormalReal(ct->ny_eps), PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -contact_nystrom_eps: value %g is not allowed; must be > 0", (double)ct->ny_eps);
+  PetscCheck(ct->ny_rmax >= 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_nystrom_rmax: value %" PetscInt_FMT " is not allowed; must be >= 1",
+             ct->ny_rmax);
+  PetscCheck(ct->wb_aratio > 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_woodbury_aratio: value %g is not allowed; must be > 1",
+             (double)ct->wb_aratio);
+  PetscCheck(ct->coarse_p >= 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 1",
+             ct->coarse_p);
+  PetscCheck(ct->wb_max >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_woodbury_max: value %" PetscInt_FMT " is not allowed; must be >= 0",
+             ct->wb_max);
+  PetscCheck(ct->wb_refactor >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -contact_woodbury_refactor: value %g is not allowed; must be >= 0", (double)ct->wb_refactor);
+  PetscCall(SnapModelCreateVec(m, &ct->c));
+  PetscCall(SnapModelCreateVec(m, &ct->g));
+  PetscCall(SnapModelCreateVec(m, &ct->cpc));
+  PetscCall(SnapModelCreateVec(m, &ct->tmp));
+  PetscCall(SnapModelCreateVec(m, &ct->rhs));
+  PetscCall(PetscMalloc5(ct->nm, &ct->a, ct->nm, &ct->ainv, ct->nm, &ct->finv, ct->nm, &ct->kinv, ct->nm, &ct->mbuf));
+  for (PetscInt k = 0; k < ct->nm; k++) ct->a[k] = ct->ainv[k] = ct->finv[k] = ct->kinv[k] = ct->mbuf[k] = 0;
+  PetscCall(SnapContactSetPCType(ct, type));
+  PetscCall(SnapContactSetSPDPCType(ct, spdtype));
+  *out = ct;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactDestroy(SnapContact *ct)
+{
+  PetscFunctionBegin;
+  if (!*ct) PetscFunctionReturn(0);
+  for (PetscInt k = 0; k < 2; k++) {
+    Select(*ct, k);
+    if ((*ct)->ops.destroy) PetscCall((*(*ct)->ops.destroy)(*ct));
+  }
+  PetscCall(VecDestroy(&(*ct)->c));
+  PetscCall(VecDestroy(&(*ct)->g));
+  PetscCall(VecDestroy(&(*ct)->cpc));
+  PetscCall(VecDestroy(&(*ct)->tmp));
+  PetscCall(VecDestroy(&(*ct)->rhs));
+  PetscCall(PetscFree5((*ct)->a, (*ct)->ainv, (*ct)->finv, (*ct)->kinv, (*ct)->mbuf));
+  PetscCall(PetscFree(*ct));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCSetQuality(SnapContact ct, PetscReal krylov_per_solve)
+{
+  PetscFunctionBegin;
+  ct->quality = krylov_per_solve;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactGetStats(SnapContact ct, SnapContactStats *s)
+{
+  PetscFunctionBegin;
+  *s = ct->st;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactInterfaceResidual(SnapContact ct, PetscReal z, Vec u, PetscBool add, Vec f)
+{
+  SnapModel   m = ct->m;
+  PetscScalar sum;
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelInterface(m, z, u));
+  PetscCall(VecSum(m->s, &sum));
+  if (add) PetscCall(VecAXPY(f, -1.0, m->s));
+  else PetscCall(VecAXPBY(f, -1.0, 0.0, m->s));
+  PetscCall(VecShift(f, PetscRealPart(sum) / (PetscReal)m->N));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactLinearise(SnapContact ct, PetscReal z, Vec u)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapModelInterface(ct->m, z, u));
+  PetscCall(VecCopy(ct->m->c, ct->c));
+  PetscCall(VecCopy(ct->m->g, ct->g));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactCurvatureAdd(SnapContact ct, Vec v, Vec y)
+{
+  PetscScalar sum;
+
+  PetscFunctionBegin;
+  PetscCall(VecPointwiseMult(ct->tmp, ct->c, v));
+  PetscCall(VecSum(ct->tmp, &sum));
+  PetscCall(VecAXPY(y, 1.0, ct->tmp));
+  PetscCall(VecShift(y, -PetscRealPart(sum) / (PetscReal)ct->m->N));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactApply(SnapContact ct, const PetscReal *a, Vec v, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralApply(ct->m->sp, a, v, y));
+  PetscCall(SnapContactCurvatureAdd(ct, v, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SetMultiplier(SnapContact ct, const PetscReal *a)
+{
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < ct->nm; k++) {
+    PetscCheck(a[k] > 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "contact preconditioner: multiplier a(q_%" PetscInt_FMT ") = %g must be > 0", k,
+               (double)a[k]);
+    ct->a[k]    = a[k];
+    ct->ainv[k] = 1.0 / a[k];
+    ct->kinv[k] = k ? 1.0 / a[k] : 0.0;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCSetMultiplier(SnapContact ct, const PetscReal *a)
+{
+  PetscFunctionBegin;
+  PetscCall(SetMultiplier(ct, a));
+  ct->quality = 0; /* only the multiplier moved: no verdict on the factors */
+  PetscCall((*ct->ops.setup)(ct));
+  ct->st.pc_setups++;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
+{
+  PetscFunctionBegin;
+  PetscCall(SetMultiplier(ct, a));
+  ct->spd = spd;
+  Select(ct, spd ? 1 : 0);
+  PetscCall(VecCopy(ct->c, ct->cpc));
+  if (spd) {
+    PetscScalar *ca;
+    PetscInt     n;
+    PetscCall(VecGetLocalSize(ct->cpc, &n));
+    PetscCall(VecGetArray(ct->cpc, &ca));
+    for (PetscInt i = 0; i < n; i++) ca[i] = PetscMax(PetscRealPart(ca[i]), 0.0);
+    PetscCall(VecRestoreArray(ct->cpc, &ca));
+  }
+  PetscCall((*ct->ops.setup)(ct));
+  ct->st.pc_setups++;
+  ct->quality = -1;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCSetUp(SnapContact ct, const PetscReal *a)
+{
+  PetscFunctionBegin;
+  PetscCall(SetUp(ct, a, PETSC_FALSE));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCSetUpSPD(SnapContact ct, const PetscReal *a)
+{
+  PetscFunctionBegin;
+  PetscCall(SetUp(ct, a, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCApply(SnapContact ct, Vec r, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCheck(r != y, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapContactPCApply: r and y must differ");
+  PetscCall((*ct->ops.apply)(ct, r, y));
+  ct->st.pc_applies++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCheck(r != y && x2 != y, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapContactPCApply2: y must differ from r and x2");
+  if (ct->ops.apply2) PetscCall((*ct->ops.apply2)(ct, r, m2, x2, y));
+  else {
+    PetscCall(SnapSpectralApply(ct->m->sp, m2, x2, ct->rhs));
+    PetscCall(VecAYPX(ct->rhs, -1.0, r));
+    PetscCall((*ct->ops.apply)(ct, ct->rhs, y));
+  }
+  ct->st.pc_applies++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactFourierSolve(SnapContact ct, Vec r, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralApply(ct->m->sp, ct->ainv, r, y));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,57 @@
+#pragma once
+/* Private part of the contact operator (include/snapoff/contact.h): the
+ * object and the operations a preconditioner type implements. */
+#include <snapoff/contact.h>
+
+typedef struct {
+  /* builds the preconditioner for ct->a at the linearisation point, with the
+   * curvature field ct->cpc (V'' or, for the SPD surrogate, max(V'', 0)) */
+  PetscErrorCode (*setup)(SnapContact ct);
+  PetscErrorCode (*apply)(SnapContact ct, Vec r, Vec y);
+  /* optional: y = A^-1 (r - F^-1[m2 F x2]) with the Fourier stage fused
+   * (two forward transforms, one inverse); NULL: the rhs is formed first */
+  PetscErrorCode (*apply2)(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y);
+  PetscErrorCode (*destroy)(SnapContact ct);
+} SnapContactPCOps;
+
+typedef struct {
+  char             type[32];
+  SnapContactPCOps ops;
+  void            *data;
+} SnapContactPC;
+
+struct _p_SnapContact {
+  SnapModel        m;
+  SnapContactPC    pc[2]; /* [0] exact operator (-contact_pc_type), [1] SPD surrogate (-contact_spd_pc_type) */
+  SnapContactPCOps ops;   /* the operations and data of the last set-up's preconditioner (pc[spd]) */
+  void            *data;
+  PetscInt         nm;         /* number of Fourier modes */
+  Vec              c, g, cpc;  /* V''(g), gap at the linearisation; curvature the preconditioner sees */
+  Vec              tmp;        /* work */
+  PetscReal       *a;          /* multiplier a(q) of the last set-up */
+  PetscReal       *ainv;       /* 1/a(q) (all modes) */
+  PetscReal       *finv;       /* fourier: 1/(a(q) + cbar) (q = 0: 1/a(0)) */
+  PetscReal       *kinv;       /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
+  PetscReal       *mbuf;       /* scratch multiplier */
+  Vec              rhs;        /* scratch field (apply2 without a fused type) */
+  PetscBool        spd;        /* last set-up was the SPD surrogate */
+  PetscInt         coarse_p;   /* deflation: hat half-width [grid spacings] */
+  PetscInt         wb_max;     /* woodbury: largest zone for the dense path [points] */
+  PetscReal        wb_refactor; /* woodbury: refactorise when the Krylov iterations per linear solve exceeded this */
+  PetscReal        ny_eps;      /* nystrom: neglected eigenvalues of C G below this */
+  PetscInt         ny_rmax;     /* nystrom: largest rank */
+  PetscReal        ny_maxfrac;  /* nystrom: zones larger than this fraction of the cell go to fourier */
+  PetscReal        quality;     /* Krylov iterations per linear solve since the last set-up, as the caller measured it (< 0: unknown) */
+  PetscReal        wb_aratio;   /* woodbury: refactorise when a(q) moved by more than this factor */
+  SnapContactStats st;
+};
+
+/* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
+PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct);
+PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct);
+PetscErrorCode SnapContactPCCreate_Deflation(SnapContact ct);
+PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct);
+/* The fourier type's set-up and apply, used by the others as their fallback
+ * or second level: ct->finv becomes 1/(a + cbar) (q = 0: 1/a(0)) with cbar
+ * the nonnegative mean of ct->cpc. */
+PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar);

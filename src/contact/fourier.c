@@ -1,0 +1,54 @@
+/* -contact_pc_type fourier: the Fourier-diagonal preconditioner with the
+ * cohesive curvature replaced by its nonnegative grid mean,
+ *   (a(q) + cbar)^-1,  q = 0: a(0)^-1,  cbar = max(<c>, 0):
+ * exact when c is uniform (include/snapoff/contact.h). */
+#include "contact_impl.h"
+
+PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar)
+{
+  PetscScalar sum;
+  PetscReal   cb;
+
+  PetscFunctionBegin;
+  /* the mean of V'' itself (also for the SPD surrogate, whose
+   * preconditioner must stay the one the trust-region steps were tuned with) */
+  PetscCall(VecSum(ct->c, &sum));
+  cb          = PetscMax(PetscRealPart(sum) / (PetscReal)ct->m->N, 0.0);
+  ct->finv[0] = 1.0 / ct->a[0];
+  for (PetscInt k = 1; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + cb);
+  if (cbar) *cbar = cb;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SetUp_Fourier(SnapContact ct)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapContactFourierSetUp(ct, NULL));
+  ct->st.zone_last = 0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Apply_Fourier(SnapContact ct, Vec r, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralApply(ct->m->sp, ct->finv, r, y));
+  PetscFunctionReturn(0);
+}
+
+/* y = F^-1[finv F r - finv m2 F x2]: 1.5 pairs */
+static PetscErrorCode Apply2_Fourier(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
+{
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -ct->finv[k] * m2[k];
+  PetscCall(SnapSpectralApply2(ct->m->sp, ct->finv, r, ct->mbuf, x2, y));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct)
+{
+  PetscFunctionBegin;
+  ct->ops.setup  = SetUp_Fourier;
+  ct->ops.apply  = Apply_Fourier;
+  ct->ops.apply2 = Apply2_Fourier;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,414 @@
+/* -contact_pc_type nystrom: the Woodbury inverse of the contact Newton matrix
+ * A = F_a + P C (include/snapoff/contact.h) with the zone Green's matrix G
+ * replaced by a low-rank Nystrom approximation, so that neither set-up nor
+ * apply costs more than O(n_Z r) + O(r^3) beyond two FFT pairs.
+ *
+ * Why it works. A^-1 r = y - K~^-1 E_Z w, (I + C_Z G) w = C_Z y_Z,
+ * y = F_a^-1 r. G = E_Z^T K~^-1 E_Z has the eigenvalues of 1/a(q) on the
+ * zone: with a(q) ~ |q| E/2, the k-th is ~ 2 W/(pi E k) for a zone of width
+ * W. Only the eigenvalues with kmax lambda_k > eps matter for the
+ * preconditioner (kmax = max |V''|): the rest perturbs I + C G by less than
+ * eps. Their number is the number of zone modes with a(q) < kmax/eps,
+ * r ~ q* W/pi per axis: 10-50 for the viscoelastic pull (E_eff = E1 >> E0)
+ * at R0 = 1 ... 64, a few hundred for the relaxed static problem at R0 = 1.
+ *
+ * Construction. B = the zone's bounding box (grid-aligned, with a margin),
+ * W0 = products of cosines cos(pi k (i - i0 + 1/2)/n_B) on it with
+ * |q_k| <= q* (q* the smallest |q| with a(q) >= kmax/eps), orthonormalised
+ * (LAPACK geqrf/orgqr); U_B = G_BB W (r FFT pairs), S = W^T U_B (r x r).
+ * Nystrom: G_BB ~ U_B S^-1 U_B^T, so G_ZZ ~ U S^-1 U^T with U the zone rows
+ * of U_B, and by Woodbury once more
+ *   (I + C U S^-1 U^T)^-1 = I - C U (S + U^T C U)^-1 U^T.
+ * The box basis (U_B, S) depends only on the box and a(q): it is kept while
+ * the zone stays inside the box (and covers at least half its width) and a(q)
+ * moves by less than -contact_woodbury_aratio; the r x r matrix
+ * T = S + U^T C U depends on C and is rebuilt (n_Z r^2) at set-ups under the
+ * same quality rule as woodbury's factors. r is capped by
+ * -contact_nystrom_rmax (eps raised until it fits). A zone larger than
+ * -contact_nystrom_max_fraction of the cell is left to fourier (counted as a
+ * fallback): there the grid mean of V'' is a good stand-in and the two extra
+ * FFT pairs of the zone correction do not pay (measured at R0 = 1, where the
+ * zone is about a quarter of the cell: docs/numerics.md). */
+#include "contact_impl.h"
+#include <petscblaslapack.h>
+
+typedef struct {
+  /* box basis */
+  PetscInt      lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
+  PetscInt      nb, r;        /* box points, rank */
+  PetscInt     *bidx;         /* box points: global indices */
+  PetscInt     *pos;          /* grid index -> row in the box (-1 outside); N */
+  PetscReal    *UB;           /* G_BB W, nb x r, column major */
+  PetscReal    *S;            /* W^T G_BB W, r x r */
+  PetscReal    *af, *afinv, *kfinv;
+  PetscBool     basis_valid;
+  /* zone factorisation */
+  PetscInt      nz, nzmax;
+  PetscInt     *zrow;  /* zone point -> row of UB */
+  PetscInt     *zidx;  /* zone point -> global index */
+  PetscReal    *cz;    /* C_Z */
+  PetscReal    *CU;    /* C_Z U, nz x r */
+  PetscReal    *T;     /* LU of S + U^T C U, r x r */
+  PetscBLASInt *piv;
+  PetscReal    *t, *v; /* work: nz, r */
+  PetscBool     factored, fallback, spd_f;
+  PetscInt64    applies;
+  PetscReal     eps;  /* -contact_nystrom_eps */
+  PetscInt      rmax; /* -contact_nystrom_rmax */
+  PetscReal    *full;
+  Vec           e, yv;
+} Nystrom;
+
+/* 2-D basis function (kx, ky) of the box: its wavenumber (pi kx/(n_x dx),
+ * pi ky/(n_y dx)) inside the disk |q| <= qstar (+ half a box mode, so that
+ * the axes' last functions count) */
+static PetscBool InDisk(PetscInt kx, PetscInt ky, const PetscInt nax[2], PetscReal dx, PetscReal qstar)
+{
+  const PetscReal qx = PETSC_PI * kx / (nax[0] * dx), qy = PETSC_PI * ky / (nax[1] * dx);
+  if (qstar == PETSC_MAX_REAL) return PETSC_TRUE;
+  return (qx * qx + qy * qy <= qstar * qstar + PETSC_PI * PETSC_PI / (dx * dx * nax[0] * nax[1])) ? PETSC_TRUE : PETSC_FALSE;
+}
+
+/* Box basis for the zone box lo..hi and the multiplier ct->a: W, U_B, S. */
+static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
+{
+  SnapModel        m  = ct->m;
+  const PetscInt   d  = m->dim, n = m->Nside, N = m->N;
+  const PetscReal *q  = SnapSpectralAbsQ(m->sp);
+  const PetscReal  dx = m->dx, kmax = m->czm->kmax;
+  PetscInt         nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
+  PetscReal        eps    = ny->eps, qstar = 0;
+  PetscReal       *W;
+  PetscBLASInt     bn, br, lwork, info;
+  PetscReal       *tau, *work, wq;
+
+  PetscFunctionBegin;
+  for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
+  nb = nax[0] * (d == 2 ? nax[1] : 1);
+  /* rank: modes of the box with a(q) < kmax/eps; eps raised until r <= rmax */
+  for (;;) {
+    qstar = PETSC_MAX_REAL;
+    for (PetscInt k = 1; k < ct->nm; k++)
+      if (ct->a[k] >= kmax / eps && q[k] < qstar) qstar = q[k];
+    /* every mode short of the threshold: full rank */
+    r = 0;
+    for (PetscInt a = 0; a < d; a++)
+      kcap[a] = qstar == PETSC_MAX_REAL ? nax[a] - 1 : PetscMin((PetscInt)PetscCeilReal(qstar * nax[a] * dx / PETSC_PI), nax[a] - 1);
+    if (d == 1) r = kcap[0] + 1;
+    else
+      for (PetscInt ky = 0; ky <= kcap[1]; ky++)
+        for (PetscInt kx = 0; kx <= kcap[0]; kx++)
+          if (InDisk(kx, ky, nax, dx, qstar)) r++;
+    if (r <= ny->rmax || eps > 1e6) break;
+    eps *= 1.25;
+  }
+  r = PetscMin(r, nb);
+  /* (re)allocate */
+  PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
+  PetscCall(PetscMalloc3(nb, &ny->bidx, (size_t)nb * (size_t)r, &ny->UB, (size_t)r * (size_t)r, &ny->S));
+  PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
+  PetscCall(PetscMalloc3((size_t)r * (size_t)r, &ny->T, r, &ny->piv, r, &ny->v));
+  ny->nzmax = 0; /* CU depends on r */
+  ny->nb    = nb;
+  ny->r     = r;
+  for (PetscInt i = 0; i < N; i++) ny->pos[i] = -1;
+  for (PetscInt j = 0, b = 0; j < (d == 2 ? nax[1] : 1); j++)
+    for (PetscInt i = 0; i < nax[0]; i++, b++) {
+      const PetscInt gi = (d == 2) ? (ny->lo[1] + j) * n + (ny->lo[0] + i) : ny->lo[0] + i;
+      ny->bidx[b]       = gi;
+      ny->pos[gi]       = b;
+    }
+  /* W0: cosine products, then orthonormalised */
+  PetscCall(PetscMalloc1((size_t)nb * (size_t)r, &W));
+  {
+    PetscInt col = 0;
+    for (PetscInt ky = 0; ky <= (d == 2 ? kcap[1] : 0) && col < r; ky++)
+      for (PetscInt kx = 0; kx <= kcap[0] && col < r; kx++) {
+        if (d == 2 && !InDisk(kx, ky, nax, dx, qstar)) continue;
+        for (PetscInt j = 0, b = 0; j < (d == 2 ? nax[1] : 1); j++)
+          for (PetscInt i = 0; i < nax[0]; i++, b++) {
+            PetscReal v = PetscCosReal(PETSC_PI * kx * (i + 0.5) / nax[0]);
+            if (d == 2) v *= PetscCosReal(PETSC_PI * ky * (j + 0.5) / nax[1]);
+            W[b + col * nb] = v;
+          }
+        col++;
+      }
+    r = col;
+  }
+  ny->r = r;
+  PetscCall(PetscBLASIntCast(nb, &bn));
+  PetscCall(PetscBLASIntCast(r, &br));
+  PetscCall(PetscMalloc1(r, &tau));
+  lwork = -1;
+  PetscCallBLAS("LAPACKgeqrf", LAPACKgeqrf_(&bn, &br, W, &bn, tau, &wq, &lwork, &info));
+  PetscCall(PetscBLASIntCast((PetscInt)wq + 1, &lwork));
+  PetscCall(PetscMalloc1(lwork, &work));
+  PetscCallBLAS("LAPACKgeqrf", LAPACKgeqrf_(&bn, &br, W, &bn, tau, work, &lwork, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK geqrf info %d", (int)info);
+  PetscCallBLAS("LAPACKorgqr", LAPACKorgqr_(&bn, &br, &br, W, &bn, tau, work, &lwork, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK orgqr info %d", (int)info);
+  PetscCall(PetscFree(work));
+  PetscCall(PetscFree(tau));
+  /* U_B = G_BB W: one FFT pair per column (K~^-1 of the zero-padded column) */
+  for (PetscInt k = 0; k < ct->nm; k++) {
+    ny->af[k]    = ct->a[k];
+    ny->afinv[k] = ct->ainv[k];
+    ny->kfinv[k] = ct->kinv[k];
+  }
+  for (PetscInt c = 0; c < r; c++) {
+    PetscScalar *ea;
+    PetscCall(VecSet(ny->e, 0.0));
+    PetscCall(VecGetArray(ny->e, &ea));
+    for (PetscInt b = 0; b < nb; b++) {
+      const PetscInt i = ny->bidx[b] - m->rstart;
+      if (i >= 0 && i < m->nlocal) ea[i] = W[b + c * nb];
+    }
+    PetscCall(VecRestoreArray(ny->e, &ea));
+    PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
+    PetscCall(SnapSpectralGather(m->sp, ny->yv, ny->full));
+    for (PetscInt b = 0; b < nb; b++) ny->UB[b + c * nb] = ny->full[ny->bidx[b]];
+  }
+  /* S = W^T U_B (symmetric positive definite) */
+  {
+    const PetscScalar one = 1.0, zero = 0.0;
+    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bn, &one, W, &bn, ny->UB, &bn, &zero, ny->S, &br));
+  }
+  PetscCall(PetscFree(W));
+  ny->basis_valid = PETSC_TRUE;
+  ny->factored    = PETSC_FALSE;
+  ct->st.basis_builds++;
+  ct->st.rank = r;
+  PetscFunctionReturn(0);
+}
+
+/* T = S + U^T C U for the current zone, LU-factorised; CU = C U kept. */
+static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
+{
+  const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
+  PetscBLASInt   bz, br, info;
+
+  PetscFunctionBegin;
+  if (nz > ny->nzmax) {
+    PetscCall(PetscFree(ny->CU));
+    PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->CU));
+    ny->nzmax = nz;
+  }
+  for (PetscInt c = 0; c < r; c++)
+    for (PetscInt j = 0; j < nz; j++) ny->CU[j + c * nz] = ny->cz[j] * ny->UB[ny->zrow[j] + c * nb];
+  for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->S[k];
+  PetscCall(PetscBLASIntCast(nz, &bz));
+  PetscCall(PetscBLASIntCast(r, &br));
+  {
+    /* T += U^T (C U): U is the zone rows of UB, gathered into a scratch copy */
+    const PetscScalar one = 1.0;
+    PetscReal        *Uz;
+    PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &Uz));
+    for (PetscInt c = 0; c < r; c++)
+      for (PetscInt j = 0; j < nz; j++) Uz[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
+    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bz, &one, Uz, &bz, ny->CU, &bz, &one, ny->T, &br));
+    PetscCall(PetscFree(Uz));
+  }
+  PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, ny->T, &br, ny->piv, &info));
+  PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrf info %d", (int)info);
+  if (info > 0) { /* singular reduced matrix (on a fold): fourier for this set-up */
+    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    ny->fallback = PETSC_TRUE;
+    ny->factored = PETSC_FALSE;
+    ct->st.fallbacks++;
+    PetscFunctionReturn(0);
+  }
+  ny->factored = PETSC_TRUE;
+  ny->spd_f    = ct->spd;
+  ct->st.factorisations++;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SetUp_Nystrom(SnapContact ct)
+{
+  Nystrom       *ny = (Nystrom *)ct->data;
+  SnapModel      m  = ct->m;
+  const PetscInt N = m->N, d = m->dim, n = m->Nside;
+  PetscInt       nz = 0, lo[2] = {PETSC_MAX_INT, PETSC_MAX_INT}, hi[2] = {-1, -1};
+  PetscBool      rebuild = PETSC_FALSE, refactor;
+  const PetscInt64 applies = ny->applies;
+
+  PetscFunctionBegin;
+  ny->applies = 0;
+  PetscCall(SnapSpectralGather(m->sp, ct->cpc, ny->full));
+  for (PetscInt i = 0; i < N; i++)
+    if (ny->full[i] != 0.0) {
+      const PetscInt ix = d == 2 ? i % n : i, iy = d == 2 ? i / n : 0;
+      nz++;
+      lo[0] = PetscMin(lo[0], ix);
+      hi[0] = PetscMax(hi[0], ix);
+      lo[1] = PetscMin(lo[1], iy);
+      hi[1] = PetscMax(hi[1], iy);
+    }
+  ct->st.zone_last = nz;
+  ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
+  if (nz > ct->ny_maxfrac * N) {
+    /* a zone this large a share of the cell: the grid mean of V'' is not
+     * diluted and fourier is exact enough at a third of the cost (R0 = 1) */
+    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    ny->fallback = PETSC_TRUE;
+    ct->st.fallbacks++;
+    PetscFunctionReturn(0);
+  }
+  ny->fallback = PETSC_FALSE;
+  if (nz == 0) {
+    ny->nz       = 0;
+    ny->factored = PETSC_TRUE;
+    for (PetscInt k = 0; k < ct->nm; k++) ny->afinv[k] = ct->ainv[k];
+    PetscFunctionReturn(0);
+  }
+  /* the box basis: rebuilt when the zone leaves the box, covers less than
+   * half of it along an axis, or a(q) moved by more than aratio */
+  if (!ny->basis_valid) rebuild = PETSC_TRUE;
+  for (PetscInt a = 0; a < d && !rebuild; a++)
+    if (lo[a] < ny->lo[a] || hi[a] > ny->hi[a] || 2 * (hi[a] - lo[a] + 1) < ny->hi[a] - ny->lo[a] + 1) rebuild = PETSC_TRUE;
+  for (PetscInt k = 0; k < ct->nm && !rebuild; k++)
+    if (ct->a[k] > ct->wb_aratio * ny->af[k] || ny->af[k] > ct->wb_aratio * ct->a[k]) rebuild = PETSC_TRUE;
+  if (rebuild) {
+    const PetscInt nside = d == 2 ? n : N;
+    for (PetscInt a = 0; a < d; a++) { /* margin: a tenth of the width, at least 4 points, each side */
+      const PetscInt w = hi[a] - lo[a] + 1, mg = PetscMax(4, w / 10);
+      ny->lo[a] = PetscMax(0, lo[a] - mg);
+      ny->hi[a] = PetscMin(nside - 1, hi[a] + mg);
+    }
+    PetscCall(BuildBasis(ct, ny));
+    PetscCall(SnapSpectralGather(m->sp, ct->cpc, ny->full)); /* full was BuildBasis's scratch */
+  }
+  {
+    const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1);
+    refactor = (rebuild || !ny->factored || ct->wb_refactor == 0 || kps > ct->wb_refactor || ny->spd_f != ct->spd) ? PETSC_TRUE : PETSC_FALSE;
+  }
+  if (!refactor && PetscAbsInt(nz - ny->nz) > PetscMax(nz, ny->nz) / 10) refactor = PETSC_TRUE;
+  if (!refactor) PetscFunctionReturn(0);
+  if (nz > ny->nzmax || !ny->zrow) {
+    PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
+    PetscCall(PetscFree(ny->t));
+    PetscCall(PetscMalloc3(nz, &ny->zrow, nz, &ny->zidx, nz, &ny->cz));
+    PetscCall(PetscMalloc1(nz, &ny->t));
+    ny->nzmax = 0; /* CU reallocated in Factorise */
+  }
+  ny->nz = 0;
+  for (PetscInt i = 0; i < N; i++)
+    if (ny->full[i] != 0.0) {
+      ny->zidx[ny->nz] = i;
+      ny->zrow[ny->nz] = ny->pos[i];
+      ny->cz[ny->nz]   = ny->full[i];
+      ny->nz++;
+    }
+  PetscCall(Factorise(ct, ny));
+  PetscFunctionReturn(0);
+}
+
+/* y -= K~^-1 E_Z w,  w = t - C U T^-1 U^T t,  t = C (y_Z - shift) */
+static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, Vec y)
+{
+  SnapModel      m  = ct->m;
+  const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
+  PetscScalar   *ea;
+  PetscBLASInt   br, one = 1, info;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralGather(m->sp, y, ny->full));
+  for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->full[ny->zidx[j]] - shift);
+  for (PetscInt c = 0; c < r; c++) { /* v = U^T t */
+    PetscReal s = 0;
+    for (PetscInt j = 0; j < nz; j++) s += ny->UB[ny->zrow[j] + c * nb] * ny->t[j];
+    ny->v[c] = s;
+  }
+  PetscCall(PetscBLASIntCast(r, &br));
+  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &one, ny->T, &br, ny->piv, ny->v, &br, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
+  for (PetscInt c = 0; c < r; c++) /* t -= C U v */
+    for (PetscInt j = 0; j < nz; j++) ny->t[j] -= ny->CU[j + c * nz] * ny->v[c];
+  PetscCall(VecSet(ny->e, 0.0));
+  PetscCall(VecGetArray(ny->e, &ea));
+  for (PetscInt j = 0; j < nz; j++) {
+    const PetscInt i = ny->zidx[j] - m->rstart;
+    if (i >= 0 && i < m->nlocal) ea[i] = ny->t[j];
+  }
+  PetscCall(VecRestoreArray(ny->e, &ea));
+  PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
+  PetscCall(VecAXPY(y, -1.0, ny->yv));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Apply_Nystrom(SnapContact ct, Vec r, Vec y)
+{
+  Nystrom  *ny    = (Nystrom *)ct->data;
+  PetscReal shift = 0;
+
+  PetscFunctionBegin;
+  ny->applies++;
+  if (ny->fallback) {
+    PetscCall(SnapSpectralApply(ct->m->sp, ct->finv, r, y));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(SnapSpectralApply(ct->m->sp, ny->afinv, r, y));
+  if (ny->nz == 0) PetscFunctionReturn(0);
+  if (ny->spd_f) { /* symmetric surrogate: the zone sees K~^-1 r = y - <r>/a(0) (woodbury.c) */
+    PetscScalar rsum;
+    PetscCall(VecSum(r, &rsum));
+    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * ny->afinv[0];
+  }
+  PetscCall(ZoneCorrect(ct, ny, shift, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Apply2_Nystrom(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
+{
+  Nystrom *ny = (Nystrom *)ct->data;
+
+  PetscFunctionBegin;
+  PetscCheck(!ny->spd_f, PETSC_COMM_SELF, PETSC_ERR_SUP, "contact preconditioner (nystrom): fused apply of the SPD surrogate");
+  ny->applies++;
+  if (ny->fallback) {
+    for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -ct->finv[k] * m2[k];
+    PetscCall(SnapSpectralApply2(ct->m->sp, ct->finv, r, ct->mbuf, x2, y));
+    PetscFunctionReturn(0);
+  }
+  for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -ny->afinv[k] * m2[k];
+  PetscCall(SnapSpectralApply2(ct->m->sp, ny->afinv, r, ct->mbuf, x2, y));
+  if (ny->nz == 0) PetscFunctionReturn(0);
+  PetscCall(ZoneCorrect(ct, ny, 0.0, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Destroy_Nystrom(SnapContact ct)
+{
+  Nystrom *ny = (Nystrom *)ct->data;
+
+  PetscFunctionBegin;
+  PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
+  PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
+  PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
+  PetscCall(PetscFree(ny->t));
+  PetscCall(PetscFree(ny->CU));
+  PetscCall(PetscFree5(ny->af, ny->afinv, ny->kfinv, ny->full, ny->pos));
+  PetscCall(VecDestroy(&ny->e));
+  PetscCall(VecDestroy(&ny->yv));
+  PetscCall(PetscFree(ct->data));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
+{
+  Nystrom *ny;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&ny));
+  ny->eps  = ct->ny_eps;
+  ny->rmax = ct->ny_rmax;
+  PetscCall(PetscMalloc5(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv, ct->m->N, &ny->full, ct->m->N, &ny->pos));
+  PetscCall(SnapModelCreateVec(ct->m, &ny->e));
+  PetscCall(SnapModelCreateVec(ct->m, &ny->yv));
+  ct->data        = ny;
+  ct->ops.setup   = SetUp_Nystrom;
+  ct->ops.apply   = Apply_Nystrom;
+  ct->ops.apply2  = Apply2_Nystrom;
+  ct->ops.destroy = Destroy_Nystrom;
+  PetscFunctionReturn(0);
+}

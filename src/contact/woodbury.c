@@ -1,0 +1,296 @@
+/* -contact_pc_type woodbury: the exact inverse of the contact Newton matrix
+ * A = F_a + P C by the Sherman-Morrison-Woodbury identity on the interacting
+ * zone Z = {i : c_i != 0} (c = V''(g) vanishes exactly where g >= gc):
+ *   A^-1 r = y - K~^-1 E_Z w,   y = F_a^-1 r,   (I + C_Z G) w = C_Z y_Z,
+ *   G_ij = k~(x_i - x_j),  k~ = K~^-1 e_0  (multiplier 1/a(q), 0 at q = 0).
+ * Derivation in include/snapoff/contact.h. G is Toeplitz (1-D) or
+ * block-Toeplitz (2-D): its entries are read off one transformed column.
+ * The n_Z x n_Z zone matrix is dense and nonsymmetric (C_Z is indefinite in
+ * the cohesive zones), factorised by LAPACK getrf, replicated on every rank
+ * (so every rank takes the same decisions and the same steps).
+ *
+ * Reuse. A factorisation is the exact inverse of A_f = F_{a_f} + P C_f for
+ * the multiplier a_f and curvature C_f it was built with; applied to a
+ * nearby A it is a preconditioner whose defect has the rank of the change
+ * (a few cohesive-zone points between Newton iterations), which GMRES
+ * removes in a few iterations. It is rebuilt at a set-up when the linear
+ * solves since the previous set-up needed more than -contact_woodbury_refactor
+ * Krylov iterations each (as the caller measured, SnapContactPCSetQuality), when
+ * the zone changed by more than a tenth of its points, or when a(q) changed
+ * by more than the factor -contact_woodbury_aratio in some mode (the DAE's
+ * alpha).
+ *
+ * SPD surrogate (SnapContactPCSetUpSPD, for the trust-region minimiser's
+ * symmetric Hessian K + P C P): C_+ = max(C, 0) and the symmetric form
+ * F_a + P E_Z C_+ E_Z^T P, whose Woodbury inverse is the same with y_Z
+ * replaced by (K~^-1 r)_Z = y_Z - <r>/a(0); symmetric positive definite. */
+#include "contact_impl.h"
+#include <petscblaslapack.h>
+
+/* One factorisation. Two are kept, for the exact operator (Newton) and for
+ * the SPD surrogate (trust-region steps), so that alternating between the
+ * two solvers across a snap does not refactorise each time. */
+typedef struct {
+  PetscInt      nz, nzmax; /* zone size, allocated */
+  PetscInt     *idx;       /* zone: global grid indices, ascending */
+  PetscReal    *cz;        /* C_Z of the factorisation */
+  PetscReal    *w;         /* zone work */
+  PetscScalar  *M;         /* LU factors of I + C_Z G, column major */
+  PetscBLASInt *piv;
+  PetscReal    *af, *afinv, *kfinv; /* a_f, 1/a_f, 1/a_f with 0 at q = 0 */
+  PetscBool     factored, fallback;
+  PetscInt64    applies; /* applies of this slot since its previous set-up */
+} Slot;
+
+typedef struct {
+  Slot      slot[2]; /* [0] exact operator, [1] SPD surrogate */
+  Slot     *cur;     /* the slot of the last set-up */
+  PetscInt *idx_new; /* zone of the current set-up (before the decision) */
+  PetscInt  nnew_max;
+  PetscReal *full, *gk;
+  Vec        e, yv;
+} Woodbury;
+
+/* Offset of grid point i relative to point j in the periodic cell, as an
+ * index of the kernel field (1-D: (i - j) mod N; 2-D: per axis). The kernel
+ * is even, so the sign convention does not matter. */
+static inline PetscInt Offset(PetscInt dim, PetscInt n, PetscInt N, PetscInt i, PetscInt j)
+{
+  if (dim == 1) return ((i - j) % N + N) % N;
+  {
+    PetscInt ix = i % n, iy = i / n, jx = j % n, jy = j / n;
+    return (((iy - jy) % n + n) % n) * n + (((ix - jx) % n + n) % n);
+  }
+}
+
+static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
+{
+  SnapModel      m = ct->m;
+  const PetscInt nz = sl->nz, N = m->N;
+  PetscScalar   *ea;
+  PetscBLASInt   n, info;
+
+  PetscFunctionBegin;
+  /* kernel column k~ = K~^-1 e_0 (one FFT pair) */
+  PetscCall(VecSet(wb->e, 0.0));
+  if (m->rstart == 0) {
+    PetscCall(VecGetArray(wb->e, &ea));
+    ea[0] = 1.0;
+    PetscCall(VecRestoreArray(wb->e, &ea));
+  }
+  PetscCall(SnapSpectralApply(m->sp, sl->kfinv, wb->e, wb->yv));
+  PetscCall(SnapSpectralGather(m->sp, wb->yv, wb->gk));
+  for (PetscInt j = 0; j < nz; j++)
+    for (PetscInt i = 0; i < nz; i++) sl->M[i + j * nz] = (i == j ? 1.0 : 0.0) + sl->cz[i] * wb->gk[Offset(m->dim, m->Nside, N, sl->idx[i], sl->idx[j])];
+  PetscCall(PetscBLASIntCast(nz, &n));
+  PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&n, &n, sl->M, &n, sl->piv, &info));
+  PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrf info %d", (int)info);
+  if (info > 0) {
+    /* exactly singular: the Newton matrix itself is singular at this state
+     * (on a fold); this set-up is handed to the fourier type */
+    PetscCall(PetscInfo(NULL, "woodbury: zone matrix of %" PetscInt_FMT " points singular (getrf info %d); fourier for this set-up\n", nz, (int)info));
+    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    sl->fallback = PETSC_TRUE;
+    sl->factored = PETSC_FALSE;
+    ct->st.fallbacks++;
+    PetscFunctionReturn(0);
+  }
+  sl->factored = PETSC_TRUE;
+  ct->st.factorisations++;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SetUp_Woodbury(SnapContact ct)
+{
+  Woodbury      *wb = (Woodbury *)ct->data;
+  Slot          *sl = &wb->slot[ct->spd ? 1 : 0];
+  SnapModel      m  = ct->m;
+  const PetscInt N  = m->N;
+  PetscInt       nz = 0, common = 0;
+  PetscBool      refactor;
+  PetscInt64     applies = sl->applies;
+
+  PetscFunctionBegin;
+  wb->cur          = sl;
+  sl->applies      = 0;
+  PetscCall(SnapSpectralGather(m->sp, ct->cpc, wb->full));
+  for (PetscInt i = 0; i < N; i++)
+    if (wb->full[i] != 0.0) nz++;
+  ct->st.zone_last = nz;
+  ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
+  if (nz > ct->wb_max) { /* too large for the dense path */
+    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    sl->fallback = PETSC_TRUE;
+    sl->factored = PETSC_FALSE;
+    ct->st.fallbacks++;
+    PetscFunctionReturn(0);
+  }
+  sl->fallback = PETSC_FALSE;
+  if (nz > wb->nnew_max) {
+    PetscCall(PetscFree(wb->idx_new));
+    PetscCall(PetscMalloc1(nz, &wb->idx_new));
+    wb->nnew_max = nz;
+  }
+  nz = 0;
+  for (PetscInt i = 0; i < N; i++)
+    if (wb->full[i] != 0.0) wb->idx_new[nz++] = i;
+  {
+    const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1); /* Krylov iterations per linear solve */
+    refactor            = (!sl->factored || ct->wb_refactor == 0 || kps > ct->wb_refactor) ? PETSC_TRUE : PETSC_FALSE;
+  }
+  if (!refactor) { /* zone moved? (both lists ascending) */
+    for (PetscInt i = 0, j = 0; i < nz && j < sl->nz;) {
+      if (wb->idx_new[i] == sl->idx[j]) {
+        common++;
+        i++;
+        j++;
+      } else if (wb->idx_new[i] < sl->idx[j]) i++;
+      else j++;
+    }
+    if ((nz - common) + (sl->nz - common) > PetscMax(nz, sl->nz) / 10) refactor = PETSC_TRUE;
+  }
+  if (!refactor)
+    for (PetscInt k = 0; k < ct->nm; k++)
+      if (ct->a[k] > ct->wb_aratio * sl->af[k] || sl->af[k] > ct->wb_aratio * ct->a[k]) {
+        refactor = PETSC_TRUE;
+        break;
+      }
+  if (!refactor) PetscFunctionReturn(0);
+  if (nz > sl->nzmax) {
+    PetscCall(PetscFree(sl->M));
+    PetscCall(PetscFree(sl->piv));
+    PetscCall(PetscFree3(sl->idx, sl->cz, sl->w));
+    PetscCall(PetscMalloc1((size_t)nz * (size_t)nz, &sl->M));
+    PetscCall(PetscMalloc1(nz, &sl->piv));
+    PetscCall(PetscMalloc3(nz, &sl->idx, nz, &sl->cz, nz, &sl->w));
+    sl->nzmax = nz;
+  }
+  sl->nz = nz;
+  for (PetscInt i = 0; i < nz; i++) {
+    sl->idx[i] = wb->idx_new[i];
+    sl->cz[i]  = wb->full[sl->idx[i]];
+  }
+  for (PetscInt k = 0; k < ct->nm; k++) {
+    sl->af[k]    = ct->a[k];
+    sl->afinv[k] = ct->ainv[k];
+    sl->kfinv[k] = ct->kinv[k];
+  }
+  if (nz == 0) {
+    sl->factored = PETSC_TRUE;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(Factorise(ct, wb, sl));
+  PetscFunctionReturn(0);
+}
+
+/* y -= K~^-1 E_Z w, (I + C_Z G) w = C_Z (y_Z - shift): the zone correction
+ * of the first stage y = F_{a_f}^-1 rhs (shift = 0 for the exact operator,
+ * <rhs>/a(0) for the SPD surrogate). One FFT pair. */
+static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscReal shift, Vec y)
+{
+  SnapModel      m  = ct->m;
+  const PetscInt nz = sl->nz;
+  PetscScalar   *ea;
+  PetscBLASInt   n, one = 1, info;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralGather(m->sp, y, wb->full));
+  for (PetscInt j = 0; j < nz; j++) sl->w[j] = sl->cz[j] * (wb->full[sl->idx[j]] - shift);
+  PetscCall(PetscBLASIntCast(nz, &n));
+  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, sl->w, &n, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
+  PetscCall(VecSet(wb->e, 0.0));
+  PetscCall(VecGetArray(wb->e, &ea));
+  for (PetscInt j = 0; j < nz; j++) {
+    PetscInt i = sl->idx[j] - m->rstart;
+    if (i >= 0 && i < m->nlocal) ea[i] = sl->w[j];
+  }
+  PetscCall(VecRestoreArray(wb->e, &ea));
+  PetscCall(SnapSpectralApply(m->sp, sl->kfinv, wb->e, wb->yv));
+  PetscCall(VecAXPY(y, -1.0, wb->yv));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
+{
+  Woodbury *wb    = (Woodbury *)ct->data;
+  Slot     *sl    = wb->cur;
+  PetscReal shift = 0;
+
+  PetscFunctionBegin;
+  PetscCheck(sl, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
+  sl->applies++;
+  if (sl->fallback) {
+    PetscCall(SnapSpectralApply(ct->m->sp, ct->finv, r, y));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(SnapSpectralApply(ct->m->sp, sl->afinv, r, y));
+  if (sl->nz == 0) PetscFunctionReturn(0);
+  if (sl == &wb->slot[1]) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
+    PetscScalar rsum;
+    PetscCall(VecSum(r, &rsum));
+    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * sl->afinv[0];
+  }
+  PetscCall(ZoneCorrect(ct, wb, sl, shift, y));
+  PetscFunctionReturn(0);
+}
+
+/* y = A^-1 (r - F^-1[m2 F x2]): first stage fused, 1.5 + 1 FFT pairs */
+static PetscErrorCode Apply2_Woodbury(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
+{
+  Woodbury *wb = (Woodbury *)ct->data;
+  Slot     *sl = wb->cur;
+
+  PetscFunctionBegin;
+  PetscCheck(sl, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
+  PetscCheck(sl == &wb->slot[0], PETSC_COMM_SELF, PETSC_ERR_SUP, "contact preconditioner (woodbury): fused apply of the SPD surrogate");
+  sl->applies++;
+  if (sl->fallback) {
+    for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -ct->finv[k] * m2[k];
+    PetscCall(SnapSpectralApply2(ct->m->sp, ct->finv, r, ct->mbuf, x2, y));
+    PetscFunctionReturn(0);
+  }
+  for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -sl->afinv[k] * m2[k];
+  PetscCall(SnapSpectralApply2(ct->m->sp, sl->afinv, r, ct->mbuf, x2, y));
+  if (sl->nz == 0) PetscFunctionReturn(0);
+  PetscCall(ZoneCorrect(ct, wb, sl, 0.0, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Destroy_Woodbury(SnapContact ct)
+{
+  Woodbury *wb = (Woodbury *)ct->data;
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < 2; k++) {
+    Slot *sl = &wb->slot[k];
+    PetscCall(PetscFree(sl->M));
+    PetscCall(PetscFree(sl->piv));
+    PetscCall(PetscFree3(sl->idx, sl->cz, sl->w));
+    PetscCall(PetscFree3(sl->af, sl->afinv, sl->kfinv));
+  }
+  PetscCall(PetscFree(wb->idx_new));
+  PetscCall(PetscFree2(wb->full, wb->gk));
+  PetscCall(VecDestroy(&wb->e));
+  PetscCall(VecDestroy(&wb->yv));
+  PetscCall(PetscFree(ct->data));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
+{
+  Woodbury *wb;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&wb));
+  for (PetscInt k = 0; k < 2; k++) PetscCall(PetscMalloc3(ct->nm, &wb->slot[k].af, ct->nm, &wb->slot[k].afinv, ct->nm, &wb->slot[k].kfinv));
+  PetscCall(PetscMalloc2(ct->m->N, &wb->full, ct->m->N, &wb->gk));
+  PetscCall(SnapModelCreateVec(ct->m, &wb->e));
+  PetscCall(SnapModelCreateVec(ct->m, &wb->yv));
+  ct->data        = wb;
+  ct->ops.setup   = SetUp_Woodbury;
+  ct->ops.apply   = Apply_Woodbury;
+  ct->ops.apply2  = Apply2_Woodbury;
+  ct->ops.destroy = Destroy_Woodbury;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,353 @@
+/* Unit test of the contact operator (src/contact/, include/snapoff/contact.h).
+ *
+ * Expected values are analytic identities, not numbers from the code:
+ * 1. woodbury is the exact inverse of A = F_a + P C on a zone small enough
+ *    for the dense path: ||P^-1 A v - v|| <= 1e-9 ||v|| for random v, at a
+ *    state with a repulsive core and cohesive zones (V'' from +kmax to
+ *    -kmax), for the static multiplier (|q| E/2, k0 at q = 0) and for a
+ *    DAE-like one (|q| E_eff/2 + alpha eta), in 1-D and on a 2-D (sphere)
+ *    interface; GMRES preconditioned by it converges to 1e-10 in one
+ *    iteration, where the fourier type needs more than five (a measured
+ *    contrast, asserted only as "> 1": that is the point of the new type).
+ * 2. The SPD surrogate F_a + P C_+ P (C_+ = max(C, 0)): its woodbury inverse
+ *    is exact, symmetric (<x, P^-1 y> = <P^-1 x, y> to 1e-11) and positive.
+ *    nystrom at full rank (eps -> 0: the box basis spans the zone) is exact
+ *    too; at the default eps it needs fewer GMRES iterations than fourier.
+ * 3. Reuse: after a small change of the state with a good quality report the
+ *    factorisation is kept (no new getrf) and GMRES still converges in at
+ *    most 4 iterations; a zone larger than -contact_woodbury_max is handed to
+ *    fourier (counted as a fallback) and P^-1 is then fourier's exactly.
+ * 4. The interface residual is -P V'(g): mean zero, and equal to
+ *    -(V' - <V'>) evaluated pointwise from the cohesive law.
+ * Runs on 1 and 2 ranks (the zone solve is replicated). */
+#include <snapoff/contact.h>
+#include <petscksp.h>
+#include "snaptest.h"
+
+typedef struct {
+  SnapContact ct;
+  PetscReal  *a;
+  PetscBool   spd;
+} Op;
+
+/* y = A v (exact operator) or A_s v = F_a v + P C_+ P v (surrogate) */
+static PetscErrorCode OpMult(Mat A, Vec v, Vec y)
+{
+  Op *op;
+
+  PetscFunctionBegin;
+  PetscCall(MatShellGetContext(A, &op));
+  PetscCall(SnapContactApply(op->ct, op->a, v, y));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode OpPC(PC pc, Vec r, Vec y)
+{
+  Op *op;
+
+  PetscFunctionBegin;
+  PetscCall(PCShellGetContext(pc, &op));
+  PetscCall(SnapContactPCApply(op->ct, r, y));
+  PetscFunctionReturn(0);
+}
+
+/* u: a tip pressed in with a core g < 0 of half-width ~ w and cohesive zones */
+static PetscErrorCode ContactState(SnapModel m, PetscReal depth, Vec u, PetscReal *z)
+{
+  PetscScalar       *ua, mean;
+  const PetscScalar *ha;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(u, &ua));
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  for (PetscInt i = 0; i < m->nlocal; i++) ua[i] = PetscMax(depth - PetscRealPart(ha[i]), 0.0) * 0.5;
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecRestoreArray(u, &ua));
+  PetscCall(VecSum(u, &mean));
+  PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
+  *z = -depth * 0.5 - PetscRealPart(mean) / (PetscReal)m->N;
+  PetscFunctionReturn(0);
+}
+
+/* GMRES iterations to rtol 1e-10 on A x = b with the contact preconditioner */
+static PetscErrorCode KrylovIts(SnapModel m, Op *op, Vec b, PetscInt *its)
+{
+  Mat                A;
+  KSP                ksp;
+  PC                 pc;
+  Vec                x;
+  KSPConvergedReason reason;
+
+  PetscFunctionBegin;
+  PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, op, &A));
+  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))OpMult));
+  PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
+  PetscCall(KSPSetOperators(ksp, A, A));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 300));
+  PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-300, PETSC_DEFAULT, 300));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, op));
+  PetscCall(PCShellSetApply(pc, OpPC));
+  PetscCall(VecDuplicate(b, &x));
+  PetscCall(KSPSolve(ksp, b, x));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(KSPGetIterationNumber(ksp, its));
+  if (reason <= 0) *its = 100000;
+  PetscCall(VecDestroy(&x));
+  PetscCall(KSPDestroy(&ksp));
+  PetscCall(MatDestroy(&A));
+  PetscFunctionReturn(0);
+}
+
+/* ||P^-1 A v - v|| / ||v|| */
+static PetscErrorCode InverseDefect(SnapModel m, Op *op, Vec v, PetscReal *rel)
+{
+  Vec       Av, PAv;
+  PetscReal nv, nd;
+
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(v, &Av));
+  PetscCall(VecDuplicate(v, &PAv));
+  if (op->spd) { /* A_s v = F_a v + P C_+ P v, C_+ = max(V'', 0): built pointwise here */
+    Vec         Pv, cp;
+    PetscScalar s, *ca;
+    PetscCall(VecDuplicate(v, &Pv));
+    PetscCall(VecDuplicate(v, &cp));
+    PetscCall(SnapSpectralApply(m->sp, op->a, v, Av));
+    PetscCall(VecCopy(v, Pv));
+    PetscCall(VecSum(v, &s));
+    PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
+    PetscCall(VecCopy(m->c, cp));
+    PetscCall(VecGetArray(cp, &ca));
+    for (PetscInt i = 0; i < m->nlocal; i++) ca[i] = PetscMax(PetscRealPart(ca[i]), 0.0);
+    PetscCall(VecRestoreArray(cp, &ca));
+    PetscCall(VecPointwiseMult(Pv, cp, Pv));
+    PetscCall(VecSum(Pv, &s));
+    PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
+    PetscCall(VecAXPY(Av, 1.0, Pv));
+    PetscCall(VecDestroy(&Pv));
+    PetscCall(VecDestroy(&cp));
+  } else PetscCall(SnapContactApply(op->ct, op->a, v, Av));
+  PetscCall(SnapContactPCApply(op->ct, Av, PAv));
+  PetscCall(VecAXPY(PAv, -1.0, v));
+  PetscCall(VecNorm(v, NORM_2, &nv));
+  PetscCall(VecNorm(PAv, NORM_2, &nd));
+  *rel = nd / nv;
+  PetscCall(VecDestroy(&Av));
+  PetscCall(VecDestroy(&PAv));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Scene(PetscInt dim, SnapScene *sc)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsClearValue(NULL, "-geometry"));
+  if (dim == 1) {
+    PetscCall(PetscOptionsSetValue(NULL, "-L", "4"));
+    PetscCall(PetscOptionsSetValue(NULL, "-dx", "0.015625")); /* N = 256 */
+    PetscCall(PetscOptionsSetValue(NULL, "-gc", "0.02"));
+    PetscCall(PetscOptionsSetValue(NULL, "-dgamma", "0.01"));
+  } else {
+    PetscCall(PetscOptionsSetValue(NULL, "-geometry", "sphere"));
+    PetscCall(PetscOptionsSetValue(NULL, "-L", "0.5"));
+    PetscCall(PetscOptionsSetValue(NULL, "-dx", "0.015625")); /* 32^2 */
+    PetscCall(PetscOptionsSetValue(NULL, "-gc", "0.002"));
+    PetscCall(PetscOptionsSetValue(NULL, "-dgamma", "2e-4"));
+  }
+  PetscCall(SnapSceneFromOptions(PETSC_COMM_WORLD, sc));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TestDim(PetscInt dim)
+{
+  SnapScene        sc;
+  SnapModel        m;
+  Op               op;
+  Vec              u, v, w, f;
+  PetscRandom      rnd;
+  PetscReal        z, rel, depth = dim == 1 ? 0.02 : 0.004;
+  PetscInt         nm, its_wb, its_fo, its;
+  SnapContactStats st0, st1;
+  PetscScalar      s;
+
+  PetscFunctionBegin;
+  PetscCall(Scene(dim, &sc));
+  PetscCall(SnapModelCreate(&sc, &m));
+  nm = SnapSpectralNumModes(m->sp);
+  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(PetscMalloc1(nm, &op.a));
+  op.spd = PETSC_FALSE;
+  PetscCall(SnapModelCreateVec(m, &u));
+  PetscCall(VecDuplicate(u, &v));
+  PetscCall(VecDuplicate(u, &w));
+  PetscCall(VecDuplicate(u, &f));
+  PetscCall(PetscRandomCreate(PETSC_COMM_WORLD, &rnd));
+  PetscCall(PetscRandomSetSeed(rnd, 7));
+  PetscCall(PetscRandomSeed(rnd));
+  PetscCall(VecSetRandom(v, rnd));
+  PetscCall(ContactState(m, depth, u, &z));
+  PetscCall(SnapContactLinearise(op.ct, z, u));
+  {
+    /* the state has a core (V'' = kmax), negative curvature and a free surface */
+    PetscReal cmin, cmax;
+    PetscCall(VecMin(m->c, NULL, &cmin));
+    PetscCall(VecMax(m->c, NULL, &cmax));
+    SNAP_CHECK(cmax > 0.99 * m->czm->kmax && cmin < -0.5 * m->czm->kmax, "%dD state: V'' spans [%g, %g], kmax %g", (int)dim, (double)cmin,
+               (double)cmax, (double)m->czm->kmax);
+  }
+  for (PetscInt mult = 0; mult < 2; mult++) {
+    /* static: |q| E0/2, k0; DAE-like: |q| E_eff/2 + alpha eta (E_eff = 7, alpha eta = 3) */
+    PetscCall(SnapModelStiffnessMultiplier(m, mult ? 7.0 : 1.0, mult ? 3.0 : 0.0, op.a));
+    PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
+    PetscCall(SnapContactPCSetUp(op.ct, op.a));
+    PetscCall(SnapContactGetStats(op.ct, &st0));
+    SNAP_CHECK(st0.factorisations >= 1 && st0.fallbacks == 0 && st0.zone_last > 0, "%dD woodbury set-up: %d factorisations, zone %d", (int)dim,
+               (int)st0.factorisations, (int)st0.zone_last);
+    PetscCall(InverseDefect(m, &op, v, &rel));
+    SNAP_CHECK(rel <= 1e-9, "%dD woodbury exact inverse (multiplier %d): ||P^-1 A v - v||/||v|| = %.3g (zone %d points)", (int)dim, (int)mult,
+               (double)rel, (int)st0.zone_last);
+    PetscCall(KrylovIts(m, &op, v, &its_wb));
+    SNAP_CHECK(its_wb == 1, "%dD woodbury: GMRES iterations %d (expected 1)", (int)dim, (int)its_wb);
+    PetscCall(SnapContactSetPCType(op.ct, "fourier"));
+    PetscCall(SnapContactPCSetUp(op.ct, op.a));
+    PetscCall(KrylovIts(m, &op, v, &its_fo));
+    {
+      /* nystrom: with eps -> 0 the basis spans the box and the inverse is
+       * exact; at the default eps it is spectrally equivalent (fewer GMRES
+       * iterations than fourier) */
+      PetscInt its_ny;
+      PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
+      PetscCall(SnapContactPCSetUp(op.ct, op.a));
+      PetscCall(KrylovIts(m, &op, v, &its_ny));
+      SNAP_CHECK(its_ny < its_fo, "%dD nystrom (default eps): GMRES iterations %d, fourier %d", (int)dim, (int)its_ny, (int)its_fo);
+      PetscCall(SnapContactDestroy(&op.ct));
+      PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
+      PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
+      PetscCall(SnapContactCreate(m, &op.ct));
+      PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
+      PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
+      PetscCall(SnapContactLinearise(op.ct, z, u));
+      PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
+      PetscCall(SnapContactPCSetUp(op.ct, op.a));
+      PetscCall(InverseDefect(m, &op, v, &rel));
+      SNAP_CHECK(rel <= 1e-8, "%dD nystrom at full rank exact: ||P^-1 A v - v||/||v|| = %.3g", (int)dim, (double)rel);
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%dD multiplier %d: nystrom (eps 0.3) %d GMRES its\n", (int)dim, (int)mult, (int)its_ny));
+    }
+    SNAP_CHECK(its_fo > 1, "%dD fourier: GMRES iterations %d (the zone is not uniform: more than 1 expected)", (int)dim, (int)its_fo);
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%dD multiplier %d: GMRES its to 1e-10: woodbury %d, fourier %d; zone %d of %d points\n", (int)dim,
+                          (int)mult, (int)its_wb, (int)its_fo, (int)st0.zone_last, (int)m->N));
+  }
+  /* 2. SPD surrogate */
+  PetscCall(SnapModelStiffnessMultiplier(m, 1.0, 0.0, op.a));
+  PetscCall(SnapContactSetSPDPCType(op.ct, "woodbury"));
+  PetscCall(SnapContactPCSetUpSPD(op.ct, op.a));
+  op.spd = PETSC_TRUE;
+  PetscCall(InverseDefect(m, &op, v, &rel));
+  SNAP_CHECK(rel <= 1e-9, "%dD woodbury SPD surrogate exact: %.3g", (int)dim, (double)rel);
+  {
+    PetscScalar a1, a2, a3;
+    PetscReal   nrm;
+    PetscCall(VecSetRandom(w, rnd));
+    PetscCall(SnapContactPCApply(op.ct, v, f));
+    PetscCall(VecDot(w, f, &a1)); /* <w, P^-1 v> */
+    PetscCall(SnapContactPCApply(op.ct, w, f));
+    PetscCall(VecDot(f, v, &a2)); /* <P^-1 w, v> */
+    PetscCall(VecDot(f, w, &a3)); /* <P^-1 w, w> */
+    PetscCall(VecNorm(f, NORM_2, &nrm));
+    SNAP_CHECK_CLOSE(PetscRealPart(a1), PetscRealPart(a2), 1e-11, 0, "%dD SPD surrogate symmetric", (int)dim);
+    SNAP_CHECK(PetscRealPart(a3) > 0, "%dD SPD surrogate positive: <P^-1 w, w> = %g", (int)dim, (double)PetscRealPart(a3));
+  }
+  op.spd = PETSC_FALSE;
+  /* 3. reuse: a nearby state, good quality report: the factors are kept */
+  PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st0));
+  PetscCall(SnapContactLinearise(op.ct, z + 1e-3 * m->czm->gc, u));
+  PetscCall(SnapContactPCSetQuality(op.ct, 1.0));
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st1));
+  SNAP_CHECK(st1.factorisations == st0.factorisations, "%dD reuse: factorisations %d -> %d (expected kept)", (int)dim, (int)st0.factorisations,
+             (int)st1.factorisations);
+  PetscCall(KrylovIts(m, &op, v, &its));
+  SNAP_CHECK(its <= 4, "%dD reused factors: GMRES iterations %d (<= 4)", (int)dim, (int)its);
+  PetscCall(SnapContactPCSetQuality(op.ct, 10.0)); /* a poor report: refactorised */
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st1));
+  SNAP_CHECK(st1.factorisations == st0.factorisations + 1, "%dD poor quality: refactorised (%d -> %d)", (int)dim, (int)st0.factorisations,
+             (int)st1.factorisations);
+  PetscCall(InverseDefect(m, &op, v, &rel));
+  SNAP_CHECK(rel <= 1e-9, "%dD after refactorisation exact: %.3g", (int)dim, (double)rel);
+  PetscCall(SnapContactDestroy(&op.ct));
+  /* zone larger than -contact_woodbury_max: fourier, counted */
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_woodbury_max", "3"));
+  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_woodbury_max"));
+  PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
+  PetscCall(SnapContactLinearise(op.ct, z, u));
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st1));
+  SNAP_CHECK(st1.fallbacks == 1 && st1.factorisations == 0, "%dD zone > woodbury_max: fallbacks %d, factorisations %d", (int)dim,
+             (int)st1.fallbacks, (int)st1.factorisations);
+  {
+    /* then P^-1 = (a + cbar)^-1, cbar = max(<V''>, 0), built here */
+    PetscReal *fi, cbar;
+    PetscCall(VecSum(m->c, &s));
+    cbar = PetscMax(PetscRealPart(s) / (PetscReal)m->N, 0.0);
+    PetscCall(PetscMalloc1(nm, &fi));
+    fi[0] = 1.0 / op.a[0];
+    for (PetscInt k = 1; k < nm; k++) fi[k] = 1.0 / (op.a[k] + cbar);
+    PetscCall(SnapSpectralApply(m->sp, fi, v, w));
+    PetscCall(SnapContactPCApply(op.ct, v, f));
+    PetscCall(VecAXPY(f, -1.0, w));
+    PetscCall(VecNorm(f, NORM_INFINITY, &rel));
+    PetscCall(VecNorm(w, NORM_INFINITY, &z));
+    SNAP_CHECK(rel <= 1e-13 * z, "%dD fallback is fourier: max diff %.3g", (int)dim, (double)rel);
+    PetscCall(PetscFree(fi));
+  }
+  /* 4. interface residual */
+  PetscCall(ContactState(m, depth, u, &z));
+  PetscCall(SnapContactInterfaceResidual(op.ct, z, u, PETSC_FALSE, f));
+  PetscCall(VecSum(f, &s));
+  SNAP_CHECK(PetscAbsReal(PetscRealPart(s)) <= 1e-12 * m->N * m->czm->sigma_c, "%dD interface residual has mean zero: sum %.3g", (int)dim,
+             (double)PetscRealPart(s));
+  {
+    Vec          g;
+    PetscScalar *ga, *wa, mean;
+    PetscCall(VecDuplicate(u, &g));
+    PetscCall(SnapModelGap(m, z, u, g));
+    PetscCall(VecGetArray(g, &ga));
+    PetscCall(VecGetArray(w, &wa));
+    SnapCZMEval(m->czm, m->nlocal, ga, NULL, wa, NULL); /* w = V'(g) */
+    PetscCall(VecRestoreArray(w, &wa));
+    PetscCall(VecRestoreArray(g, &ga));
+    PetscCall(VecSum(w, &mean));
+    PetscCall(VecShift(w, -PetscRealPart(mean) / (PetscReal)m->N));
+    PetscCall(VecAXPY(f, 1.0, w)); /* f = -(V' - <V'>) */
+    PetscCall(VecNorm(f, NORM_INFINITY, &rel));
+    SNAP_CHECK(rel <= 1e-14 * m->czm->sigma_c, "%dD interface residual = -(V' - <V'>): max diff %.3g", (int)dim, (double)rel);
+    PetscCall(VecDestroy(&g));
+  }
+  PetscCall(PetscRandomDestroy(&rnd));
+  PetscCall(VecDestroy(&u));
+  PetscCall(VecDestroy(&v));
+  PetscCall(VecDestroy(&w));
+  PetscCall(VecDestroy(&f));
+  PetscCall(PetscFree(op.a));
+  PetscCall(SnapContactDestroy(&op.ct));
+  PetscCall(SnapModelDestroy(&m));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  int status;
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscCall(TestDim(1));
+  PetscCall(TestDim(2));
+  status = SnapTestFinish("test_contact");
+  PetscCall(PetscFinalize());
+  return status;
+}
