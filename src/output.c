@@ -5,6 +5,10 @@
 #include <string.h>
 #include <math.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <errno.h>
+#include <signal.h>
+#include <unistd.h>
 
 static char SnapCmdLine[8192] = "";
 
@@ -23,13 +27,171 @@ void SnapSetCommandLine(int argc, char **argv)
 }
 const char *SnapCommandLine(void) { return SnapCmdLine; }
 
-struct _p_SnapCSV {
-  FILE    *fp;
-  PetscInt ncol;
-  char   **names;
+/* ------------------------------------------------------- atomic files
+ * Every output file is written to PATH.tmpPID beside it and renamed onto PATH
+ * only once it is complete, flushed and synced, so an earlier PATH survives a
+ * failed, killed or out-of-space run. The temporary names in use are kept in
+ * a fixed table (no allocation), so that the error path of main() and the
+ * signal handler can remove them: a killed run leaves neither a partial PATH
+ * nor a stray PATH.tmpPID. A PATH that exists and is not a regular file
+ * (/dev/null, /dev/full, a FIFO) cannot be replaced by a rename; it is
+ * written directly, with every write checked. */
+#define SNAP_MAX_PENDING 32
+static char                  SnapPending[SNAP_MAX_PENDING][PETSC_MAX_PATH_LEN + 32];
+static volatile sig_atomic_t SnapPendingUsed[SNAP_MAX_PENDING];
+
+PetscErrorCode SnapOutputRegisterTmp(const char tmp[])
+{
+  PetscFunctionBegin;
+  for (int k = 0; k < SNAP_MAX_PENDING; k++) {
+    if (SnapPendingUsed[k]) continue;
+    PetscCall(PetscStrncpy(SnapPending[k], tmp, sizeof(SnapPending[k])));
+    SnapPendingUsed[k] = 1;
+    PetscFunctionReturn(0);
+  }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_MEM, "more than %d output files open at once", SNAP_MAX_PENDING);
+}
+
+void SnapOutputUnregisterTmp(const char tmp[])
+{
+  for (int k = 0; k < SNAP_MAX_PENDING; k++)
+    if (SnapPendingUsed[k] && !strcmp(SnapPending[k], tmp)) SnapPendingUsed[k] = 0;
+}
+
+void SnapOutputAbandonAll(void)
+{
+  for (int k = 0; k < SNAP_MAX_PENDING; k++) {
+    if (!SnapPendingUsed[k]) continue;
+    (void)unlink(SnapPending[k]); /* async-signal-safe */
+    SnapPendingUsed[k] = 0;
+  }
+}
+
+static void SnapSignalHandler(int sig)
+{
+  static const char msg[] = "snapoff: error: stopped by a signal; unfinished output files removed, earlier files left unchanged\n";
+  SnapOutputAbandonAll();
+  if (write(STDERR_FILENO, msg, sizeof(msg) - 1) < 0) { /* nothing left to report to */
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+void SnapOutputInstallSignalHandlers(void)
+{
+  /* replaces PETSc's handlers for the signals that end a run from outside
+   * (kill, Ctrl-C, a closed terminal, a CPU limit); PETSc's would print a
+   * trace and call MPI_Abort without removing the temporary files */
+  const int sigs[] = {SIGTERM, SIGINT, SIGHUP, SIGXCPU};
+  for (size_t k = 0; k < sizeof(sigs) / sizeof(sigs[0]); k++) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = SnapSignalHandler;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(sigs[k], &sa, NULL);
+  }
+  /* a file-size limit (ulimit -f) then makes a write fail with EFBIG, which
+   * is reported and cleaned up like a full disk, instead of killing the
+   * process with a partial temporary file */
+  signal(SIGXFSZ, SIG_IGN);
+}
+
+struct _p_SnapFile {
+  FILE *fp;
+  char  option[64];
+  char  path[PETSC_MAX_PATH_LEN];
+  char  tmp[PETSC_MAX_PATH_LEN + 32]; /* "" when written directly */
 };
 
-PetscErrorCode SnapCSVOpen(MPI_Comm comm, const char path[], const char *columns[], PetscInt ncol, SnapCSV *out)
+/* Opens the temporary file of path (or path itself if it is not a regular file). */
+static PetscErrorCode SnapFileOpen(const char option[], const char path[], struct _p_SnapFile *f)
+{
+  struct stat sb;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(f, sizeof(*f)));
+  PetscCall(PetscStrncpy(f->option, option, sizeof(f->option)));
+  PetscCall(PetscStrncpy(f->path, path, sizeof(f->path)));
+  if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+    PetscCheck(!S_ISDIR(sb.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option %s: '%s' is a folder; give a file name", option, path);
+    f->fp = fopen(path, "w");
+    PetscCheck(f->fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option %s: cannot open '%s' for writing (%s)", option, path, strerror(errno));
+    PetscFunctionReturn(0);
+  }
+  snprintf(f->tmp, sizeof(f->tmp), "%s.tmp%d", path, (int)getpid());
+  f->fp = fopen(f->tmp, "w");
+  PetscCheck(f->fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option %s: cannot create '%s' (%s)", option, f->tmp, strerror(errno));
+  PetscCall(SnapOutputRegisterTmp(f->tmp));
+  PetscFunctionReturn(0);
+}
+
+/* After a failed write: the temporary file is removed, path is left as it was. */
+static PetscErrorCode SnapFileFail(struct _p_SnapFile *f, const char what[], int err)
+{
+  PetscFunctionBegin;
+  if (f->fp) (void)fclose(f->fp);
+  f->fp = NULL;
+  if (f->tmp[0]) {
+    (void)unlink(f->tmp);
+    SnapOutputUnregisterTmp(f->tmp);
+  }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option %s: %s '%s' failed (%s); %s", f->option, what, f->tmp[0] ? f->tmp : f->path, strerror(err),
+          f->tmp[0] ? "the earlier file, if any, is left unchanged" : "the output is incomplete");
+}
+
+/* Flushes what was written so far (the file on disk is always current). */
+static PetscErrorCode SnapFileFlush(struct _p_SnapFile *f)
+{
+  PetscFunctionBegin;
+  if (ferror(f->fp) || fflush(f->fp) != 0) PetscCall(SnapFileFail(f, "writing", errno ? errno : EIO));
+  PetscFunctionReturn(0);
+}
+
+/* Flush, sync, close and rename into place. */
+static PetscErrorCode SnapFileCommit(struct _p_SnapFile *f)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapFileFlush(f));
+  /* fsync: a crash after the rename must not leave an empty PATH; char
+   * devices and pipes answer EINVAL, which is no error here */
+  if (fsync(fileno(f->fp)) != 0 && errno != EINVAL && errno != EROFS) PetscCall(SnapFileFail(f, "syncing", errno));
+  if (fclose(f->fp) != 0) {
+    f->fp = NULL;
+    PetscCall(SnapFileFail(f, "closing", errno));
+  }
+  f->fp = NULL;
+  if (f->tmp[0]) {
+    if (rename(f->tmp, f->path) != 0) {
+      const int err = errno;
+      (void)unlink(f->tmp);
+      SnapOutputUnregisterTmp(f->tmp);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option %s: cannot rename '%s' to '%s' (%s); the earlier file, if any, is left unchanged",
+              f->option, f->tmp, f->path, strerror(err));
+    }
+    SnapOutputUnregisterTmp(f->tmp);
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Drops an unfinished file: the temporary is removed, path is untouched. */
+static void SnapFileAbandon(struct _p_SnapFile *f)
+{
+  if (f->fp) (void)fclose(f->fp);
+  f->fp = NULL;
+  if (f->tmp[0]) {
+    (void)unlink(f->tmp);
+    SnapOutputUnregisterTmp(f->tmp);
+  }
+}
+
+struct _p_SnapCSV {
+  struct _p_SnapFile f;
+  PetscBool          open; /* rank 0 holds a file */
+  PetscInt           ncol;
+  char             **names;
+};
+
+PetscErrorCode SnapCSVOpenOption(MPI_Comm comm, const char option[], const char path[], const char *columns[], PetscInt ncol, SnapCSV *out)
 {
   SnapCSV     csv;
   PetscMPIInt rank;
@@ -40,14 +202,23 @@ PetscErrorCode SnapCSVOpen(MPI_Comm comm, const char path[], const char *columns
   PetscCall(PetscMalloc1(ncol, &csv->names));
   for (PetscInt i = 0; i < ncol; i++) PetscCall(PetscStrallocpy(columns[i], &csv->names[i]));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank == 0) {
-    csv->fp = fopen(path, "w");
-    PetscCheck(csv->fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option -output: cannot create '%s'", path);
-    fprintf(csv->fp, "# snapoff %s (git %s)\n# command: %s\n", SNAPOFF_VERSION, SNAPOFF_GIT_HASH, SnapCmdLine);
-    for (PetscInt i = 0; i < ncol; i++) fprintf(csv->fp, "%s%s", i ? "," : "", columns[i]);
-    fprintf(csv->fp, "\n");
-  }
   *out = csv;
+  if (rank == 0) {
+    PetscCall(SnapFileOpen(option, path, &csv->f));
+    csv->open = PETSC_TRUE;
+    fprintf(csv->f.fp, "# snapoff %s (git %s)\n# command: %s\n", SNAPOFF_VERSION, SNAPOFF_GIT_HASH, SnapCmdLine);
+    for (PetscInt i = 0; i < ncol; i++) fprintf(csv->f.fp, "%s%s", i ? "," : "", columns[i]);
+    fprintf(csv->f.fp, "\n");
+    /* a full disk (or /dev/full) is found here, before the run */
+    PetscCall(SnapFileFlush(&csv->f));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCSVOpen(MPI_Comm comm, const char path[], const char *columns[], PetscInt ncol, SnapCSV *csv)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapCSVOpenOption(comm, "-output", path, columns, ncol, csv));
   PetscFunctionReturn(0);
 }
 
@@ -57,11 +228,20 @@ PetscErrorCode SnapCSVRow(SnapCSV csv, const PetscReal *v)
   if (!csv) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < csv->ncol; i++)
     PetscCheck(isfinite(v[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value in CSV column '%s'", csv->names[i]);
-  if (csv->fp) {
-    for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->fp, "%s%.17g", i ? "," : "", (double)v[i]);
-    fprintf(csv->fp, "\n");
-    fflush(csv->fp); /* long runs: the series on disk is always current */
+  if (csv->open && csv->f.fp) {
+    for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->f.fp, "%s%.17g", i ? "," : "", (double)v[i]);
+    fprintf(csv->f.fp, "\n");
+    PetscCall(SnapFileFlush(&csv->f)); /* long runs: the series on disk is always current */
   }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SnapCSVFree(SnapCSV *csv)
+{
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < (*csv)->ncol; i++) PetscCall(PetscFree((*csv)->names[i]));
+  PetscCall(PetscFree((*csv)->names));
+  PetscCall(PetscFree(*csv));
   PetscFunctionReturn(0);
 }
 
@@ -69,12 +249,23 @@ PetscErrorCode SnapCSVClose(SnapCSV *csv)
 {
   PetscFunctionBegin;
   if (!*csv) PetscFunctionReturn(0);
-  if ((*csv)->fp) {
-    PetscCheck(fclose((*csv)->fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "error closing the CSV output");
+  if ((*csv)->open && (*csv)->f.fp) {
+    PetscErrorCode ierr = SnapFileCommit(&(*csv)->f);
+    if (ierr) {
+      PetscCall(SnapCSVFree(csv));
+      PetscCall(ierr);
+    }
   }
-  for (PetscInt i = 0; i < (*csv)->ncol; i++) PetscCall(PetscFree((*csv)->names[i]));
-  PetscCall(PetscFree((*csv)->names));
-  PetscCall(PetscFree(*csv));
+  PetscCall(SnapCSVFree(csv));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCSVAbandon(SnapCSV *csv)
+{
+  PetscFunctionBegin;
+  if (!*csv) PetscFunctionReturn(0);
+  if ((*csv)->open) SnapFileAbandon(&(*csv)->f);
+  PetscCall(SnapCSVFree(csv));
   PetscFunctionReturn(0);
 }
 
@@ -204,14 +395,10 @@ PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[],
     fflush(stdout);
   }
   if (path && path[0]) {
-    char  tmp[PETSC_MAX_PATH_LEN + 8];
-    FILE *fp;
-    snprintf(tmp, sizeof(tmp), "%s.tmp", path);
-    fp = fopen(tmp, "w");
-    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option -summary: cannot create '%s'", tmp);
-    SummaryPrint(s, fp);
-    PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: error writing '%s'", tmp);
-    PetscCheck(rename(tmp, path) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -summary: cannot rename '%s' to '%s'", tmp, path);
+    struct _p_SnapFile f;
+    PetscCall(SnapFileOpen("-summary", path, &f));
+    SummaryPrint(s, f.fp);
+    PetscCall(SnapFileCommit(&f));
   }
   PetscFunctionReturn(0);
 }

@@ -5,15 +5,26 @@
  * command line, and the options database), then one header line of column
  * names, then rows. Values are written with 17 significant digits; a
  * non-finite value is never written: the writer raises an error instead.
- * JSON: one flat object; written to FILE.tmp and renamed, so an existing file
- * is replaced only by a complete one. Only rank 0 writes. */
+ * JSON: one flat object.
+ * Both are written atomically: to FILE.tmpPID beside FILE, every write and the
+ * close checked, then flushed, synced and renamed onto FILE by SnapCSVClose /
+ * SnapSummaryWrite. An earlier FILE is therefore replaced only by a complete
+ * one; a failed write (full disk) is an error naming the option, and the
+ * temporary file is removed. A FILE that exists and is not a regular file
+ * (/dev/null, a FIFO) is written directly. Only rank 0 writes. */
 #include <petscsys.h>
 
 typedef struct _p_SnapCSV *SnapCSV;
 
+/* option: the option that named path, for the error messages ("-output",
+ * "-pull_snapshots"); SnapCSVOpen is SnapCSVOpenOption with "-output". */
+PetscErrorCode SnapCSVOpenOption(MPI_Comm comm, const char option[], const char path[], const char *columns[], PetscInt ncol, SnapCSV *csv);
 PetscErrorCode SnapCSVOpen(MPI_Comm comm, const char path[], const char *columns[], PetscInt ncol, SnapCSV *csv);
 PetscErrorCode SnapCSVRow(SnapCSV csv, const PetscReal *values);
+/* Completes the file and renames it into place. */
 PetscErrorCode SnapCSVClose(SnapCSV *csv);
+/* Drops an unfinished file: its temporary is removed, FILE is untouched. */
+PetscErrorCode SnapCSVAbandon(SnapCSV *csv);
 
 typedef struct _p_SnapSummary *SnapSummary;
 
@@ -32,3 +43,14 @@ PetscErrorCode SnapSummaryDestroy(SnapSummary *s);
 /* The full command line, as given (set once by main). */
 void        SnapSetCommandLine(int argc, char **argv);
 const char *SnapCommandLine(void);
+
+/* Temporary files of unfinished outputs. SnapOutputAbandonAll removes them
+ * (main() on an error; the handler of SIGTERM, SIGINT, SIGHUP and SIGXCPU
+ * installed by SnapOutputInstallSignalHandlers, which then ends the process
+ * by the signal): a failed or killed run leaves every earlier file intact and
+ * no partial one. SnapOutputRegisterTmp is for writers outside output.c
+ * (the -static_state cache). */
+PetscErrorCode SnapOutputRegisterTmp(const char tmp[]);
+void           SnapOutputUnregisterTmp(const char tmp[]);
+void           SnapOutputAbandonAll(void);
+void           SnapOutputInstallSignalHandlers(void);
