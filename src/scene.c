@@ -3,31 +3,95 @@
 #include <snapoff/geometry.h>
 #include <snapoff/czm.h>
 #include <snapoff/rheology.h>
+#include <snapoff/checks.h>
 #include <unistd.h>
 #include <libgen.h>
+#include <fcntl.h>
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
 
 PetscReal SnapSceneSigmaC(const SnapScene *s) { return PETSC_PI * s->dgamma / (2.0 * s->gc); }
 
 PetscErrorCode SnapCheckWritable(const char *option, const char *path)
 {
-  char dir[PETSC_MAX_PATH_LEN], *d;
+  char        dir[PETSC_MAX_PATH_LEN], probe[PETSC_MAX_PATH_LEN + 64], *d;
+  size_t      len;
+  struct stat sb;
+  int         fd;
 
   PetscFunctionBegin;
   if (!path || !path[0]) PetscFunctionReturn(0);
+  PetscCall(PetscStrlen(path, &len));
+  PetscCheck(len + 16 < sizeof(dir), PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: path '%s' is too long", option, path);
+  PetscCheck(path[len - 1] != '/', PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' names a folder (trailing '/'); give a file name", option, path);
+  if (stat(path, &sb) == 0) {
+    PetscCheck(!S_ISDIR(sb.st_mode), PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' is a folder; give a file name", option, path);
+    /* /dev/null, a FIFO: written directly (output.h), no rename needed */
+    if (!S_ISREG(sb.st_mode)) PetscFunctionReturn(0);
+    PetscCheck(access(path, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' exists and is not writable", option, path);
+  }
   PetscCall(PetscStrncpy(dir, path, sizeof(dir)));
   d = dirname(dir);
-  PetscCheck(access(d, F_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER,
+  PetscCheck(stat(d, &sb) == 0, PETSC_COMM_SELF, PETSC_ERR_USER,
              "option %s: '%s': folder '%s' does not exist; give a path in an existing, writable folder", option, path, d);
-  PetscCheck(access(d, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER,
-             "option %s: '%s': folder '%s' is not writable; give a path in an existing, writable folder", option, path, d);
-  if (access(path, F_OK) == 0)
-    PetscCheck(access(path, W_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s' exists and is not writable", option, path);
+  PetscCheck(S_ISDIR(sb.st_mode), PETSC_COMM_SELF, PETSC_ERR_USER,
+             "option %s: '%s': '%s' is not a folder; give a path in an existing, writable folder", option, path, d);
+  /* access(W_OK) says yes to root everywhere and knows nothing of /proc or a
+   * read-only mount: create (and remove) a file where the output's temporary
+   * file will go, so that a folder that takes no files is refused now and not
+   * after the run */
+  snprintf(probe, sizeof(probe), "%s/.snapoff-probe-%d", d, (int)getpid());
+  fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0600);
+  PetscCheck(fd >= 0, PETSC_COMM_SELF, PETSC_ERR_USER, "option %s: '%s': cannot create a file in folder '%s' (%s); give a path in a writable folder",
+             option, path, d, strerror(errno));
+  (void)close(fd);
+  (void)unlink(probe);
+  PetscFunctionReturn(0);
+}
+
+/* A non-finite scene value is refused first, by name, before any relation
+ * between values is checked (-E0 inf would otherwise be blamed on -E1). */
+static PetscErrorCode CheckFinite(MPI_Comm comm, const char *option, PetscReal v)
+{
+  PetscFunctionBegin;
+  PetscCheck(!PetscIsInfOrNanReal(v), comm, PETSC_ERR_USER, "option %s: value %g is not allowed; it must be a finite number", option, (double)v);
   PetscFunctionReturn(0);
 }
 
 /* Lattice rule of spec section 1: max V'' = one tenth of the largest relaxed
  * elastic stiffness, gc = sqrt(10 pi dgamma dx / E0*). */
 static PetscReal LatticeRuleGc(PetscReal dgamma, PetscReal dx, PetscReal E0) { return PetscSqrtReal(10.0 * PETSC_PI * dgamma * dx / E0); }
+
+/* The cell must hold the initial contact with room. The largest contact of a
+ * run is the first one, the relaxed force-free state; its continuum size at
+ * E0* is the zero-load JKR half-width (cylinder: a_0 = 16^(1/3) b_c, the root
+ * of F(b) = 0 in geometry/cylinder.c) or radius (sphere: a_0 = 4^(1/3) a_c).
+ * "Room": the free surface between the contact and its periodic image,
+ * L - 2 a_0, is at least a_0, i.e. L >= 3 a_0. With less, the images of the
+ * indenter interact through the periodic elastic field and the contact may
+ * span the whole cell (-L 0.5 at R0 = 1: F_p 0.444 instead of 0.250). The
+ * paper's cylinders have L/a_0 = 8.6 (R0 = 1) ... 21 (R0 = 64), the sphere
+ * scene 3.5. */
+PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *s)
+{
+  SnapGeometry geo;
+  PetscReal    Fp, b, a0;
+  PetscInt     dim;
+
+  PetscFunctionBegin;
+  PetscCall(SnapGeometryCreate(s->geometry, s->R0, &geo));
+  PetscCall(geo->ops.pulloff_theory(geo, s->E0, s->dgamma, &Fp, &b));
+  dim = geo->dim;
+  a0  = (dim == 1 ? PetscCbrtReal(16.0) : PetscCbrtReal(4.0)) * b;
+  PetscCall(SnapGeometryDestroy(&geo));
+  PetscCheck(3.0 * a0 <= s->L, comm, PETSC_ERR_USER,
+             "option %s: the cell L = %g is too small for the contact of -R0 %g, -dgamma %g, -E0 %g: its zero-load %s a_0 = %g needs L >= 3 a_0 = %g "
+             "(the contact, 2 a_0, and at least a_0 of free surface between it and its periodic image)",
+             s->L_set ? "-L" : "-R0", (double)s->L, (double)s->R0, (double)s->dgamma, (double)s->E0, dim == 1 ? "half-width" : "radius", (double)a0,
+             (double)(3.0 * a0));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
 {
@@ -78,13 +142,26 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCall(PetscOptionsString("-output", "Write the time (or continuation) series as CSV to this file", NULL, s->output, s->output,
                                sizeof(s->output), NULL));
   PetscCall(PetscOptionsBool("-quiet", "No progress or summary on stdout/stderr", NULL, s->quiet, &s->quiet, &set));
+  PetscCall(PetscOptionsBool("-snapoff_allow_unused",
+                             "Run even if some options are not read by any component of the run (by default such an option, e.g. a misspelling, "
+                             "stops the run before it starts, naming the nearest known option)",
+                             NULL, s->allow_unused, &s->allow_unused, NULL));
   PetscOptionsEnd();
 
   /* ---- validation: one line naming the option, the value and what is allowed */
+  {
+    const char     *names[]  = {"-R0", "-L", "-dx", "-E0", "-E1", "-tau", "-dgamma", "-gc", "-vp"};
+    const PetscReal values[] = {s->R0, s->L, s->dx, s->E0, s->E1, s->tau, s->dgamma, s->gc, s->vp};
+    for (size_t k = 0; k < sizeof(values) / sizeof(values[0]); k++) PetscCall(CheckFinite(comm, names[k], values[k]));
+  }
   PetscCheck(s->R0 > 0, comm, PETSC_ERR_USER, "option -R0: value %g is not allowed; the tip radius must be > 0", (double)s->R0);
   PetscCheck(s->L > 0, comm, PETSC_ERR_USER, "option -L: value %g is not allowed; the cell length must be > 0", (double)s->L);
   PetscCheck(s->dx > 0, comm, PETSC_ERR_USER, "option -dx: value %g is not allowed; the grid spacing must be > 0", (double)s->dx);
   ratio = s->L / s->dx;
+  /* before the conversion to an integer (1e300 would wrap around) */
+  PetscCheck(ratio <= (PetscReal)(1 << 26) * (1 + 1e-9), comm, PETSC_ERR_USER,
+             "option -L: L/dx = %g grid points (-L %g, -dx %g) is more than the allowed 2^26 = %d", (double)ratio, (double)s->L, (double)s->dx,
+             1 << 26);
   PetscCheck(PetscAbsReal(ratio - PetscFloorReal(ratio + 0.5)) <= 1e-9 * ratio, comm, PETSC_ERR_USER,
              "option -L: value %.12g is not a whole number of grid spacings -dx %.12g (L/dx = %.9g); L must be N dx with N a whole, even number",
              (double)s->L, (double)s->dx, (double)ratio);
@@ -113,8 +190,12 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCheck(s->vp > 0, comm, PETSC_ERR_USER, "option -vp: value %g is not allowed; the pull-off velocity must be > 0", (double)s->vp);
   PetscCheck(s->gc < 0.5 * s->L, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; it must be well below the cell length L = %g",
              (double)s->gc, (double)s->L);
-  (void)setL;
+  s->L_set = setL;
   PetscCall(SnapCheckWritable("-summary", s->summary));
   PetscCall(SnapCheckWritable("-output", s->output));
+  {
+    const char *opts[2] = {"-summary", "-output"}, *paths[2] = {s->summary, s->output};
+    PetscCall(SnapCheckDistinctOutputs(2, opts, paths));
+  }
   PetscFunctionReturn(0);
 }

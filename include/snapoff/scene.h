@@ -35,11 +35,20 @@ typedef struct {
   char      summary[PETSC_MAX_PATH_LEN]; /* JSON summary file, "" for none */
   char      output[PETSC_MAX_PATH_LEN];  /* CSV series file, "" for none */
   PetscBool quiet;
+  PetscBool allow_unused; /* -snapoff_allow_unused: options no component reads do not stop the run */
+  PetscBool L_set;        /* -L was given (else L = 4 R0) */
 } SnapScene;
 
 /* Reads and validates every scene option (see -help). */
 PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *scene);
-/* Checks that a file can be created in the folder of path (does not create it). */
+/* The cell holds the initial contact with room: L >= 3 a_0, a_0 the
+ * continuum zero-load contact half-width (cylinder) or radius (sphere) at E0*
+ * (src/scene.c says why). Called by the modes that compute a contact (static,
+ * pull), not by SnapSceneFromOptions: -mode theory has no cell. */
+PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *scene);
+/* Checks that a file can be created in the folder of path (does not create
+ * it, but creates and removes a probe file there), that path is not a folder
+ * and, if it exists, is writable. */
 PetscErrorCode SnapCheckWritable(const char *option, const char *path);
 /* Derived quantity: peak tensile stress of the cohesive law (spec section 1). */
 PetscReal SnapSceneSigmaC(const SnapScene *scene);

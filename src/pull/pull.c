@@ -25,7 +25,7 @@
  *      integration and quadrature error (-pull_energy false skips all this);
  *    - snapshots (-pull_snapshots PREFIX): the state is copied when a new force
  *      maximum or a steeper rupture slope is found, and PREFIX_t0.csv,
- *      PREFIX_tmax.csv, PREFIX_rup.csv are written from the copies.
+ *      PREFIX_tmax.csv, PREFIX_rup.csv are written from the copies at the end.
  * If the integrator cannot proceed, the rows and a summary of what was reached
  * ("status": "failed") are still written, then the run stops with an error
  * that says where (t, d, F) and why. */
@@ -34,6 +34,7 @@
 #include <snapoff/static.h>
 #include <snapoff/integrator.h>
 #include <snapoff/version.h>
+#include <snapoff/checks.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -402,7 +403,7 @@ static PetscErrorCode WriteSnapshot(Ctx *c, const char prefix[], const char suff
   PetscCall(SnapDAEStress(c->dae, Y, c->V));
   PetscCall(VecShift(c->V, smean));
   PetscCall(SnapSpectralGather(m->sp, c->V, full + 6 * N));
-  PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, path, cols, 7, &csv));
+  PetscCall(SnapCSVOpenOption(PETSC_COMM_WORLD, "-pull_snapshots", path, cols, 7, &csv));
   for (PetscInt i = 0; i < nrow; i++) {
     for (PetscInt k = 0; k < 7; k++) row[k] = full[k * N + off + i];
     if (m->dim > 1) row[0] = -0.5 * m->L + (PetscReal)i * m->dx;
@@ -528,6 +529,56 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscFunctionReturn(0);
 }
 
+/* Checks of the pull that need the model, made before anything is computed:
+ * - -integrator ts: -ts_rtol, -ts_atol by the rule of src/integrator/ts.c,
+ *   which applies it only after TSSetTolerances has refused a negative atol
+ *   with a message that names no option;
+ * - the relaxation times: an arm faster than 1e-12 of the loading time g_c/v_p
+ *   is relaxed to 1e-12 at every step (use its relaxed limit, -rheology
+ *   elastic), and its rates E_i/tau_i overflow the energy integrals (-tau
+ *   1e-300 ended in a non-finite E_diss after the CSV was opened);
+ * - the output paths: the snapshots and the -static_state cache are files of
+ *   their own, distinct from -output and -summary. */
+static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParams *pp, const SnapStaticParams *sp, SnapModel m)
+{
+  const MPI_Comm  comm = PETSC_COMM_WORLD;
+  const PetscReal tl   = scene->gc / scene->vp;
+  PetscBool       ists;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(pp->integrator, "ts", &ists));
+  if (ists) {
+    PetscReal rtol = 1e-6, atol = 1;
+    PetscBool set;
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_rtol", &rtol, NULL));
+    PetscCheck(rtol > 0 && rtol < 0.1, comm, PETSC_ERR_USER, "option -ts_rtol: value %g is not allowed with -integrator ts; must be in (0, 0.1)",
+               (double)rtol);
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_atol", &atol, &set));
+    PetscCheck(!set || atol > 0, comm, PETSC_ERR_USER, "option -ts_atol: value %g is not allowed with -integrator ts; must be > 0", (double)atol);
+  }
+  for (PetscInt i = 0; i < m->rheo->m; i++) {
+    PetscBool       prony;
+    const PetscReal tr = m->rheo->d[i] < 0 ? m->rheo->tau[i] / (-m->rheo->d[i]) : PETSC_MAX_REAL;
+    PetscCall(PetscStrcmp(m->rheo->type, "prony", &prony));
+    PetscCheck(tr >= 1e-12 * tl, comm, PETSC_ERR_USER,
+               "option %s: value %g is not allowed here; the relaxation time %g of arm %" PetscInt_FMT
+               " is below 1e-12 of the loading time g_c/v_p = %g, i.e. the solid is relaxed at every step (use -rheology elastic)",
+               prony ? "-prony_tau" : "-tau", (double)(prony ? m->rheo->tau[i] : scene->tau), (double)tr, i + 1, (double)tl);
+  }
+  {
+    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
+    char               snap[3][PETSC_MAX_PATH_LEN + 16];
+    const char        *opts[6]  = {"-summary", "-output", "-static_state", "-pull_snapshots", "-pull_snapshots", "-pull_snapshots"};
+    const char        *paths[6] = {scene->summary, scene->output, sp->state, "", "", ""};
+    for (PetscInt k = 0; k < 3 && pp->snapshots[0]; k++) {
+      snprintf(snap[k], sizeof(snap[k]), "%s%s", pp->snapshots, suffix[k]);
+      paths[3 + k] = snap[k];
+    }
+    PetscCall(SnapCheckDistinctOutputs(6, opts, paths));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 {
   SnapPullParams   pp;
@@ -552,6 +603,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
   /* every option first */
+  PetscCall(SnapSceneCheckRoom(PETSC_COMM_WORLD, scene));
   PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &pp));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
@@ -561,21 +613,17 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
              " is not allowed with the 2-D interface of -geometry %s; the coarse correction is 1-D only (use 0)",
              pp.coarse_p, scene->geometry);
   PetscCall(SnapStaticCreate(m, &sp, &st));
+  PetscCall(CheckPullSetUp(scene, &pp, &sp, m));
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
   dmax     = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
   what_end = EV_TIPS | (pp.energy ? EV_ENERGY : 0);
-  /* only now are files created */
-  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, pp.energy ? NCOL_BASE + NCOL_ENERGY : NCOL_BASE, &csv));
 
   /* 1. relaxed force-free state */
   PetscCall(SnapModelCreateVec(m, &u0));
   PetscCall(SnapStaticForceFree(st, u0, &z0));
   PetscCall(PetscTime(&t1));
-  if (!scene->quiet)
-    PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)z0,
-                           (double)(t1 - t0), (double)eta, in->type));
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
@@ -587,6 +635,18 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
              "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)ic_rms,
              (double)(10.0 * sp.rtol * m->czm->sigma_c));
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
+  /* Every component is set up now (the integrator read its options, e.g. the
+   * TS ones in TSSetFromOptions, and checked its stability condition; the
+   * -static_state file was read and checked): an option nobody read stops the
+   * run here, and only now are files created. The force-free state cost ~1 s
+   * at R0 = 1 before these checks; a -static_state cache it saved is valid
+   * whatever happens next. */
+  PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
+  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, pp.energy ? NCOL_BASE + NCOL_ENERGY : NCOL_BASE, &csv));
+  /* after the checks: a refusal is the only line on stderr */
+  if (!scene->quiet)
+    PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)z0,
+                           (double)(t1 - t0), (double)eta, in->type));
 
   PetscCall(PetscMemzero(&c, sizeof(c)));
   c.m            = m;
@@ -616,7 +676,6 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(VecCopy(Y0, c.Y));
   PetscCall(VecCopy(Yd0, c.Yd));
   PetscCall(Observe(&c, 0.0, what_end, &res.last));
-  if (pp.snapshots[0]) PetscCall(WriteSnapshot(&c, pp.snapshots, "_t0.csv", Y0, 0.0));
   PetscCall(WriteRow(csv, pp.energy, &res.last, &res.acc, z0, c.vp, NULL));
   res.first    = res.last;
   res.fin      = res.last;
@@ -728,8 +787,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       break;
     }
   }
-  PetscCall(SnapCSVClose(&csv));
   if (pp.snapshots[0]) {
+    /* all three at the end (Y0 is kept): a killed run must not replace the
+     * t0 file of an earlier run and leave its tmax and rup files beside it */
+    PetscCall(WriteSnapshot(&c, pp.snapshots, "_t0.csv", Y0, 0.0));
     PetscCall(WriteSnapshot(&c, pp.snapshots, "_tmax.csv", c.Ymax, res.max.t));
     PetscCall(WriteSnapshot(&c, pp.snapshots, "_rup.csv", c.Yrup, res.rup.t));
   }
@@ -738,6 +799,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     PetscCall(PetscTime(&t2));
     PetscCall(Summary(scene, &pp, &c, &res, z0, ic_rms, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL));
   }
+  /* the series last: the summary, written in one piece at the end, is the
+   * output a full disk is most likely to stop; if it fails, the earlier CSV
+   * stays too (main() removes the unfinished one) */
+  PetscCall(SnapCSVClose(&csv));
   PetscCall(PetscFree2(c.gfull, c.gdfull));
   PetscCall(VecDestroy(&c.Y));
   PetscCall(VecDestroy(&c.Yd));

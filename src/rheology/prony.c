@@ -7,8 +7,10 @@
 
 PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParams *p)
 {
-  PetscReal E[SNAP_MAX_ARMS], tau[SNAP_MAX_ARMS];
-  PetscInt  nE = SNAP_MAX_ARMS, nt = SNAP_MAX_ARMS;
+  /* one slot more than allowed: PETSc stops reading a list silently at the
+   * buffer's end, so a full extra slot is how 17 arms are told from 16 */
+  PetscReal E[SNAP_MAX_ARMS + 1], tau[SNAP_MAX_ARMS + 1];
+  PetscInt  nE = SNAP_MAX_ARMS + 1, nt = SNAP_MAX_ARMS + 1;
   PetscBool fE = PETSC_FALSE, ft = PETSC_FALSE;
 
   PetscFunctionBegin;
@@ -18,11 +20,19 @@ PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParam
   PetscOptionsEnd();
   PetscCheck(fE && ft && nE > 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -rheology prony: needs -prony_E and -prony_tau (comma-separated, 1 to %d values each)", SNAP_MAX_ARMS);
+  PetscCheck(nE <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: more than %d values given; at most %d arms are allowed",
+             SNAP_MAX_ARMS, SNAP_MAX_ARMS);
+  PetscCheck(nt <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: more than %d values given; at most %d arms are allowed",
+             SNAP_MAX_ARMS, SNAP_MAX_ARMS);
   PetscCheck(nE == nt, PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -prony_tau: %" PetscInt_FMT " values given, but -prony_E has %" PetscInt_FMT "; both must have the same length", nt, nE);
   rh->m = nE;
   rh->a = p->E0;
   for (PetscInt i = 0; i < nE; i++) {
+    PetscCheck(!PetscIsInfOrNanReal(E[i]), PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: value %g at position %" PetscInt_FMT " must be finite",
+               (double)E[i], i + 1);
+    PetscCheck(!PetscIsInfOrNanReal(tau[i]), PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "option -prony_tau: value %g at position %" PetscInt_FMT " must be finite", (double)tau[i], i + 1);
     PetscCheck(E[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: value %g at position %" PetscInt_FMT " must be > 0", (double)E[i],
                i + 1);
     PetscCheck(tau[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: value %g at position %" PetscInt_FMT " must be > 0", (double)tau[i],

@@ -4,6 +4,7 @@
 #include <snapoff/modes.h>
 #include <snapoff/static.h>
 #include <snapoff/version.h>
+#include <snapoff/checks.h>
 
 PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
 {
@@ -23,6 +24,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
+  PetscCall(SnapSceneCheckRoom(PETSC_COMM_WORLD, scene));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &p));
   near = (p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(!(near && p.state[0]), PETSC_COMM_WORLD, PETSC_ERR_USER,
@@ -32,6 +34,11 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
              scene->geometry);
   PetscCall(SnapModelCreate(scene, &m));
   PetscCall(SnapStaticCreate(m, &p, &st));
+  {
+    const char *opts[3] = {"-summary", "-output", "-static_state"}, *paths[3] = {scene->summary, scene->output, p.state};
+    PetscCall(SnapCheckDistinctOutputs(3, opts, paths));
+  }
+  PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
   /* every option is read and validated: only now are files created */
   if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, 9, &csv));
   PetscCall(SnapModelCreateVec(m, &u));
@@ -73,7 +80,6 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
     PetscCall(SnapStaticPulloff(st, u, z0, csv, &r));
   }
   PetscCall(PetscLogStagePop());
-  PetscCall(SnapCSVClose(&csv));
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
   PetscCall(PetscTime(&t1));
 
@@ -123,6 +129,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryReal(sum, "wall_s", (PetscReal)(t1 - t0)));
   PetscCall(SnapSummaryCPU(sum, PETSC_COMM_WORLD));
   PetscCall(SnapSummaryWrite(sum, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
+  PetscCall(SnapCSVClose(&csv)); /* after the summary: a full disk at the end leaves both earlier files */
   PetscCall(SnapSummaryDestroy(&sum));
   PetscCall(VecDestroy(&u));
   PetscCall(SnapStaticDestroy(&st));

@@ -14,6 +14,7 @@
  * cache behind. A file made for another scene is refused with a message that
  * names the first parameter that differs. */
 #include <snapoff/static.h>
+#include <snapoff/output.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -79,6 +80,21 @@ PetscErrorCode SnapStaticStateLoad(SnapModel m, PetscReal E_relaxed, PetscReal r
   PetscCheck(exists != 2, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -static_state: file '%s' exists but cannot be read", path);
   PetscCheck(exists != 3, PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_state: '%s' is too short to be a snapoff force-free state file; remove it or name another file", path);
+  {
+    /* complete: the header, the names, then VecView's class id and length
+     * (two 4-byte ints) and the N values; a file cut short (or padded) would
+     * fail inside VecLoad with a message that names no option */
+    struct stat sb;
+    long long   want = (long long)(SNAP_STATE_NREAL * sizeof(PetscReal) + 2 * SNAP_STATE_NAME + 2 * sizeof(int)) +
+                     (long long)m->N * (long long)sizeof(PetscReal),
+              have = -1;
+    if (rank == 0 && stat(path, &sb) == 0) have = (long long)sb.st_size;
+    PetscCallMPI(MPI_Bcast(&have, 1, MPI_LONG_LONG, 0, PETSC_COMM_WORLD));
+    PetscCheck(have == want, PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "option -static_state: '%s' has %lld bytes, a complete state file of this scene (N = %" PetscInt_FMT ") has %lld: it is cut short or "
+               "damaged; remove it (it is recomputed) or name another file",
+               path, have, m->N, want);
+  }
   PetscCall(OpenViewer(path, FILE_MODE_READ, &v));
   PetscCall(PetscViewerBinaryRead(v, hdr, SNAP_STATE_NREAL, NULL, PETSC_REAL));
   PetscCheck(hdr[0] == SNAP_STATE_MAGIC && hdr[1] == SNAP_STATE_VERSION, PETSC_COMM_WORLD, PETSC_ERR_USER,
@@ -98,7 +114,19 @@ PetscErrorCode SnapStaticStateLoad(SnapModel m, PetscReal E_relaxed, PetscReal r
   PetscCheck(!strcmp(names + SNAP_STATE_NAME, m->czm->type), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_state: '%s' holds the force-free state of another scene (czm %s there, %s here); remove it or name another file", path,
              names + SNAP_STATE_NAME, m->czm->type);
-  if (u) PetscCall(VecLoad(u, v)); /* u = NULL: only the header is checked */
+  {
+    /* finite: a NaN in the cache would reach the integrator and end the run
+     * after -output was opened. u = NULL (the check at set-up): the values are
+     * read into a scratch Vec, a few MB at most. */
+    Vec       w = u;
+    PetscReal nrm;
+    if (!u) PetscCall(SnapModelCreateVec(m, &w));
+    PetscCall(VecLoad(w, v));
+    PetscCall(VecNorm(w, NORM_1, &nrm));
+    if (!u) PetscCall(VecDestroy(&w));
+    PetscCheck(!PetscIsInfOrNanReal(nrm) && !PetscIsInfOrNanReal(hdr[11]), PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "option -static_state: '%s' holds a non-finite value (damaged file); remove it (it is recomputed) or name another file", path);
+  }
   PetscCall(PetscViewerDestroy(&v));
   *z0    = hdr[11];
   *found = PETSC_TRUE;
@@ -128,13 +156,16 @@ PetscErrorCode SnapStaticStateSave(SnapModel m, PetscReal E_relaxed, PetscReal r
   PetscCheck(strlen(path) + 16 < sizeof(tmp), PETSC_COMM_WORLD, PETSC_ERR_USER, "option -static_state: path '%s' is too long", path);
   snprintf(tmp, sizeof(tmp), "%s.tmp%d", path, (int)getpid());
   PetscCallMPI(MPI_Bcast(tmp, (int)sizeof(tmp), MPI_CHAR, 0, PETSC_COMM_WORLD));
+  if (rank == 0) PetscCall(SnapOutputRegisterTmp(tmp)); /* removed if the run is killed or fails before the rename */
   PetscCall(OpenViewer(tmp, FILE_MODE_WRITE, &v));
   PetscCall(PetscViewerBinaryWrite(v, hdr, SNAP_STATE_NREAL, PETSC_REAL));
   PetscCall(PetscViewerBinaryWrite(v, names, 2 * SNAP_STATE_NAME, PETSC_CHAR));
   PetscCall(VecView(u, v));
   PetscCall(PetscViewerDestroy(&v));
-  if (rank == 0)
+  if (rank == 0) {
     PetscCheck(rename(tmp, path) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option -static_state: cannot rename '%s' to '%s'", tmp, path);
+    SnapOutputUnregisterTmp(tmp);
+  }
   PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
   PetscFunctionReturn(0);
 }

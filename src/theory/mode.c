@@ -9,6 +9,7 @@
 #include <snapoff/theory.h>
 #include <snapoff/output.h>
 #include <snapoff/version.h>
+#include <snapoff/checks.h>
 #include <stdio.h>
 #include <string.h>
 #include <math.h>
@@ -199,15 +200,16 @@ PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
   PetscCall(SnapSummaryRealArray(o, "Fp_ratio", p->nv, Fr));
   PetscCall(SnapSummaryRealArray(o, "qc_over_q0", p->nv, qr));
 
+  PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
   if (scene->output[0]) {
     PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, 4, &csv));
     for (PetscInt k = 0; k < p->nv; k++) {
       const PetscReal row[4] = {p->v[k], G[k], Fr[k], qr[k]};
       PetscCall(SnapCSVRow(csv, row));
     }
-    PetscCall(SnapCSVClose(&csv));
   }
   PetscCall(SnapSummaryWrite(o, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
+  PetscCall(SnapCSVClose(&csv)); /* after the summary: a full disk at the end leaves both earlier files */
   PetscCall(SnapSummaryDestroy(&o));
   PetscCall(PetscFree3(G, Fr, qr));
   PetscCall(PetscFree(y));
