@@ -83,6 +83,8 @@ snapoff_unit_test(test_rheology)   # complex/effective moduli against the spec's
 
 # ---------------------------------------------------------------- integration tests
 snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, one stderr line, no files touched
+snapoff_integration_test(early_refusal early_refusal.sh TIMEOUT 300)  # issue 13: every refusal before anything is written; earlier CSV/summary byte-identical
+snapoff_integration_test(atomic_output atomic_output.sh TIMEOUT 300)  # issue 13: atomic outputs; full disk, bad paths, SIGTERM leave earlier files intact
 snapoff_integration_test(help help.sh)            # -help lists every option with its unit
 # 1 vs 2 ranks, static pull-off on a coarse grid (dx = 1/256): about 30 s in
 # total, Release or Sanitize (2 ranks on 2 cores), so also "fast". Was 20 s +
