@@ -184,7 +184,26 @@ static void SnapFileAbandon(struct _p_SnapFile *f)
   }
 }
 
+/* Only rank 0 writes, but every rank must stop when a write fails there:
+ * the others would otherwise wait in the next collective call forever.
+ * ierr is rank 0's result (0 elsewhere), deliberately not PetscCall'ed
+ * where it arose; every rank calls this. */
+static PetscErrorCode SnapOutputAgree(MPI_Comm comm, PetscErrorCode ierr)
+{
+  PetscMPIInt rank;
+  int         bad;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  bad = (rank == 0 && ierr) ? 1 : 0;
+  PetscCallMPI(MPI_Bcast(&bad, 1, MPI_INT, 0, comm));
+  if (rank == 0) PetscCall(ierr);
+  PetscCheck(!bad, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "writing an output file failed on rank 0");
+  PetscFunctionReturn(0);
+}
+
 struct _p_SnapCSV {
+  MPI_Comm           comm;
   struct _p_SnapFile f;
   PetscBool          open; /* rank 0 holds a file */
   PetscInt           ncol;
@@ -193,8 +212,9 @@ struct _p_SnapCSV {
 
 PetscErrorCode SnapCSVOpenOption(MPI_Comm comm, const char option[], const char path[], const char *columns[], PetscInt ncol, SnapCSV *out)
 {
-  SnapCSV     csv;
-  PetscMPIInt rank;
+  SnapCSV        csv;
+  PetscMPIInt    rank;
+  PetscErrorCode ierr = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&csv));
@@ -202,16 +222,20 @@ PetscErrorCode SnapCSVOpenOption(MPI_Comm comm, const char option[], const char 
   PetscCall(PetscMalloc1(ncol, &csv->names));
   for (PetscInt i = 0; i < ncol; i++) PetscCall(PetscStrallocpy(columns[i], &csv->names[i]));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  *out = csv;
+  csv->comm = comm;
+  *out      = csv;
   if (rank == 0) {
-    PetscCall(SnapFileOpen(option, path, &csv->f));
-    csv->open = PETSC_TRUE;
-    fprintf(csv->f.fp, "# snapoff %s (git %s)\n# command: %s\n", SNAPOFF_VERSION, SNAPOFF_GIT_HASH, SnapCmdLine);
-    for (PetscInt i = 0; i < ncol; i++) fprintf(csv->f.fp, "%s%s", i ? "," : "", columns[i]);
-    fprintf(csv->f.fp, "\n");
-    /* a full disk (or /dev/full) is found here, before the run */
-    PetscCall(SnapFileFlush(&csv->f));
+    ierr = SnapFileOpen(option, path, &csv->f);
+    if (!ierr) {
+      csv->open = PETSC_TRUE;
+      fprintf(csv->f.fp, "# snapoff %s (git %s)\n# command: %s\n", SNAPOFF_VERSION, SNAPOFF_GIT_HASH, SnapCmdLine);
+      for (PetscInt i = 0; i < ncol; i++) fprintf(csv->f.fp, "%s%s", i ? "," : "", columns[i]);
+      fprintf(csv->f.fp, "\n");
+      /* a full disk (or /dev/full) is found here, before the run */
+      ierr = SnapFileFlush(&csv->f);
+    }
   }
+  PetscCall(SnapOutputAgree(comm, ierr));
   PetscFunctionReturn(0);
 }
 
@@ -228,10 +252,14 @@ PetscErrorCode SnapCSVRow(SnapCSV csv, const PetscReal *v)
   if (!csv) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < csv->ncol; i++)
     PetscCheck(isfinite(v[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "refusing to write a non-finite value in CSV column '%s'", csv->names[i]);
-  if (csv->open && csv->f.fp) {
-    for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->f.fp, "%s%.17g", i ? "," : "", (double)v[i]);
-    fprintf(csv->f.fp, "\n");
-    PetscCall(SnapFileFlush(&csv->f)); /* long runs: the series on disk is always current */
+  {
+    PetscErrorCode ierr = 0;
+    if (csv->open && csv->f.fp) {
+      for (PetscInt i = 0; i < csv->ncol; i++) fprintf(csv->f.fp, "%s%.17g", i ? "," : "", (double)v[i]);
+      fprintf(csv->f.fp, "\n");
+      ierr = SnapFileFlush(&csv->f); /* long runs: the series on disk is always current */
+    }
+    PetscCall(SnapOutputAgree(csv->comm, ierr));
   }
   PetscFunctionReturn(0);
 }
@@ -249,14 +277,13 @@ PetscErrorCode SnapCSVClose(SnapCSV *csv)
 {
   PetscFunctionBegin;
   if (!*csv) PetscFunctionReturn(0);
-  if ((*csv)->open && (*csv)->f.fp) {
-    PetscErrorCode ierr = SnapFileCommit(&(*csv)->f);
-    if (ierr) {
-      PetscCall(SnapCSVFree(csv));
-      PetscCall(ierr);
-    }
+  {
+    PetscErrorCode ierr = 0;
+    MPI_Comm       comm = (*csv)->comm;
+    if ((*csv)->open && (*csv)->f.fp) ierr = SnapFileCommit(&(*csv)->f);
+    PetscCall(SnapCSVFree(csv));
+    PetscCall(SnapOutputAgree(comm, ierr));
   }
-  PetscCall(SnapCSVFree(csv));
   PetscFunctionReturn(0);
 }
 
@@ -385,21 +412,24 @@ static void SummaryPrint(SnapSummary s, FILE *fp)
 
 PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[], PetscBool print)
 {
-  PetscMPIInt rank;
+  PetscMPIInt    rank;
+  PetscErrorCode ierr = 0;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank) PetscFunctionReturn(0);
-  if (print) {
+  if (rank == 0 && print) {
     SummaryPrint(s, stdout);
     fflush(stdout);
   }
-  if (path && path[0]) {
+  if (rank == 0 && path && path[0]) {
     struct _p_SnapFile f;
-    PetscCall(SnapFileOpen("-summary", path, &f));
-    SummaryPrint(s, f.fp);
-    PetscCall(SnapFileCommit(&f));
+    ierr = SnapFileOpen("-summary", path, &f);
+    if (!ierr) {
+      SummaryPrint(s, f.fp);
+      ierr = SnapFileCommit(&f);
+    }
   }
+  PetscCall(SnapOutputAgree(comm, ierr));
   PetscFunctionReturn(0);
 }
 
