@@ -17,7 +17,7 @@ check() {
   shift 3
   local sentinel='{"sentinel": "left alone by bad runs"}'
   printf '%s\n' "$sentinel" > summary.json
-  rm -f series.csv summary.json.tmp
+  rm -f series.csv summary.json.tmp*
   local before
   before=$(cksum < summary.json)
   local rc=0
@@ -31,7 +31,9 @@ check() {
   grep -qF -- "$opt" err.txt || problems+=("stderr does not name the option '$opt'")
   grep -qF -- "$val" err.txt || problems+=("stderr does not name the value '$val'")
   [[ "$(cksum < summary.json)" == "$before" ]] || problems+=("summary.json was modified")
-  [[ ! -e summary.json.tmp ]] || problems+=("summary.json.tmp was created")
+  # temporary files are FILE.tmpPID (include/snapoff/output.h)
+  ! compgen -G 'summary.json.tmp*' > /dev/null || problems+=("summary.json.tmp* was created")
+  ! compgen -G 'series.csv.tmp*' > /dev/null || problems+=("series.csv.tmp* was created")
   [[ ! -e series.csv ]] || problems+=("series.csv (-output) was created")
   if [[ ${#problems[@]} -eq 0 ]]; then
     echo "ok   $name: $(cat err.txt)"
