@@ -72,13 +72,20 @@ expect "-static_state = -output"   -static_state "${scene[@]}" -output pre.csv -
 # same run must not replace the earlier one either
 expect "-summary /dev/full"        -summary     "${quick[@]}" -summary /dev/full -output pre.csv -pull_snapshots snap2
 rm -f snap2_*.csv
-# --- killed: SIGTERM after ~1 s of a pull that takes several seconds
+# --- killed: SIGTERM into a pull that takes several seconds (-vp 1e-3)
 rc=0
 "$exe" "${scene[@]}" -vp 1e-3 -output pre.csv -summary pre.json -pull_snapshots snap > out.txt 2> err.txt &
 pid=$!
-sleep 1.5
-seen=$(ls pre.csv.tmp* 2> /dev/null | wc -l)
-kill -TERM "$pid"
+# kill once the series is being written (about 1 s in; up to 30 s on a loaded machine)
+seen=0
+for _ in $(seq 300); do
+  seen=$(compgen -G 'pre.csv.tmp*' | wc -l || true)
+  [[ $seen -eq 0 ]] || break
+  kill -0 "$pid" 2> /dev/null || break
+  sleep 0.1
+done
+sleep 0.3
+kill -TERM "$pid" || true
 wait "$pid" || rc=$?
 st=$(intact)
 if [[ $rc -eq 143 && -z "$st" && $(wc -l < err.txt) -eq 1 && $seen -eq 1 ]]; then
