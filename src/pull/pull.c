@@ -612,8 +612,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
              "option -dae_coarse_p: value %" PetscInt_FMT
              " is not allowed with the 2-D interface of -geometry %s; the coarse correction is 1-D only (use 0)",
              pp.coarse_p, scene->geometry);
+  PetscCall(CheckPullSetUp(scene, &pp, &sp, m)); /* before SnapStaticCreate reads -static_state */
   PetscCall(SnapStaticCreate(m, &sp, &st));
-  PetscCall(CheckPullSetUp(scene, &pp, &sp, m));
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));

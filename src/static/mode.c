@@ -32,12 +32,12 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCheck(!near || !strcmp(scene->geometry, "cylinder"), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_start: near_max is implemented for -geometry cylinder only (its start is the line-contact JKR state), not '%s'",
              scene->geometry);
-  PetscCall(SnapModelCreate(scene, &m));
-  PetscCall(SnapStaticCreate(m, &p, &st));
   {
     const char *opts[3] = {"-summary", "-output", "-static_state"}, *paths[3] = {scene->summary, scene->output, p.state};
     PetscCall(SnapCheckDistinctOutputs(3, opts, paths));
   }
+  PetscCall(SnapModelCreate(scene, &m));
+  PetscCall(SnapStaticCreate(m, &p, &st));
   PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
   /* every option is read and validated: only now are files created */
   if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, 9, &csv));
