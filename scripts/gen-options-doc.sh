@@ -16,6 +16,10 @@ length in R0 (spec section 1). Each line reads `-option <default : current>:
 meaning [unit]`. PETSc's own options (`-log_view`, `-options_left`, and the
 `-static_snes_*`, `-static_ksp_*`, `-static_tao_*`, `-ts_*`, `-snes_*`,
 `-ksp_*` families of the solvers) also apply; `snapoff -help` lists them all.
+An option that no component of the run reads (a misspelling, or an option of
+another mode or integrator) stops the run before it starts, with one line
+naming it and the nearest known option; `-snapoff_allow_unused` lets it
+through. Every number must be finite (docs/robustness.md, section 4).
 
 ```
 HDR
