@@ -362,7 +362,10 @@ PetscErrorCode SnapOptionsCheckUnused(MPI_Comm comm, const SnapScene *scene)
   }
   if (first >= 0) PetscCall(PetscStrncpy(opt, names[first], sizeof(opt)));
   PetscCall(PetscOptionsLeftRestore(NULL, &nleft, &names, &values));
-  if (first < 0) PetscFunctionReturn(0);
+  if (first < 0) {
+    PetscCall(NameListDestroy(&Known)); /* the names of the -help walk are needed no more */
+    PetscFunctionReturn(0);
+  }
   Lower(opt, name, sizeof(name));
   snprintf(run, sizeof(run), "-mode %s", scene->mode);
   if (!strcmp(scene->mode, "pull")) {
@@ -372,6 +375,7 @@ PetscErrorCode SnapOptionsCheckUnused(MPI_Comm comm, const SnapScene *scene)
     snprintf(run + strlen(run), sizeof(run) - strlen(run), ", -integrator %s, -rheology %s", integ, scene->rheology);
   }
   PetscCall(KnownNames(&known));
+  PetscCall(NameListDestroy(&Known));
   if (NameListHas(&known, name)) {
     PetscCall(NameListDestroy(&known));
     SETERRQ(comm, PETSC_ERR_USER, "option -%s: not used by this run (%s)%s%s%s; remove it, or add -snapoff_allow_unused to run anyway", opt, run,
