@@ -2,6 +2,7 @@
 #include <snapoff/modes.h>
 #include <snapoff/registry.h>
 #include <snapoff/static.h>
+#include <snapoff/contact.h>
 #include <snapoff/pull.h>
 #include <snapoff/theory.h>
 
@@ -44,6 +45,10 @@ PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
   (void)scene;
   PetscCall(SnapSpectralOptions(PETSC_COMM_WORLD, &measure));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
+  {
+    SnapContactParams cp;
+    PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &cp));
+  }
   PetscCall(SnapPullOptionsHelp(scene));
   PetscCall(SnapTheoryOptionsHelp(scene));
   PetscFunctionReturn(0);

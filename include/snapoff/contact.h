@@ -67,9 +67,15 @@ typedef struct {
 
 /* Preconditioner types (the registry, for -help and error messages). */
 PetscErrorCode SnapContactPCTypes(char *buf, size_t len);
-/* Reads -contact_pc_type, -contact_coarse_p, -contact_woodbury_max,
- * -contact_woodbury_refactor (all in one PetscOptionsBegin block; help
- * documents them). */
+/* The options of the contact operator (-contact_*; one PetscOptionsBegin
+ * block, so -help documents them), validated. */
+typedef struct {
+  char      type[32], spdtype[32]; /* -contact_pc_type, -contact_spd_pc_type */
+  PetscInt  coarse_p, wb_max, ny_rmax;
+  PetscReal wb_refactor, wb_aratio, ny_eps, ny_maxfrac;
+} SnapContactParams;
+PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p);
+/* Reads the options (SnapContactParamsFromOptions) and builds the operator. */
 PetscErrorCode SnapContactCreate(SnapModel model, SnapContact *ct);
 PetscErrorCode SnapContactDestroy(SnapContact *ct);
 /* Overrides the preconditioner type of the exact operator, and of the SPD

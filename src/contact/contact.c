@@ -68,74 +68,98 @@ PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[])
 
 const char *SnapContactPCType(SnapContact ct) { return ct->pc[0].type; }
 
-PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
+PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
 {
-  SnapContact ct;
-  char        type[32] = "nystrom", spdtype[32] = "fourier", types[128];
+  char types[128];
 
   PetscFunctionBegin;
-  PetscCall(PetscNew(&ct));
-  ct->m           = m;
-  ct->nm          = SnapSpectralNumModes(m->sp);
-  ct->coarse_p    = 8;
-  ct->wb_max      = 4000;
-  ct->wb_refactor = 3;
-  ct->quality     = -1;
-  ct->wb_aratio   = 2.0;
-  ct->ny_eps      = 0.3;
-  ct->ny_rmax     = 800;
-  ct->ny_maxfrac  = 0.2;
+  PetscCall(PetscStrncpy(p->type, "nystrom", sizeof(p->type)));
+  PetscCall(PetscStrncpy(p->spdtype, "fourier", sizeof(p->spdtype)));
+  p->coarse_p    = 8;
+  p->wb_max      = 4000;
+  p->wb_refactor = 3;
+  p->wb_aratio   = 2.0;
+  p->ny_eps      = 0.3;
+  p->ny_rmax     = 800;
+  p->ny_maxfrac  = 0.2;
   PetscCall(SnapContactPCTypes(types, sizeof(types)));
-  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
+  PetscOptionsBegin(comm, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
   PetscCall(PetscOptionsString("-contact_pc_type",
-                               "Preconditioner of the contact problem: woodbury (exact inverse on the interacting zone g < gc by Sherman-Morrison-"
-                               "Woodbury, dense LAPACK), nystrom (the same with a low-rank zone Green's matrix: scales to large zones), fourier (Fourier-diagonal, cohesive curvature replaced by its grid mean), deflation (coarse "
-                               "hats on the zone, then fourier; 1-D only)",
-                               types, type, type, sizeof(type), NULL));
+                               "Preconditioner of the contact problem: nystrom (Woodbury inverse on the interacting zone g < gc with a low-rank "
+                               "zone Green's matrix: scales to large zones), woodbury (the exact zone inverse, dense LAPACK), fourier "
+                               "(Fourier-diagonal, cohesive curvature replaced by its grid mean), deflation (coarse hats on the zone, then "
+                               "fourier; 1-D only)",
+                               types, p->type, p->type, sizeof(p->type), NULL));
   PetscCall(PetscOptionsString("-contact_spd_pc_type",
                                "Preconditioner of the symmetric surrogate K + P max(V'', 0) P that the static solver's trust-region steps use "
                                "(snaps across folds): fourier keeps the branch of lattice-trapped minima of the Fourier-diagonal era (woodbury "
                                "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it)",
-                               types, spdtype, spdtype, sizeof(spdtype), NULL));
-  PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, ct->coarse_p,
-                            &ct->coarse_p, NULL));
+                               types, p->spdtype, p->spdtype, sizeof(p->spdtype), NULL));
+  PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, p->coarse_p,
+                            &p->coarse_p, NULL));
   PetscCall(PetscOptionsInt("-contact_woodbury_max",
                             "woodbury: largest interacting zone factorised densely [grid points]; a larger zone is preconditioned by fourier "
                             "(memory 8 n^2 bytes, time ~ n^3)",
-                            NULL, ct->wb_max, &ct->wb_max, NULL));
+                            NULL, p->wb_max, &p->wb_max, NULL));
   PetscCall(PetscOptionsReal("-contact_woodbury_refactor",
-                             "woodbury: keep the zone factorisation across set-ups (Newton iterations, time steps) while the linear solves since "
-                             "the last set-up needed at most this many Krylov iterations each on average; 0: refactorise at every set-up [count]",
-                             NULL, ct->wb_refactor, &ct->wb_refactor, NULL));
+                             "woodbury, nystrom: keep the zone factorisation across set-ups (Newton iterations, time steps) while the linear "
+                             "solves since the last set-up needed at most this many Krylov iterations each on average; 0: refactorise at every "
+                             "set-up [count]",
+                             NULL, p->wb_refactor, &p->wb_refactor, NULL));
   PetscCall(PetscOptionsReal("-contact_woodbury_aratio",
-                             "woodbury: refactorise when the multiplier a(q) of the Newton matrix (the DAE's alpha) moved by more than this factor "
-                             "since the factorisation [dimensionless, > 1]",
-                             NULL, ct->wb_aratio, &ct->wb_aratio, NULL));
+                             "woodbury, nystrom: rebuild when the multiplier a(q) of the Newton matrix (the DAE's alpha) moved by more than this "
+                             "factor since the factorisation [dimensionless, > 1]",
+                             NULL, p->wb_aratio, &p->wb_aratio, NULL));
   PetscCall(PetscOptionsReal("-contact_nystrom_eps",
                              "nystrom: eigenvalues of C G (cohesive curvature times zone Green's matrix) below this are left to the Krylov "
                              "solver; the rank follows from it [dimensionless]",
-                             NULL, ct->ny_eps, &ct->ny_eps, NULL));
+                             NULL, p->ny_eps, &p->ny_eps, NULL));
   PetscCall(PetscOptionsInt("-contact_nystrom_rmax", "nystrom: largest rank of the zone basis (eps is raised until it fits) [count]", NULL,
-                            ct->ny_rmax, &ct->ny_rmax, NULL));
+                            p->ny_rmax, &p->ny_rmax, NULL));
   PetscCall(PetscOptionsReal("-contact_nystrom_max_fraction",
-                             "nystrom: an interacting zone larger than this fraction of the cell is preconditioned by fourier (the grid mean "
-                             "of V'' is then a good stand-in) [dimensionless]",
-                             NULL, ct->ny_maxfrac, &ct->ny_maxfrac, NULL));
+                             "nystrom: if the interacting zone at the first set-up (the widest contact of the run) is larger than this "
+                             "fraction of the cell, the run is preconditioned by fourier (the grid mean of V'' is then a good stand-in: R0 = 1) "
+                             "[dimensionless]",
+                             NULL, p->ny_maxfrac, &p->ny_maxfrac, NULL));
   PetscOptionsEnd();
-  PetscCheck(ct->ny_maxfrac > 0 && ct->ny_maxfrac <= 1, PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -contact_nystrom_max_fraction: value %g is not allowed; must be in (0, 1]", (double)ct->ny_maxfrac);
-  PetscCheck(ct->ny_eps > 0 && PetscIsNormalReal(ct->ny_eps), PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -contact_nystrom_eps: value %g is not allowed; must be > 0", (double)ct->ny_eps);
-  PetscCheck(ct->ny_rmax >= 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_nystrom_rmax: value %" PetscInt_FMT " is not allowed; must be >= 1",
-             ct->ny_rmax);
-  PetscCheck(ct->wb_aratio > 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_woodbury_aratio: value %g is not allowed; must be > 1",
-             (double)ct->wb_aratio);
-  PetscCheck(ct->coarse_p >= 1, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 1",
-             ct->coarse_p);
-  PetscCheck(ct->wb_max >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -contact_woodbury_max: value %" PetscInt_FMT " is not allowed; must be >= 0",
-             ct->wb_max);
-  PetscCheck(ct->wb_refactor >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
-             "option -contact_woodbury_refactor: value %g is not allowed; must be >= 0", (double)ct->wb_refactor);
+  PetscCheck(p->ny_maxfrac > 0 && p->ny_maxfrac <= 1, comm, PETSC_ERR_USER,
+             "option -contact_nystrom_max_fraction: value %g is not allowed; must be in (0, 1]", (double)p->ny_maxfrac);
+  PetscCheck(p->ny_eps > 0 && PetscIsNormalReal(p->ny_eps), comm, PETSC_ERR_USER, "option -contact_nystrom_eps: value %g is not allowed; must be > 0",
+             (double)p->ny_eps);
+  PetscCheck(p->ny_rmax >= 1, comm, PETSC_ERR_USER, "option -contact_nystrom_rmax: value %" PetscInt_FMT " is not allowed; must be >= 1", p->ny_rmax);
+  PetscCheck(p->wb_aratio > 1 && PetscIsNormalReal(p->wb_aratio), comm, PETSC_ERR_USER,
+             "option -contact_woodbury_aratio: value %g is not allowed; must be > 1", (double)p->wb_aratio);
+  PetscCheck(p->coarse_p >= 1, comm, PETSC_ERR_USER, "option -contact_coarse_p: value %" PetscInt_FMT " is not allowed; must be >= 1", p->coarse_p);
+  PetscCheck(p->wb_max >= 0, comm, PETSC_ERR_USER, "option -contact_woodbury_max: value %" PetscInt_FMT " is not allowed; must be >= 0", p->wb_max);
+  PetscCheck(p->wb_refactor >= 0 && p->wb_refactor < 1e300, comm, PETSC_ERR_USER,
+             "option -contact_woodbury_refactor: value %g is not allowed; must be >= 0", (double)p->wb_refactor);
+  {
+    void (*f)(void) = NULL;
+    PetscCall(SnapContactPCRegisterAll());
+    PetscCall(SnapRegistryFind(SnapContactPCList, "-contact_pc_type", p->type, &f));
+    PetscCall(SnapRegistryFind(SnapContactPCList, "-contact_spd_pc_type", p->spdtype, &f));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
+{
+  SnapContact       ct;
+  SnapContactParams p;
+
+  PetscFunctionBegin;
+  PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &p));
+  PetscCall(PetscNew(&ct));
+  ct->m           = m;
+  ct->nm          = SnapSpectralNumModes(m->sp);
+  ct->coarse_p    = p.coarse_p;
+  ct->wb_max      = p.wb_max;
+  ct->wb_refactor = p.wb_refactor;
+  ct->wb_aratio   = p.wb_aratio;
+  ct->ny_eps      = p.ny_eps;
+  ct->ny_rmax     = p.ny_rmax;
+  ct->ny_maxfrac  = p.ny_maxfrac;
+  ct->quality     = -1;
   PetscCall(SnapModelCreateVec(m, &ct->c));
   PetscCall(SnapModelCreateVec(m, &ct->g));
   PetscCall(SnapModelCreateVec(m, &ct->cpc));
@@ -143,8 +167,8 @@ PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
   PetscCall(SnapModelCreateVec(m, &ct->rhs));
   PetscCall(PetscMalloc5(ct->nm, &ct->a, ct->nm, &ct->ainv, ct->nm, &ct->finv, ct->nm, &ct->kinv, ct->nm, &ct->mbuf));
   for (PetscInt k = 0; k < ct->nm; k++) ct->a[k] = ct->ainv[k] = ct->finv[k] = ct->kinv[k] = ct->mbuf[k] = 0;
-  PetscCall(SnapContactSetPCType(ct, type));
-  PetscCall(SnapContactSetSPDPCType(ct, spdtype));
+  PetscCall(SnapContactSetPCType(ct, p.type));
+  PetscCall(SnapContactSetSPDPCType(ct, p.spdtype));
   *out = ct;
   PetscFunctionReturn(0);
 }
@@ -253,6 +277,11 @@ static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
   PetscCall(SetMultiplier(ct, a));
   ct->spd = spd;
   Select(ct, spd ? 1 : 0);
+  {
+    PetscScalar sum;
+    PetscCall(VecSum(ct->c, &sum));
+    ct->cbar = PetscMax(PetscRealPart(sum) / (PetscReal)ct->m->N, 0.0);
+  }
   PetscCall(VecCopy(ct->c, ct->cpc));
   if (spd) {
     PetscScalar *ca;

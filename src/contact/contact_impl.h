@@ -35,6 +35,7 @@ struct _p_SnapContact {
   PetscReal       *mbuf;       /* scratch multiplier */
   Vec              rhs;        /* scratch field (apply2 without a fused type) */
   PetscBool        spd;        /* last set-up was the SPD surrogate */
+  PetscReal        cbar;       /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
   PetscInt         coarse_p;   /* deflation: hat half-width [grid spacings] */
   PetscInt         wb_max;     /* woodbury: largest zone for the dense path [points] */
   PetscReal        wb_refactor; /* woodbury: refactorise when the Krylov iterations per linear solve exceeded this */

@@ -6,17 +6,12 @@
 
 PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar)
 {
-  PetscScalar sum;
-  PetscReal   cb;
-
   PetscFunctionBegin;
-  /* the mean of V'' itself (also for the SPD surrogate, whose
-   * preconditioner must stay the one the trust-region steps were tuned with) */
-  PetscCall(VecSum(ct->c, &sum));
-  cb          = PetscMax(PetscRealPart(sum) / (PetscReal)ct->m->N, 0.0);
+  /* ct->cbar: the mean of V'' itself at the set-up's linearisation (also
+   * for the SPD surrogate, and kept when only the multiplier changes) */
   ct->finv[0] = 1.0 / ct->a[0];
-  for (PetscInt k = 1; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + cb);
-  if (cbar) *cbar = cb;
+  for (PetscInt k = 1; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + ct->cbar);
+  if (cbar) *cbar = ct->cbar;
   PetscFunctionReturn(0);
 }
 

@@ -25,10 +25,12 @@
  * T = S + U^T C U depends on C and is rebuilt (n_Z r^2) at set-ups under the
  * same quality rule as woodbury's factors. r is capped by
  * -contact_nystrom_rmax (eps raised until it fits). A zone larger than
- * -contact_nystrom_max_fraction of the cell is left to fourier (counted as a
- * fallback): there the grid mean of V'' is a good stand-in and the two extra
- * FFT pairs of the zone correction do not pay (measured at R0 = 1, where the
- * zone is about a quarter of the cell: docs/numerics.md). */
+ * -contact_nystrom_max_fraction of the cell at the operator's first set-up
+ * with a zone (the widest contact of the run) leaves the whole run to
+ * fourier (each set-up counted as a fallback): there the grid mean of V'' is
+ * a good stand-in and the extra FFT pair of the zone correction does not pay
+ * (measured at R0 = 1, where the zone is about a quarter of the cell:
+ * docs/numerics.md). */
 #include "contact_impl.h"
 #include <petscblaslapack.h>
 
@@ -52,6 +54,7 @@ typedef struct {
   PetscBLASInt *piv;
   PetscReal    *t, *v; /* work: nz, r */
   PetscBool     factored, fallback, spd_f;
+  PetscBool     decided, fourier_only; /* the max_fraction rule, applied once */
   PetscInt64    applies;
   PetscReal     eps;  /* -contact_nystrom_eps */
   PetscInt      rmax; /* -contact_nystrom_rmax */
@@ -246,9 +249,15 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     }
   ct->st.zone_last = nz;
   ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
-  if (nz > ct->ny_maxfrac * N) {
-    /* a zone this large a share of the cell: the grid mean of V'' is not
-     * diluted and fourier is exact enough at a third of the cost (R0 = 1) */
+  if (!ny->decided && nz > 0) {
+    /* once, at the first set-up with a zone (the widest contact of a static
+     * solve or a pull): a zone this large a share of the cell leaves the grid
+     * mean of V'' undiluted, and fourier is good enough at less cost (R0 = 1);
+     * deciding once keeps such runs on fourier throughout, as before */
+    ny->decided      = PETSC_TRUE;
+    ny->fourier_only = nz > ct->ny_maxfrac * N ? PETSC_TRUE : PETSC_FALSE;
+  }
+  if (ny->fourier_only) {
     PetscCall(SnapContactFourierSetUp(ct, NULL));
     ny->fallback = PETSC_TRUE;
     ct->st.fallbacks++;

@@ -31,7 +31,7 @@
 #     in steps of dx, and at t = 0 the relaxed equilibrium sigma_el =
 #     sigma_int holds on the cut to 1e-9 sigma_c (the 2-D operator inside the
 #     run: sigma_el there is F^-1[|q| E0/2 u~] + <V'>).
-#  7. -dae_coarse_p > 0 (1-D only) is refused with an error naming the option.
+#  7. -contact_pc_type deflation (1-D only) is refused with an error naming the option.
 # Usage: sphere_pull.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1
@@ -43,7 +43,7 @@ args=(-options_file "$src/options/sphere-R1.opts" -mode pull -vp 0.01 -quiet -pu
 "$exe" "${args[@]}" -dx 0.00390625 -summary A.json -output A.csv -pull_snapshots snapA
 "$exe" "${args[@]}" -dx 0.001953125 -summary B.json -output B.csv
 refused=0
-if "$exe" "${args[@]}" -dx 0.00390625 -dae_coarse_p 2 > refuse.out 2> refuse.err; then refused=1; fi
+if "$exe" "${args[@]}" -dx 0.00390625 -contact_pc_type deflation > refuse.out 2> refuse.err; then refused=1; fi
 python3 - "$refused" <<'PY'
 import csv, json, math, sys
 fail = 0
@@ -93,6 +93,6 @@ for snap in ("t0", "tmax", "rup"):
         dev = max(abs(r[col["sigma_el"]] - r[col["sigma_int"]]) for r in data)
         check(dev <= 1e-9 * sc, f"snapA_t0.csv: relaxed equilibrium on the cut, max |sigma_el - sigma_int| = {dev:.3g} (tol 1e-9 sigma_c)")
 err = open("refuse.err").read().strip().splitlines()
-check(sys.argv[1] == "0" and any("-dae_coarse_p" in l for l in err), f"-dae_coarse_p 2 refused: {err[:1]}")
+check(sys.argv[1] == "0" and any("-contact_pc_type" in l for l in err), f"-contact_pc_type deflation refused: {err[:1]}")
 sys.exit(1 if fail else 0)
 PY
