@@ -69,3 +69,15 @@ add_custom_target(bench_sweep
                   DEPENDS snapoff
                   COMMENT "Running bench/bench_sweep.sh"
                   USES_TERMINAL)
+
+# `make bench_scaling`: the contact solver's scaling table (issue 11;
+# docs/performance.md): R0 = 1, 8, 64 x {force-free state, -mode static,
+# pull at v_p = 0.01, 0.1, 1} and the sphere at 256^2, 512^2, preconditioners
+# fourier and nystrom side by side. Hours with every row (R0 = 64 under
+# fourier); resumable, results in build/bench_scaling/. Subsets:
+# bash bench/bench_scaling.sh build/snapoff . -r "1 8" -s 256
+add_custom_target(bench_scaling
+                  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_scaling.sh $<TARGET_FILE:snapoff> ${CMAKE_SOURCE_DIR} -o ${CMAKE_BINARY_DIR}/bench_scaling
+                  DEPENDS snapoff
+                  COMMENT "Running bench/bench_scaling.sh (long)"
+                  USES_TERMINAL)

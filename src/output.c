@@ -433,16 +433,25 @@ PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[],
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSummaryCPU(SnapSummary s, MPI_Comm comm)
+PetscErrorCode SnapCPUSeconds(MPI_Comm comm, PetscReal *cpu)
 {
   struct rusage ru;
-  PetscReal     mine, all;
+  PetscReal     mine;
 
   PetscFunctionBegin;
   PetscCheck(getrusage(RUSAGE_SELF, &ru) == 0, comm, PETSC_ERR_SYS, "getrusage failed: CPU time of the run unavailable");
   mine =
       (PetscReal)ru.ru_utime.tv_sec + 1e-6 * (PetscReal)ru.ru_utime.tv_usec + (PetscReal)ru.ru_stime.tv_sec + 1e-6 * (PetscReal)ru.ru_stime.tv_usec;
-  PetscCall(MPIU_Allreduce(&mine, &all, 1, MPIU_REAL, MPIU_SUM, comm));
+  PetscCall(MPIU_Allreduce(&mine, cpu, 1, MPIU_REAL, MPIU_SUM, comm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSummaryCPU(SnapSummary s, MPI_Comm comm)
+{
+  PetscReal all;
+
+  PetscFunctionBegin;
+  PetscCall(SnapCPUSeconds(comm, &all));
   PetscCall(SnapSummaryReal(s, "cpu_s", all));
   PetscFunctionReturn(0);
 }

@@ -37,6 +37,8 @@ PetscErrorCode SnapSummaryString(SnapSummary s, const char key[], const char v[]
 /* Adds "cpu_s": user + system CPU seconds of the process so far (getrusage),
  * summed over the ranks of comm; set-up and FFTW planning included. */
 PetscErrorCode SnapSummaryCPU(SnapSummary s, MPI_Comm comm);
+/* The same number: user + system CPU seconds so far, summed over the ranks of comm. */
+PetscErrorCode SnapCPUSeconds(MPI_Comm comm, PetscReal *cpu);
 PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[], PetscBool print);
 PetscErrorCode SnapSummaryDestroy(SnapSummary *s);
 

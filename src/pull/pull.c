@@ -134,6 +134,8 @@ typedef struct {
   PetscBool      energy;
   PetscReal      pairs_static; /* transform pairs spent before the pull (static solver) */
   PetscBool      state_loaded; /* force-free state read from -static_state */
+  PetscReal      ff_wall, ff_cpu; /* start of the run to the force-free state [s] */
+  PetscInt       ff_newton, ff_krylov; /* the static solver's iterations for it */
 } Ctx;
 
 /* Energy integrals of a time interval (or cumulative from t = 0). */
@@ -522,6 +524,10 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
   PetscCall(SnapSummaryReal(s, "fft_pairs", pairs));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae", dc.fft_pairs));
   PetscCall(SnapSummaryReal(s, "fft_pairs_static", c->pairs_static));
+  PetscCall(SnapSummaryReal(s, "forcefree_wall_s", c->ff_wall));
+  PetscCall(SnapSummaryReal(s, "forcefree_cpu_s", c->ff_cpu));
+  PetscCall(SnapSummaryInt(s, "forcefree_newton_iters", c->ff_newton));
+  PetscCall(SnapSummaryInt(s, "forcefree_krylov_iters", c->ff_krylov));
   PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - c->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
@@ -596,7 +602,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   Results          res;
   SnapStepInfo     si;
   Vec              u0, Y0, Yd0;
-  PetscReal        z0, eta, ic_rms, dmax, Fth, bth, next_out, t_prev = 0, dFdt_prev, F_prev;
+  PetscReal        ff_cpu = 0, z0, eta, ic_rms, dmax, Fth, bth, next_out, t_prev = 0, dFdt_prev, F_prev;
   PetscLogDouble   t0, t1, tlast;
   PetscBool        failed                        = PETSC_FALSE;
   char             failure[1400]                 = "";
@@ -624,6 +630,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapModelCreateVec(m, &u0));
   PetscCall(SnapStaticForceFree(st, u0, &z0));
   PetscCall(PetscTime(&t1));
+  PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &ff_cpu));
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, z0, scene->vp, eta, &dae));
@@ -654,6 +661,9 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   c.vp           = scene->vp;
   c.energy       = pp.energy;
   c.pairs_static = SnapSpectralPairs(m->sp);
+  c.ff_wall      = (PetscReal)(t1 - t0);
+  c.ff_cpu       = ff_cpu;
+  PetscCall(SnapStaticCounters(st, &c.ff_newton, &c.ff_krylov));
   c.state_loaded = SnapStaticForceFreeLoaded(st);
   PetscCall(VecDuplicate(Y0, &c.Y));
   PetscCall(VecDuplicate(Y0, &c.Yd));
