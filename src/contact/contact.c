@@ -5,12 +5,19 @@
 
 static PetscFunctionList SnapContactPCList       = NULL;
 static PetscBool         SnapContactPCRegistered = PETSC_FALSE;
+static PetscLogEvent     SNAP_ContactPCSetUp = 0, SNAP_ContactPCApply = 0; /* -log_view */
 
 static PetscErrorCode SnapContactPCRegisterAll(void)
 {
   PetscFunctionBegin;
   if (SnapContactPCRegistered) PetscFunctionReturn(0);
   SnapContactPCRegistered = PETSC_TRUE;
+  {
+    PetscClassId cid;
+    PetscCall(PetscClassIdRegister("SnapContact", &cid));
+    PetscCall(PetscLogEventRegister("SnapContactPCSet", cid, &SNAP_ContactPCSetUp));
+    PetscCall(PetscLogEventRegister("SnapContactPCApp", cid, &SNAP_ContactPCApply));
+  }
   PetscCall(PetscFunctionListAdd(&SnapContactPCList, "woodbury", SnapContactPCCreate_Woodbury));
   PetscCall(PetscFunctionListAdd(&SnapContactPCList, "nystrom", SnapContactPCCreate_Nystrom));
   PetscCall(PetscFunctionListAdd(&SnapContactPCList, "fourier", SnapContactPCCreate_Fourier));
@@ -266,8 +273,11 @@ PetscErrorCode SnapContactPCSetMultiplier(SnapContact ct, const PetscReal *a)
   PetscFunctionBegin;
   PetscCall(SetMultiplier(ct, a));
   ct->quality = 0; /* only the multiplier moved: no verdict on the factors */
+  PetscCall(PetscLogEventBegin(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   PetscCall((*ct->ops.setup)(ct));
+  PetscCall(PetscLogEventEnd(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   ct->st.pc_setups++;
+  ct->quality = -1;
   PetscFunctionReturn(0);
 }
 
@@ -282,6 +292,7 @@ static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
     PetscCall(VecSum(ct->c, &sum));
     ct->cbar = PetscMax(PetscRealPart(sum) / (PetscReal)ct->m->N, 0.0);
   }
+  PetscCall(PetscLogEventBegin(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   PetscCall(VecCopy(ct->c, ct->cpc));
   if (spd) {
     PetscScalar *ca;
@@ -292,6 +303,7 @@ static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
     PetscCall(VecRestoreArray(ct->cpc, &ca));
   }
   PetscCall((*ct->ops.setup)(ct));
+  PetscCall(PetscLogEventEnd(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   ct->st.pc_setups++;
   ct->quality = -1;
   PetscFunctionReturn(0);
@@ -315,7 +327,9 @@ PetscErrorCode SnapContactPCApply(SnapContact ct, Vec r, Vec y)
 {
   PetscFunctionBegin;
   PetscCheck(r != y, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapContactPCApply: r and y must differ");
+  PetscCall(PetscLogEventBegin(SNAP_ContactPCApply, 0, 0, 0, 0));
   PetscCall((*ct->ops.apply)(ct, r, y));
+  PetscCall(PetscLogEventEnd(SNAP_ContactPCApply, 0, 0, 0, 0));
   ct->st.pc_applies++;
   PetscFunctionReturn(0);
 }
@@ -324,12 +338,14 @@ PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, V
 {
   PetscFunctionBegin;
   PetscCheck(r != y && x2 != y, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapContactPCApply2: y must differ from r and x2");
+  PetscCall(PetscLogEventBegin(SNAP_ContactPCApply, 0, 0, 0, 0));
   if (ct->ops.apply2) PetscCall((*ct->ops.apply2)(ct, r, m2, x2, y));
   else {
     PetscCall(SnapSpectralApply(ct->m->sp, m2, x2, ct->rhs));
     PetscCall(VecAYPX(ct->rhs, -1.0, r));
     PetscCall((*ct->ops.apply)(ct, ct->rhs, y));
   }
+  PetscCall(PetscLogEventEnd(SNAP_ContactPCApply, 0, 0, 0, 0));
   ct->st.pc_applies++;
   PetscFunctionReturn(0);
 }
