@@ -102,8 +102,8 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
                                "(snaps across folds): fourier keeps the branch of lattice-trapped minima of the Fourier-diagonal era (woodbury "
                                "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it)",
                                types, p->spdtype, p->spdtype, sizeof(p->spdtype), NULL));
-  PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, p->coarse_p,
-                            &p->coarse_p, NULL));
+  PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, p->coarse_p, &p->coarse_p,
+                            NULL));
   PetscCall(PetscOptionsInt("-contact_woodbury_max",
                             "woodbury: largest interacting zone factorised densely [grid points]; a larger zone is preconditioned by fourier "
                             "(memory 8 n^2 bytes, time ~ n^3)",

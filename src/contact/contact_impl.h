@@ -25,19 +25,19 @@ struct _p_SnapContact {
   SnapContactPC    pc[2]; /* [0] exact operator (-contact_pc_type), [1] SPD surrogate (-contact_spd_pc_type) */
   SnapContactPCOps ops;   /* the operations and data of the last set-up's preconditioner (pc[spd]) */
   void            *data;
-  PetscInt         nm;         /* number of Fourier modes */
-  Vec              c, g, cpc;  /* V''(g), gap at the linearisation; curvature the preconditioner sees */
-  Vec              tmp;        /* work */
-  PetscReal       *a;          /* multiplier a(q) of the last set-up */
-  PetscReal       *ainv;       /* 1/a(q) (all modes) */
-  PetscReal       *finv;       /* fourier: 1/(a(q) + cbar) (q = 0: 1/a(0)) */
-  PetscReal       *kinv;       /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
-  PetscReal       *mbuf;       /* scratch multiplier */
-  Vec              rhs;        /* scratch field (apply2 without a fused type) */
-  PetscBool        spd;        /* last set-up was the SPD surrogate */
-  PetscReal        cbar;       /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
-  PetscInt         coarse_p;   /* deflation: hat half-width [grid spacings] */
-  PetscInt         wb_max;     /* woodbury: largest zone for the dense path [points] */
+  PetscInt         nm;          /* number of Fourier modes */
+  Vec              c, g, cpc;   /* V''(g), gap at the linearisation; curvature the preconditioner sees */
+  Vec              tmp;         /* work */
+  PetscReal       *a;           /* multiplier a(q) of the last set-up */
+  PetscReal       *ainv;        /* 1/a(q) (all modes) */
+  PetscReal       *finv;        /* fourier: 1/(a(q) + cbar) (q = 0: 1/a(0)) */
+  PetscReal       *kinv;        /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
+  PetscReal       *mbuf;        /* scratch multiplier */
+  Vec              rhs;         /* scratch field (apply2 without a fused type) */
+  PetscBool        spd;         /* last set-up was the SPD surrogate */
+  PetscReal        cbar;        /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
+  PetscInt         coarse_p;    /* deflation: hat half-width [grid spacings] */
+  PetscInt         wb_max;      /* woodbury: largest zone for the dense path [points] */
   PetscReal        wb_refactor; /* woodbury: refactorise when the Krylov iterations per linear solve exceeded this */
   PetscReal        ny_eps;      /* nystrom: neglected eigenvalues of C G below this */
   PetscInt         ny_rmax;     /* nystrom: largest rank */

@@ -36,21 +36,21 @@
 
 typedef struct {
   /* box basis */
-  PetscInt      lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
-  PetscInt      nb, r;        /* box points, rank */
-  PetscInt     *bidx;         /* box points: global indices */
-  PetscInt     *pos;          /* grid index -> row in the box (-1 outside); N */
-  PetscReal    *UB;           /* G_BB W, nb x r, column major */
-  PetscReal    *S;            /* W^T G_BB W, r x r */
-  PetscReal    *af, *afinv, *kfinv;
-  PetscBool     basis_valid;
+  PetscInt   lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
+  PetscInt   nb, r;        /* box points, rank */
+  PetscInt  *bidx;         /* box points: global indices */
+  PetscInt  *pos;          /* grid index -> row in the box (-1 outside); N */
+  PetscReal *UB;           /* G_BB W, nb x r, column major */
+  PetscReal *S;            /* W^T G_BB W, r x r */
+  PetscReal *af, *afinv, *kfinv;
+  PetscBool  basis_valid;
   /* zone factorisation */
   PetscInt      nz, nzmax;
-  PetscInt     *zrow;  /* zone point -> row of UB */
-  PetscInt     *zidx;  /* zone point -> global index */
-  PetscReal    *cz;    /* C_Z */
-  PetscReal    *CU;    /* C_Z U, nz x r */
-  PetscReal    *T;     /* LU of S + U^T C U, r x r */
+  PetscInt     *zrow; /* zone point -> row of UB */
+  PetscInt     *zidx; /* zone point -> global index */
+  PetscReal    *cz;   /* C_Z */
+  PetscReal    *CU;   /* C_Z U, nz x r */
+  PetscReal    *T;    /* LU of S + U^T C U, r x r */
   PetscBLASInt *piv;
   PetscReal    *t, *v; /* work: nz, r */
   PetscBool     factored, fallback, spd_f;
@@ -75,12 +75,12 @@ static PetscBool InDisk(PetscInt kx, PetscInt ky, const PetscInt nax[2], PetscRe
 /* Box basis for the zone box lo..hi and the multiplier ct->a: W, U_B, S. */
 static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
 {
-  SnapModel        m  = ct->m;
-  const PetscInt   d  = m->dim, n = m->Nside, N = m->N;
+  SnapModel        m = ct->m;
+  const PetscInt   d = m->dim, n = m->Nside, N = m->N;
   const PetscReal *q  = SnapSpectralAbsQ(m->sp);
   const PetscReal  dx = m->dx, kmax = m->czm->kmax;
   PetscInt         nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
-  PetscReal        eps    = ny->eps, qstar = 0;
+  PetscReal        eps = ny->eps, qstar = 0;
   PetscReal       *W;
   PetscBLASInt     bn, br, lwork, info;
   PetscReal       *tau, *work, wq;
@@ -228,11 +228,11 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
 
 static PetscErrorCode SetUp_Nystrom(SnapContact ct)
 {
-  Nystrom       *ny = (Nystrom *)ct->data;
-  SnapModel      m  = ct->m;
-  const PetscInt N = m->N, d = m->dim, n = m->Nside;
-  PetscInt       nz = 0, lo[2] = {PETSC_MAX_INT, PETSC_MAX_INT}, hi[2] = {-1, -1};
-  PetscBool      rebuild = PETSC_FALSE, refactor;
+  Nystrom         *ny = (Nystrom *)ct->data;
+  SnapModel        m  = ct->m;
+  const PetscInt   N = m->N, d = m->dim, n = m->Nside;
+  PetscInt         nz = 0, lo[2] = {PETSC_MAX_INT, PETSC_MAX_INT}, hi[2] = {-1, -1};
+  PetscBool        rebuild = PETSC_FALSE, refactor;
   const PetscInt64 applies = ny->applies;
 
   PetscFunctionBegin;

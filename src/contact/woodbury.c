@@ -43,10 +43,10 @@ typedef struct {
 } Slot;
 
 typedef struct {
-  Slot      slot[2]; /* [0] exact operator, [1] SPD surrogate */
-  Slot     *cur;     /* the slot of the last set-up */
-  PetscInt *idx_new; /* zone of the current set-up (before the decision) */
-  PetscInt  nnew_max;
+  Slot       slot[2]; /* [0] exact operator, [1] SPD surrogate */
+  Slot      *cur;     /* the slot of the last set-up */
+  PetscInt  *idx_new; /* zone of the current set-up (before the decision) */
+  PetscInt   nnew_max;
   PetscReal *full, *gk;
   Vec        e, yv;
 } Woodbury;
@@ -65,7 +65,7 @@ static inline PetscInt Offset(PetscInt dim, PetscInt n, PetscInt N, PetscInt i, 
 
 static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
 {
-  SnapModel      m = ct->m;
+  SnapModel      m  = ct->m;
   const PetscInt nz = sl->nz, N = m->N;
   PetscScalar   *ea;
   PetscBLASInt   n, info;
@@ -81,14 +81,16 @@ static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
   PetscCall(SnapSpectralApply(m->sp, sl->kfinv, wb->e, wb->yv));
   PetscCall(SnapSpectralGather(m->sp, wb->yv, wb->gk));
   for (PetscInt j = 0; j < nz; j++)
-    for (PetscInt i = 0; i < nz; i++) sl->M[i + j * nz] = (i == j ? 1.0 : 0.0) + sl->cz[i] * wb->gk[Offset(m->dim, m->Nside, N, sl->idx[i], sl->idx[j])];
+    for (PetscInt i = 0; i < nz; i++)
+      sl->M[i + j * nz] = (i == j ? 1.0 : 0.0) + sl->cz[i] * wb->gk[Offset(m->dim, m->Nside, N, sl->idx[i], sl->idx[j])];
   PetscCall(PetscBLASIntCast(nz, &n));
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&n, &n, sl->M, &n, sl->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrf info %d", (int)info);
   if (info > 0) {
     /* exactly singular: the Newton matrix itself is singular at this state
      * (on a fold); this set-up is handed to the fourier type */
-    PetscCall(PetscInfo(NULL, "woodbury: zone matrix of %" PetscInt_FMT " points singular (getrf info %d); fourier for this set-up\n", nz, (int)info));
+    PetscCall(
+        PetscInfo(NULL, "woodbury: zone matrix of %" PetscInt_FMT " points singular (getrf info %d); fourier for this set-up\n", nz, (int)info));
     PetscCall(SnapContactFourierSetUp(ct, NULL));
     sl->fallback = PETSC_TRUE;
     sl->factored = PETSC_FALSE;
@@ -111,8 +113,8 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   PetscInt64     applies = sl->applies;
 
   PetscFunctionBegin;
-  wb->cur          = sl;
-  sl->applies      = 0;
+  wb->cur     = sl;
+  sl->applies = 0;
   PetscCall(SnapSpectralGather(m->sp, ct->cpc, wb->full));
   for (PetscInt i = 0; i < N; i++)
     if (wb->full[i] != 0.0) nz++;

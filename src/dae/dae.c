@@ -142,13 +142,13 @@ PetscErrorCode SnapDAECreateState(SnapDAE d, Vec *Y)
   PetscFunctionReturn(0);
 }
 
-PetscInt  SnapDAENumInternal(SnapDAE d) { return d->nb - 1; }
-PetscReal SnapDAEEta(SnapDAE d) { return d->eta; }
-PetscReal SnapDAEHeight(SnapDAE d, PetscReal t) { return d->z0 + d->vp * t; }
+PetscInt    SnapDAENumInternal(SnapDAE d) { return d->nb - 1; }
+PetscReal   SnapDAEEta(SnapDAE d) { return d->eta; }
+PetscReal   SnapDAEHeight(SnapDAE d, PetscReal t) { return d->z0 + d->vp * t; }
 SnapModel   SnapDAEModel(SnapDAE d) { return d->m; }
 SnapContact SnapDAEContact(SnapDAE d) { return d->ct; }
-PetscReal SnapDAEStateScale(SnapDAE d) { return d->m->czm->gc; }
-PetscReal SnapDAETimeScale(SnapDAE d) { return SnapModelPhysicalTimeScale(d->m, d->vp); }
+PetscReal   SnapDAEStateScale(SnapDAE d) { return d->m->czm->gc; }
+PetscReal   SnapDAETimeScale(SnapDAE d) { return SnapModelPhysicalTimeScale(d->m, d->vp); }
 
 PetscReal SnapModelPhysicalTimeScale(SnapModel m, PetscReal vp)
 {
@@ -408,7 +408,8 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
   PetscCall(VecScale(rhs, -1.0));
   PetscCall(VecSet(d->tmp, d->vp));
   PetscCall(SnapContactCurvatureAdd(d->ct, d->tmp, rhs)); /* + vp P V'' */
-  PetscCall(MatCreateShell(PETSC_COMM_WORLD, d->nl, d->nl, d->N, d->N, &ic, &A));  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))ICMult));
+  PetscCall(MatCreateShell(PETSC_COMM_WORLD, d->nl, d->nl, d->N, d->N, &ic, &A));
+  PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))ICMult));
   PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
   PetscCall(KSPSetOptionsPrefix(ksp, "dae_ic_"));
   PetscCall(KSPSetOperators(ksp, A, A));

@@ -132,9 +132,9 @@ typedef struct {
   PetscReal     *gfull, *gdfull;
   PetscReal      vp;
   PetscBool      energy;
-  PetscReal      pairs_static; /* transform pairs spent before the pull (static solver) */
-  PetscBool      state_loaded; /* force-free state read from -static_state */
-  PetscReal      ff_wall, ff_cpu; /* start of the run to the force-free state [s] */
+  PetscReal      pairs_static;         /* transform pairs spent before the pull (static solver) */
+  PetscBool      state_loaded;         /* force-free state read from -static_state */
+  PetscReal      ff_wall, ff_cpu;      /* start of the run to the force-free state [s] */
   PetscInt       ff_newton, ff_krylov; /* the static solver's iterations for it */
 } Ctx;
 

@@ -288,8 +288,8 @@ static PetscErrorCode TestDim(PetscInt dim)
   PetscCall(SnapContactLinearise(op.ct, z, u));
   PetscCall(SnapContactPCSetUp(op.ct, op.a));
   PetscCall(SnapContactGetStats(op.ct, &st1));
-  SNAP_CHECK(st1.fallbacks == 1 && st1.factorisations == 0, "%dD zone > woodbury_max: fallbacks %d, factorisations %d", (int)dim,
-             (int)st1.fallbacks, (int)st1.factorisations);
+  SNAP_CHECK(st1.fallbacks == 1 && st1.factorisations == 0, "%dD zone > woodbury_max: fallbacks %d, factorisations %d", (int)dim, (int)st1.fallbacks,
+             (int)st1.factorisations);
   {
     /* then P^-1 = (a + cbar)^-1, cbar = max(<V''>, 0), built here */
     PetscReal *fi, cbar;
