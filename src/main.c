@@ -173,6 +173,7 @@ int main(int argc, char **argv)
   ierr = PetscOptionsGetBool(NULL, NULL, "-snapoff_traceback", &traceback, NULL);
   if (!ierr && !traceback) ierr = PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
   if (!ierr) SnapOutputInstallSignalHandlers();
+  if (!ierr && !traceback) SnapOutputInstallCrashHandlers();
   if (!ierr) ierr = Run();
   if (ierr) {
     const char *text     = NULL;

@@ -77,6 +77,33 @@ static void SnapSignalHandler(int sig)
   raise(sig);
 }
 
+/* A crash (a bug): one line, temporary files removed, then the default
+ * action (core, exit status 128 + signal). PETSc's own handler would, with
+ * the quiet error handler pushed by main(), leave the process waiting in
+ * MPI_Abort (seen with a singleton MPI start: the run hung at 0 % CPU). */
+static void SnapCrashHandler(int sig)
+{
+  static const char msg[] = "snapoff: error: internal error (crashed with a fatal signal); unfinished output files removed, earlier files left "
+                            "unchanged; rerun with -snapoff_traceback for PETSc's trace, and please report it\n";
+  SnapOutputAbandonAll();
+  if (write(STDERR_FILENO, msg, sizeof(msg) - 1) < 0) { /* nothing left to report to */
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+void SnapOutputInstallCrashHandlers(void)
+{
+  const int sigs[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL};
+  for (size_t k = 0; k < sizeof(sigs) / sizeof(sigs[0]); k++) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = SnapCrashHandler;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(sigs[k], &sa, NULL);
+  }
+}
+
 void SnapOutputInstallSignalHandlers(void)
 {
   /* replaces PETSc's handlers for the signals that end a run from outside

@@ -56,3 +56,6 @@ PetscErrorCode SnapOutputRegisterTmp(const char tmp[]);
 void           SnapOutputUnregisterTmp(const char tmp[]);
 void           SnapOutputAbandonAll(void);
 void           SnapOutputInstallSignalHandlers(void);
+/* SIGSEGV, SIGBUS, SIGFPE, SIGILL: one line, temporary files removed, then
+ * the default action (main() installs it unless -snapoff_traceback). */
+void SnapOutputInstallCrashHandlers(void);

@@ -72,30 +72,37 @@ expect "-static_state = -output"   -static_state "${scene[@]}" -output pre.csv -
 # same run must not replace the earlier one either
 expect "-summary /dev/full"        -summary     "${quick[@]}" -summary /dev/full -output pre.csv -pull_snapshots snap2
 rm -f snap2_*.csv
-# --- killed: SIGTERM into a pull that takes several seconds (-vp 1e-3)
-rc=0
-"$exe" "${scene[@]}" -vp 1e-3 -output pre.csv -summary pre.json -pull_snapshots snap > out.txt 2> err.txt &
-pid=$!
-# kill once the series is being written (about 1 s in; up to 30 s on a loaded machine)
-seen=0
-for _ in $(seq 300); do
-  seen=$(compgen -G 'pre.csv.tmp*' | wc -l || true)
-  [[ $seen -eq 0 ]] || break
-  kill -0 "$pid" 2> /dev/null || break
-  sleep 0.1
+# --- killed: SIGTERM into a pull that takes several seconds (-vp 1e-3), and
+# a crash (SIGSEGV sent from outside stands in for a bug): exit 128 + signal,
+# one line, earlier files intact, temporary file removed
+for sigrc in TERM:143 SEGV:139; do
+  sig=${sigrc%%:*}
+  want=${sigrc##*:}
+  rc=0
+  "$exe" "${scene[@]}" -vp 1e-3 -output pre.csv -summary pre.json -pull_snapshots snap > out.txt 2> err.txt &
+  pid=$!
+  # kill once the series is being written (about 1 s in; up to 30 s on a loaded machine)
+  seen=0
+  for _ in $(seq 300); do
+    seen=$(compgen -G 'pre.csv.tmp*' | wc -l || true)
+    [[ $seen -eq 0 ]] || break
+    kill -0 "$pid" 2> /dev/null || break
+    sleep 0.1
+  done
+  sleep 0.3
+  kill -"$sig" "$pid" || true
+  wait "$pid" 2> /dev/null || rc=$?
+  st=$(intact)
+  left=$(compgen -G 'pre.csv.tmp*' | wc -l || true)
+  if [[ $rc -eq $want && -z "$st" && $(wc -l < err.txt) -eq 1 && $seen -eq 1 && $left -eq 0 ]]; then
+    echo "ok   SIG$sig during the pull: exit $want, earlier files intact, temporary file removed: $(cat err.txt)"
+  else
+    fail=1
+    echo "FAIL SIG$sig during the pull: exit $rc (want $want), temporary seen $seen (want 1), left $left (want 0), $st"
+    sed 's/^/    stderr: /' err.txt
+    restore
+  fi
 done
-sleep 0.3
-kill -TERM "$pid" || true
-wait "$pid" || rc=$?
-st=$(intact)
-if [[ $rc -eq 143 && -z "$st" && $(wc -l < err.txt) -eq 1 && $seen -eq 1 ]]; then
-  echo "ok   SIGTERM during the pull: exit 143, earlier files intact, temporary file removed: $(cat err.txt)"
-else
-  fail=1
-  echo "FAIL SIGTERM during the pull: exit $rc (want 143), temporary seen $seen (want 1), $st"
-  sed 's/^/    stderr: /' err.txt
-  restore
-fi
 
 # --- a run that completes replaces the files, completely
 "$exe" "${quick[@]}" -vp 0.5 -output pre.csv -summary pre.json -pull_snapshots snap > /dev/null
