@@ -8,6 +8,7 @@
 #include <snapoff/modes.h>
 #include <snapoff/output.h>
 #include <snapoff/checks.h>
+#include <snapoff/startup.h>
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>
@@ -168,6 +169,7 @@ int main(int argc, char **argv)
 
   if (CheckOptionsFiles(argc, argv)) return 1;
   SnapSetCommandLine(argc, argv);
+  (void)SnapStartupEnvironment(); /* before MPI starts: singleton start-up without orted and UCX */
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   ierr = PetscOptionsGetBool(NULL, NULL, "-snapoff_traceback", &traceback, NULL);

@@ -1,0 +1,21 @@
+/* Start-up environment of an MPI singleton (include/snapoff/startup.h). */
+#include <snapoff/startup.h>
+#include <stdlib.h>
+
+int SnapStartupEnvironment(void)
+{
+  static const char *launched[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"};
+  /* each measured to help on its own (docs/performance.md); OMPI_MCA_btl=self,vader was measured and did not */
+  static const char *set[][2] = {
+      {"OMPI_MCA_ess_singleton_isolated", "1"},
+      {"OMPI_MCA_pml", "ob1"},
+      {"HWLOC_COMPONENTS", "-gl"},
+  };
+  int n = 0;
+
+  for (size_t i = 0; i < sizeof(launched) / sizeof(launched[0]); i++)
+    if (getenv(launched[i])) return 0;
+  for (size_t i = 0; i < sizeof(set) / sizeof(set[0]); i++)
+    if (!getenv(set[i][0]) && !setenv(set[i][0], set[i][1], 0)) n++;
+  return n;
+}
