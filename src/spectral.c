@@ -10,8 +10,12 @@
 #include <complex.h> /* before fftw3.h: fftw_complex is then C99 double _Complex */
 #include <fftw3.h>
 #include <snapoff/spectral.h>
+#include <errno.h>
+#include <stdio.h>
 #include <string.h>
 #include <stdlib.h>
+#include <unistd.h>
+#include <sys/stat.h>
 
 static PetscLogEvent SnapSpectralEvent = 0;
 
@@ -32,14 +36,100 @@ struct _p_SnapSpectral {
   PetscLogEvent event;
 };
 
-PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
+/* -fftw_measure and -fftw_wisdom. The wisdom file's default location is
+ * $XDG_CACHE_HOME/snapoff/fftw-wisdom, or ~/.cache/snapoff/fftw-wisdom without
+ * XDG_CACHE_HOME; none when neither variable is set. wisdom[0] = 0: no file. */
+static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wisdom[], size_t len)
 {
+  char opt[PETSC_MAX_PATH_LEN] = "default";
+
   PetscFunctionBegin;
   *measure = PETSC_TRUE;
   PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
   PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)",
                              NULL, *measure, measure, NULL));
+  PetscCall(PetscOptionsString("-fftw_wisdom",
+                               "FFTW wisdom file [path] read before and updated after MEASURE planning (not used with -fftw_measure false); "
+                               "default: $XDG_CACHE_HOME/snapoff/fftw-wisdom or ~/.cache/snapoff/fftw-wisdom; none: no file",
+                               NULL, opt, opt, sizeof(opt), NULL));
   PetscOptionsEnd();
+  wisdom[0] = 0;
+  if (!strcmp(opt, "none")) PetscFunctionReturn(0);
+  if (strcmp(opt, "default")) {
+    PetscCall(PetscStrncpy(wisdom, opt, len));
+    PetscFunctionReturn(0);
+  }
+  {
+    const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+    if (xdg && xdg[0] == '/') snprintf(wisdom, len, "%s/snapoff/fftw-wisdom", xdg); /* the XDG spec: relative values are ignored */
+    else if (home && home[0]) snprintf(wisdom, len, "%s/.cache/snapoff/fftw-wisdom", home);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
+{
+  char wisdom[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBegin;
+  PetscCall(SpectralOptions(comm, measure, wisdom, sizeof(wisdom)));
+  PetscFunctionReturn(0);
+}
+
+/* Wisdom file (rank 0 only). Reading: the whole file into FFTW; a missing,
+ * unreadable or corrupt file is ignored (PetscInfo), and since a failed import
+ * may have taken part of the file, the wisdom is then forgotten. Writing:
+ * FILE.tmp.PID, then renamed over FILE, so a reader never sees a partial file
+ * and concurrent writers leave one complete file; the file's folder and its
+ * parent are created if the grandparent exists.
+ * Every failure to write (read-only home, full disk) is silent but for PetscInfo:
+ * the cache only saves planning time. */
+static PetscErrorCode WisdomRead(const char *path)
+{
+  PetscFunctionBegin;
+  if (!path[0]) PetscFunctionReturn(0);
+  if (access(path, R_OK)) {
+    PetscCall(PetscInfo(NULL, "FFTW wisdom %s not read (%s)\n", path, strerror(errno)));
+  } else if (!fftw_import_wisdom_from_filename(path)) {
+    fftw_forget_wisdom();
+    PetscCall(PetscInfo(NULL, "FFTW wisdom %s is not valid wisdom: ignored\n", path));
+  } else PetscCall(PetscInfo(NULL, "FFTW wisdom read from %s\n", path));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WisdomWrite(const char *path, const char *wis)
+{
+  char   dir[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 32];
+  FILE  *fp;
+  size_t n = strlen(wis);
+  int    ok;
+
+  PetscFunctionBegin;
+  if (!path[0]) PetscFunctionReturn(0);
+  PetscCall(PetscStrncpy(dir, path, sizeof(dir)));
+  { /* the file's folder and its parent (~/.cache/snapoff), never more: a missing home is not created */
+    char parent[PETSC_MAX_PATH_LEN], grand[PETSC_MAX_PATH_LEN], *c;
+    if ((c = strrchr(dir, '/')) && c != dir) *c = 0; /* dir: the file's folder */
+    PetscCall(PetscStrncpy(parent, dir, sizeof(parent)));
+    if ((c = strrchr(parent, '/')) && c != parent) *c = 0; /* parent of the folder */
+    PetscCall(PetscStrncpy(grand, parent, sizeof(grand)));
+    if ((c = strrchr(grand, '/')) && c != grand) *c = 0;
+    if (strcmp(parent, dir) && strcmp(grand, parent) && !access(grand, F_OK)) (void)mkdir(parent, 0777);
+    if (strcmp(parent, dir)) (void)mkdir(dir, 0777);
+  }
+  snprintf(tmp, sizeof(tmp), "%s.tmp.%ld", path, (long)getpid());
+  fp = fopen(tmp, "w");
+  if (!fp) {
+    PetscCall(PetscInfo(NULL, "FFTW wisdom not written: cannot create %s (%s)\n", tmp, strerror(errno)));
+    PetscFunctionReturn(0);
+  }
+  ok = fwrite(wis, 1, n, fp) == n;
+  ok = (fclose(fp) == 0) && ok;
+  if (ok) ok = rename(tmp, path) == 0;
+  if (!ok) {
+    PetscCall(PetscInfo(NULL, "FFTW wisdom not written to %s (%s)\n", path, strerror(errno)));
+    (void)remove(tmp);
+  } else PetscCall(PetscInfo(NULL, "FFTW wisdom written to %s\n", path));
   PetscFunctionReturn(0);
 }
 
@@ -105,32 +195,49 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
    * wisdom is broadcast, so every rank executes the same algorithm and the
    * redundant transforms agree bit for bit. ESTIMATE is deterministic across
    * runs; MEASURE may pick another algorithm on another run (last-bit
-   * differences only). */
+   * differences only), unless the plans come from the same wisdom file
+   * (-fftw_wisdom, kept by default in the user's cache: planned once per
+   * machine and size, the same plans on every later run). */
   {
     PetscBool   measure;
     PetscMPIInt rank;
     unsigned    flags;
-    PetscCall(SnapSpectralOptions(comm, &measure));
+    char        wisdom[PETSC_MAX_PATH_LEN];
+    PetscCall(SpectralOptions(comm, &measure, wisdom, sizeof(wisdom)));
     flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    if (measure && sp->size > 1) {
+    if (measure) {
+      /* Wisdom file (-fftw_wisdom): rank 0 reads it, plans (instantly for the
+       * sizes it knows), writes it back if the plans added wisdom, and sends
+       * its wisdom to the other ranks, which plan from it alone. ESTIMATE
+       * never touches wisdom: those runs stay bit-reproducible. */
       char *wis = NULL;
       int   len = 0;
       if (!rank) {
-        fftw_plan a = PlanFwd(sp, flags), b = PlanBwd(sp, flags);
+        char     *before;
+        fftw_plan a, b;
+        PetscCall(WisdomRead(wisdom));
+        before = fftw_export_wisdom_to_string();
+        a      = PlanFwd(sp, flags);
+        b      = PlanBwd(sp, flags);
         fftw_destroy_plan(a);
         fftw_destroy_plan(b);
         wis = fftw_export_wisdom_to_string();
         len = (int)strlen(wis) + 1;
+        if (!before || strcmp(before, wis)) PetscCall(WisdomWrite(wisdom, wis));
+        free(before);
       }
-      PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
-      if (rank) PetscCall(PetscMalloc1(len, &wis));
-      PetscCallMPI(MPI_Bcast(wis, len, MPI_CHAR, 0, comm));
-      if (rank) {
-        PetscCheck(fftw_import_wisdom_from_string(wis), PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not import the wisdom of rank 0");
-        PetscCall(PetscFree(wis));
-        flags = FFTW_WISDOM_ONLY | FFTW_MEASURE;
-      } else free(wis);
+      if (sp->size > 1) {
+        PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
+        if (rank) PetscCall(PetscMalloc1(len, &wis));
+        PetscCallMPI(MPI_Bcast(wis, len, MPI_CHAR, 0, comm));
+        if (rank) {
+          PetscCheck(fftw_import_wisdom_from_string(wis), PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not import the wisdom of rank 0");
+          PetscCall(PetscFree(wis));
+          flags = FFTW_WISDOM_ONLY | FFTW_MEASURE;
+        }
+      }
+      if (!rank) free(wis);
     }
     /* planning with MEASURE overwrites the buffers: they hold no data yet */
     sp->fwd = PlanFwd(sp, flags);

@@ -13,10 +13,12 @@
 #       runs bash tests/integration/SCRIPT <snapoff binary> <source dir> [a...].
 
 # OpenMPI refuses to run as root (CI containers) and to start more ranks than
-# cores unless told; every test gets this environment.
+# cores unless told; every test gets this environment. XDG_CACHE_HOME: the
+# FFTW wisdom of runs planned with MEASURE (-fftw_wisdom's default location)
+# goes to the build folder, never to the user's ~/.cache.
 set(SNAPOFF_TEST_ENV
     "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1"
-    "MPIEXEC=${MPIEXEC_EXECUTABLE}")
+    "MPIEXEC=${MPIEXEC_EXECUTABLE}" "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 set(SNAPOFF_MPIEXEC_OVERSUBSCRIBE)
 if(MPIEXEC_EXECUTABLE)
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _mpiv ERROR_VARIABLE _mpiv RESULT_VARIABLE _r)
@@ -86,6 +88,7 @@ snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, on
 snapoff_integration_test(early_refusal early_refusal.sh TIMEOUT 300)  # issue 13: every refusal before anything is written; earlier CSV/summary byte-identical
 snapoff_integration_test(atomic_output atomic_output.sh TIMEOUT 300)  # issue 13: atomic outputs; full disk, bad paths, SIGTERM leave earlier files intact
 snapoff_integration_test(help help.sh)            # -help lists every option with its unit
+snapoff_integration_test(fftw_wisdom fftw_wisdom.sh)  # -fftw_wisdom: created, reused (same F_p to 1e-9), none/ESTIMATE write nothing, corrupt/unwritable silent
 # 1 vs 2 ranks, static pull-off on a coarse grid (dx = 1/256): about 30 s in
 # total, Release or Sanitize (2 ranks on 2 cores), so also "fast". Was 20 s +
 # 90 s before the static solver was sped up: if it grows past 60 s again, drop

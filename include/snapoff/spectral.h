@@ -25,7 +25,7 @@
 
 typedef struct _p_SnapSpectral *SnapSpectral;
 
-/* Reads -fftw_measure (planner effort). */
+/* Reads -fftw_measure (planner effort) and -fftw_wisdom (wisdom file, src/spectral.c). */
 PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure);
 /* 1-D operator on N points (the line-contact scenes). */
 PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSpectral *sp);

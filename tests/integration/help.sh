@@ -43,6 +43,8 @@ done <<'LIST'
 -mode
 -summary
 -output
+-fftw_measure
+-fftw_wisdom
 LIST
 # the component lists name what is registered
 for want in "-geometry:cylinder" "-czm:wang" "-rheology:elastic" "-rheology:sls_maxwell" "-rheology:sls_kelvin" "-rheology:prony" "-mode:static"; do

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# FFTW wisdom file (-fftw_wisdom, src/spectral.c), on the coarse pull of
+# tests/integration/pull_output.sh (dx = 1/256, -gc_lattice_rule, vp = 0.1):
+#  1. -fftw_measure true -fftw_wisdom FILE: the first run creates FILE; a
+#     second run reads it, plans the same transforms (FFTW takes a plan found
+#     in wisdom instead of timing again), so its F_p equals the first run's to
+#     1e-9 relative (expected: bit for bit, the same arithmetic on the same
+#     plans; without the shared wisdom two MEASURE runs may differ at ~1e-6,
+#     as -fftw_measure true and false do on this scene), and does not rewrite
+#     FILE (no new wisdom: same bytes);
+#  2. the default location is $XDG_CACHE_HOME/snapoff/fftw-wisdom;
+#  3. -fftw_wisdom none and -fftw_measure false write nothing at all;
+#  4. a corrupt FILE is ignored (exit 0, nothing on stderr) and replaced by
+#     valid wisdom; a FILE that cannot be written (its folder is a regular
+#     file, which stops root too) is silent: exit 0, nothing on stderr.
+# Usage: fftw_wisdom.sh SNAPOFF_BINARY SOURCE_DIR
+set -euo pipefail
+exe=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+export XDG_CACHE_HOME=$tmp/cache
+scene=(-mode pull -dx 0.00390625 -gc_lattice_rule -vp 0.1 -quiet)
+fail=0
+check() { if eval "$1"; then echo "ok   $2"; else echo "FAIL $2"; fail=1; fi; }
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/w" -summary a.json
+check '[[ -s w ]] && head -c 15 w | grep -q "(fftw-"' "first run created the wisdom file w ($(wc -c < w 2>/dev/null || echo 0) bytes)"
+cp w w.first
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/w" -summary b.json
+check 'cmp -s w w.first' "second run left w unchanged (no new plans)"
+check 'python3 - <<PY
+import json
+a, b = json.load(open("a.json"))["Fp"], json.load(open("b.json"))["Fp"]
+rel = abs(a - b) / abs(a)
+print(f"     Fp run 1 {a!r}, run 2 {b!r}, rel. diff {rel:.3g} (tol 1e-9)")
+raise SystemExit(0 if rel <= 1e-9 else 1)
+PY' "same wisdom, same F_p"
+check '[[ ! -e cache ]]' "an explicit -fftw_wisdom leaves the default location alone"
+"$exe" "${scene[@]}" -summary d.json
+check '[[ -s cache/snapoff/fftw-wisdom ]]' "default location \$XDG_CACHE_HOME/snapoff/fftw-wisdom written"
+export XDG_CACHE_HOME=$tmp/cache2
+"$exe" "${scene[@]}" -fftw_wisdom none -summary n.json
+"$exe" "${scene[@]}" -fftw_measure false -summary e.json
+"$exe" "${scene[@]}" -fftw_measure false -fftw_wisdom "$tmp/we" -summary e2.json
+check '[[ ! -e cache2 && ! -e we ]]' "-fftw_wisdom none and -fftw_measure false write nothing"
+printf '(fftw-3.3.10 fftw_wisdom\n  garbage' > bad
+"$exe" "${scene[@]}" -fftw_wisdom "$tmp/bad" -summary c.json 2> c.err
+check '[[ ! -s c.err ]] && head -c 15 bad | grep -q "(fftw-" && ! grep -q garbage bad' "corrupt wisdom ignored silently and replaced"
+echo x > file
+"$exe" "${scene[@]}" -fftw_wisdom "$tmp/file/w" -summary u.json 2> u.err
+check '[[ ! -s u.err && -s u.json ]]' "unwritable wisdom file: silent, run completes"
+exit $fail
