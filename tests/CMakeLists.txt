@@ -120,15 +120,16 @@ snapoff_unit_test(test_theory)     # Persson-Brener I(omega), q_c(v), G/G0, q0 f
 # --- dynamic pull-off (-mode pull)
 snapoff_unit_test(test_contact)      # contact operator: woodbury exact (1 GMRES iteration) in 1-D and 2-D, SPD surrogate, reuse, fallback, residual
 snapoff_unit_test(test_contact NP 2) # the same on 2 ranks (replicated zone solve)
+snapoff_unit_test(test_relaxation)  # one mode under step strain through the DAE residual/stress: sigma(t) vs closed-form E(t) (maxwell, kelvin, prony) to 1e-6
 snapoff_unit_test(test_dae)   # DAE: residual on one mode, J v vs central difference, P^-1 J v = v for uniform V'', FFT counts
 snapoff_integration_test(pull_output pull_output.sh)                        # CSV/summary contract, failure path
 snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6
-snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 1e-3
+snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 2e-5 (measured <= 7.8e-7)
 snapoff_integration_test(pull_elastic pull_elastic.sh LABELS pull long TIMEOUT 1800) # elastic pull vs static Fp within 1e-3
 snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapoff -help
 snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integrator ts (bdf, arkimex l2) vs ida: Fp, W to 1e-4 / 1e-3
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
-snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 1e-3 W (maxwell, kelvin); snapshots
+snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)

@@ -7,11 +7,14 @@
 # dashpot eta), so the residual measures only the time-integration and
 # quadrature error. Checked for both forms of the standard solid, -rheology
 # sls_maxwell and sls_kelvin:
-#  1. summary: |energy_balance_rel| <= 1e-3 (measured ~2e-8 at -ida_rtol 1e-9);
-#  2. CSV (-pull_output_dd 0.01): the balance at every row within 1e-3 W, the
+#  1. summary: |energy_balance_rel| <= 5e-7 (measured 1.85e-8 maxwell, 1.70e-8
+#     kelvin at -ida_rtol 1e-9: the tolerance is ~30x that; was 1e-3);
+#  2. CSV (-pull_output_dd 0.01): the balance at every row within 1e-6 W
+#     (measured worst 3.6e-8 W maxwell, 3.3e-8 W kelvin; was 1e-3 W), the
 #     energy columns present, E_int = 0 and F = 0 in the last row;
 #  3. the two forms store and dissipate the same energies (they are the same
-#     E(omega)): E_el_final and E_diss agree to 1e-5 relative (measured 3e-8);
+#     E(omega)): E_el_final and E_diss agree to 1e-6 relative (measured
+#     2.1e-8 and 1.9e-8; was 1e-5);
 #  4. snapshots (-pull_snapshots): PREFIX_{t0,tmax,rup}.csv exist with N rows;
 #     at t = 0 (relaxed equilibrium) sigma_el = sigma_int to 1e-9 sigma_c and
 #     dx sum sigma_int = F = 0; at t_max and t_rup dx sum sigma_int = Fp, F_rup.
@@ -43,8 +46,8 @@ for f in ("M", "K"):
     check(s["status"] == "separated", f"{f}: status {s['status']}")
     W, bal = s["W"], s["energy_balance_rel"]
     lhs = s["E_el_final"] - s["E_el_0"] + s["E_int_final"] - s["E_int_0"] + s["E_diss"]
-    check(abs(bal) <= 1e-3 and abs(W - lhs) <= 1e-3 * abs(W),
-          f"{f} ({s['rheology']}): W = {W:.10g}, dE_el + dE_int + E_diss = {lhs:.10g}, energy_balance_rel = {bal:.3g} (tol 1e-3)")
+    check(abs(bal) <= 5e-7 and abs(W - lhs) <= 5e-7 * abs(W),
+          f"{f} ({s['rheology']}): W = {W:.10g}, dE_el + dE_int + E_diss = {lhs:.10g}, energy_balance_rel = {bal:.3g} (tol 5e-7)")
     check(s["E_int_final"] == 0.0 and s["E_diss"] > 0 and s["E_diss_reg"] >= 0 and s["E_el_0"] > 0 and s["E_int_0"] < 0,
           f"{f}: E_int_final = 0, E_diss = {s['E_diss']:.6g} > 0, E_el_0 = {s['E_el_0']:.6g} > 0, E_int_0 = {s['E_int_0']:.6g} < 0")
     col, data = table(f + ".csv")
@@ -52,13 +55,13 @@ for f in ("M", "K"):
     check(all(k in col for k in need), f"{f}.csv has the columns {need}")
     e0, i0 = data[0][col["E_el"]], data[0][col["E_int"]]
     worst = max(abs(r[col["W"]] - (r[col["E_el"]] - e0 + r[col["E_int"]] - i0 + r[col["E_diss"]])) for r in data)
-    check(worst <= 1e-3 * W, f"{f}.csv: balance at every one of {len(data)} rows, worst {worst:.3g} = {worst / W:.3g} W (tol 1e-3 W)")
+    check(worst <= 1e-6 * W, f"{f}.csv: balance at every one of {len(data)} rows, worst {worst:.3g} = {worst / W:.3g} W (tol 1e-6 W)")
     check(data[-1][col["F"]] == 0.0 and data[-1][col["E_int"]] == 0.0, f"{f}.csv: last row F = 0, E_int = 0")
 m, k = S["M"], S["K"]
 for key in ("E_el_final", "E_diss", "E_el_0", "E_int_0"):
     x, y = m[key], k[key]
     rel = abs(x - y) / max(abs(x), abs(y))
-    check(rel <= 1e-5, f"{key}: maxwell {x:.10g}, kelvin {y:.10g}, rel. diff {rel:.3g} (tol 1e-5)")
+    check(rel <= 1e-6, f"{key}: maxwell {x:.10g}, kelvin {y:.10g}, rel. diff {rel:.3g} (tol 1e-6)")
 sc = 3.141592653589793 * m["dgamma"] / (2 * m["gc"])  # sigma_c
 for snap, Fwant in (("t0", 0.0), ("tmax", m["Fp"]), ("rup", m["F_rup"])):
     try:
