@@ -126,6 +126,7 @@ snapoff_integration_test(pull_output pull_output.sh)                        # CS
 snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6
 snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 2e-5 (measured <= 7.8e-7)
 snapoff_integration_test(pull_elastic pull_elastic.sh LABELS pull long TIMEOUT 1800) # elastic pull vs static Fp within 1e-3
+snapoff_integration_test(pull_linear_response pull_linear_response.sh LABELS pull fast TIMEOUT 300) # small v_p: F_p/F_p(0) - 1 vs Persson-Brener with q0 from the paper's a0 (scaled by g_c^2) within 15 % (measured 2.4 %), ~4 s
 snapoff_integration_test(pull_elastic_coarse pull_elastic_coarse.sh LABELS pull fast TIMEOUT 300) # the same at dx = 1/256 (~7 s): |Fp - Fp_tooth| <= tooth height (6.6e-3; measured 1.8e-4)
 snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapoff -help
 snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integrator ts (bdf, arkimex l2) vs ida: Fp, W to 1e-4 / 1e-3
