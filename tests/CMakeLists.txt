@@ -49,13 +49,17 @@ function(snapoff_unit_test name)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${T_NP} ${SNAPOFF_MPIEXEC_OVERSUBSCRIBE} ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
     list(APPEND T_LABELS mpi)
+    set(env ${SNAPOFF_TEST_ENV})
   else()
     set(tname ${name})
     add_test(NAME ${tname} COMMAND ${name})
+    # an MPI singleton, started without mpiexec: the start-up environment
+    # snapoff's main() sets for itself (src/startup.c, docs/performance.md)
+    set(env ${SNAPOFF_TEST_ENV} "OMPI_MCA_ess_singleton_isolated=1" "OMPI_MCA_pml=ob1" "HWLOC_COMPONENTS=-gl")
   endif()
   list(APPEND T_LABELS unit)
   set_tests_properties(${tname} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
-                                           ENVIRONMENT "${SNAPOFF_TEST_ENV}")
+                                           ENVIRONMENT "${env}")
 endfunction()
 
 function(snapoff_integration_test name script)
