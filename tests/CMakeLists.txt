@@ -13,10 +13,12 @@
 #       runs bash tests/integration/SCRIPT <snapoff binary> <source dir> [a...].
 
 # OpenMPI refuses to run as root (CI containers) and to start more ranks than
-# cores unless told; every test gets this environment.
+# cores unless told; every test gets this environment. XDG_CACHE_HOME: the
+# FFTW wisdom of runs planned with MEASURE (-fftw_wisdom's default location)
+# goes to the build folder, never to the user's ~/.cache.
 set(SNAPOFF_TEST_ENV
     "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1"
-    "MPIEXEC=${MPIEXEC_EXECUTABLE}")
+    "MPIEXEC=${MPIEXEC_EXECUTABLE}" "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 set(SNAPOFF_MPIEXEC_OVERSUBSCRIBE)
 if(MPIEXEC_EXECUTABLE)
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _mpiv ERROR_VARIABLE _mpiv RESULT_VARIABLE _r)
@@ -47,13 +49,17 @@ function(snapoff_unit_test name)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${T_NP} ${SNAPOFF_MPIEXEC_OVERSUBSCRIBE} ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
     list(APPEND T_LABELS mpi)
+    set(env ${SNAPOFF_TEST_ENV})
   else()
     set(tname ${name})
     add_test(NAME ${tname} COMMAND ${name})
+    # an MPI singleton, started without mpiexec: the start-up environment
+    # snapoff's main() sets for itself (src/startup.c, docs/performance.md)
+    set(env ${SNAPOFF_TEST_ENV} "OMPI_MCA_ess_singleton_isolated=1" "OMPI_MCA_pml=ob1" "HWLOC_COMPONENTS=-gl")
   endif()
   list(APPEND T_LABELS unit)
   set_tests_properties(${tname} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
-                                           ENVIRONMENT "${SNAPOFF_TEST_ENV}")
+                                           ENVIRONMENT "${env}")
 endfunction()
 
 function(snapoff_integration_test name script)
@@ -86,6 +92,7 @@ snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, on
 snapoff_integration_test(early_refusal early_refusal.sh TIMEOUT 300)  # issue 13: every refusal before anything is written; earlier CSV/summary byte-identical
 snapoff_integration_test(atomic_output atomic_output.sh TIMEOUT 300)  # issue 13: atomic outputs; full disk, bad paths, SIGTERM leave earlier files intact
 snapoff_integration_test(help help.sh)            # -help lists every option with its unit
+snapoff_integration_test(fftw_wisdom fftw_wisdom.sh)  # -fftw_wisdom: created, reused (same F_p to 1e-9), none/ESTIMATE write nothing, corrupt/unwritable silent
 # 1 vs 2 ranks, static pull-off on a coarse grid (dx = 1/256): about 30 s in
 # total, Release or Sanitize (2 ranks on 2 cores), so also "fast". Was 20 s +
 # 90 s before the static solver was sped up: if it grows past 60 s again, drop
@@ -117,15 +124,18 @@ snapoff_unit_test(test_theory)     # Persson-Brener I(omega), q_c(v), G/G0, q0 f
 # --- dynamic pull-off (-mode pull)
 snapoff_unit_test(test_contact)      # contact operator: woodbury exact (1 GMRES iteration) in 1-D and 2-D, SPD surrogate, reuse, fallback, residual
 snapoff_unit_test(test_contact NP 2) # the same on 2 ranks (replicated zone solve)
+snapoff_unit_test(test_relaxation)  # one mode under step strain through the DAE residual/stress: sigma(t) vs closed-form E(t) (maxwell, kelvin, prony) to 1e-6
 snapoff_unit_test(test_dae)   # DAE: residual on one mode, J v vs central difference, P^-1 J v = v for uniform V'', FFT counts
 snapoff_integration_test(pull_output pull_output.sh)                        # CSV/summary contract, failure path
 snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6
-snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 1e-3
+snapoff_integration_test(pull_eta pull_eta.sh LABELS pull TIMEOUT 600)      # eta/10, eta/100, eta = 0 change Fp, W < 2e-5 (measured <= 7.8e-7)
 snapoff_integration_test(pull_elastic pull_elastic.sh LABELS pull long TIMEOUT 1800) # elastic pull vs static Fp within 1e-3
+snapoff_integration_test(pull_linear_response pull_linear_response.sh LABELS pull fast TIMEOUT 300) # small v_p: F_p/F_p(0) - 1 vs Persson-Brener with q0 from the paper's a0 (scaled by g_c^2) within 15 % (measured 2.4 %), ~4 s
+snapoff_integration_test(pull_elastic_coarse pull_elastic_coarse.sh LABELS pull fast TIMEOUT 300) # the same at dx = 1/256 (~7 s): |Fp - Fp_tooth| <= tooth height (6.6e-3; measured 1.8e-4)
 snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapoff -help
 snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integrator ts (bdf, arkimex l2) vs ida: Fp, W to 1e-4 / 1e-3
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
-snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 1e-3 W (maxwell, kelvin); snapshots
+snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)
