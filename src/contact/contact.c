@@ -87,7 +87,7 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
   p->wb_refactor = 3;
   p->wb_aratio   = 2.0;
   p->ny_eps      = 0.3;
-  p->ny_rmax     = 800;
+  p->ny_rmax     = 200;
   p->ny_maxfrac  = 0.2;
   PetscCall(SnapContactPCTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
