@@ -350,6 +350,33 @@ PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, V
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscInt *idx, const PetscReal *w, const PetscReal *kinv, Vec e, Vec work,
+                                      Vec y)
+{
+  SnapModel    m = ct->m;
+  PetscScalar *ea;
+
+  PetscFunctionBegin;
+  PetscCall(VecSet(e, 0.0));
+  PetscCall(VecGetArray(e, &ea));
+  for (PetscInt j = 0; j < nz; j++) {
+    const PetscInt i = idx[j] - m->rstart;
+    if (i >= 0 && i < m->nlocal) ea[i] = w[j];
+  }
+  PetscCall(VecRestoreArray(e, &ea));
+  PetscCall(SnapSpectralApply(m->sp, kinv, e, work));
+  PetscCall(VecAXPY(y, -1.0, work));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactFourierFallback(SnapContact ct)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapContactFourierSetUp(ct, NULL));
+  ct->st.fallbacks++;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactFourierSolve(SnapContact ct, Vec r, Vec y)
 {
   PetscFunctionBegin;

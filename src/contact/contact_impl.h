@@ -56,3 +56,10 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct);
  * or second level: ct->finv becomes 1/(a + cbar) (q = 0: 1/a(0)) with cbar
  * the nonnegative mean of ct->cpc. */
 PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar);
+/* ... and as the fallback of a zone type (counted in the statistics). */
+PetscErrorCode SnapContactFourierFallback(SnapContact ct);
+/* The last step of both zone types: y -= K~^-1 E_Z w for the zone points
+ * idx (global grid indices, nz of them) and the multiplier kinv (0 at
+ * q = 0); e and work are scratch fields. One FFT pair. */
+PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscInt *idx, const PetscReal *w, const PetscReal *kinv, Vec e, Vec work,
+                                      Vec y);

@@ -214,10 +214,9 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, ny->T, &br, ny->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrf info %d", (int)info);
   if (info > 0) { /* singular reduced matrix (on a fold): fourier for this set-up */
-    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    PetscCall(SnapContactFourierFallback(ct));
     ny->fallback = PETSC_TRUE;
     ny->factored = PETSC_FALSE;
-    ct->st.fallbacks++;
     PetscFunctionReturn(0);
   }
   ny->factored = PETSC_TRUE;
@@ -258,9 +257,8 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     ny->fourier_only = nz > ct->ny_maxfrac * N ? PETSC_TRUE : PETSC_FALSE;
   }
   if (ny->fourier_only) {
-    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    PetscCall(SnapContactFourierFallback(ct));
     ny->fallback = PETSC_TRUE;
-    ct->st.fallbacks++;
     PetscFunctionReturn(0);
   }
   ny->fallback = PETSC_FALSE;
@@ -317,7 +315,6 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, 
 {
   SnapModel      m  = ct->m;
   const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
-  PetscScalar   *ea;
   PetscBLASInt   br, one = 1, info;
 
   PetscFunctionBegin;
@@ -333,15 +330,7 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, 
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
   for (PetscInt c = 0; c < r; c++) /* t -= C U v */
     for (PetscInt j = 0; j < nz; j++) ny->t[j] -= ny->CU[j + c * nz] * ny->v[c];
-  PetscCall(VecSet(ny->e, 0.0));
-  PetscCall(VecGetArray(ny->e, &ea));
-  for (PetscInt j = 0; j < nz; j++) {
-    const PetscInt i = ny->zidx[j] - m->rstart;
-    if (i >= 0 && i < m->nlocal) ea[i] = ny->t[j];
-  }
-  PetscCall(VecRestoreArray(ny->e, &ea));
-  PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
-  PetscCall(VecAXPY(y, -1.0, ny->yv));
+  PetscCall(SnapContactZoneCorrect(ct, nz, ny->zidx, ny->t, ny->kfinv, ny->e, ny->yv, y));
   PetscFunctionReturn(0);
 }
 

@@ -91,10 +91,9 @@ static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
      * (on a fold); this set-up is handed to the fourier type */
     PetscCall(
         PetscInfo(NULL, "woodbury: zone matrix of %" PetscInt_FMT " points singular (getrf info %d); fourier for this set-up\n", nz, (int)info));
-    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    PetscCall(SnapContactFourierFallback(ct));
     sl->fallback = PETSC_TRUE;
     sl->factored = PETSC_FALSE;
-    ct->st.fallbacks++;
     PetscFunctionReturn(0);
   }
   sl->factored = PETSC_TRUE;
@@ -121,10 +120,9 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   ct->st.zone_last = nz;
   ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
   if (nz > ct->wb_max) { /* too large for the dense path */
-    PetscCall(SnapContactFourierSetUp(ct, NULL));
+    PetscCall(SnapContactFourierFallback(ct));
     sl->fallback = PETSC_TRUE;
     sl->factored = PETSC_FALSE;
-    ct->st.fallbacks++;
     PetscFunctionReturn(0);
   }
   sl->fallback = PETSC_FALSE;
@@ -192,7 +190,6 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscR
 {
   SnapModel      m  = ct->m;
   const PetscInt nz = sl->nz;
-  PetscScalar   *ea;
   PetscBLASInt   n, one = 1, info;
 
   PetscFunctionBegin;
@@ -201,15 +198,7 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscR
   PetscCall(PetscBLASIntCast(nz, &n));
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, sl->w, &n, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
-  PetscCall(VecSet(wb->e, 0.0));
-  PetscCall(VecGetArray(wb->e, &ea));
-  for (PetscInt j = 0; j < nz; j++) {
-    PetscInt i = sl->idx[j] - m->rstart;
-    if (i >= 0 && i < m->nlocal) ea[i] = sl->w[j];
-  }
-  PetscCall(VecRestoreArray(wb->e, &ea));
-  PetscCall(SnapSpectralApply(m->sp, sl->kfinv, wb->e, wb->yv));
-  PetscCall(VecAXPY(y, -1.0, wb->yv));
+  PetscCall(SnapContactZoneCorrect(ct, nz, sl->idx, sl->w, sl->kfinv, wb->e, wb->yv, y));
   PetscFunctionReturn(0);
 }
 
