@@ -67,41 +67,49 @@ void SnapOutputAbandonAll(void)
   }
 }
 
-static void SnapSignalHandler(int sig)
+/* Ends the process after a signal: temporary files removed, one line (msg,
+ * async-signal-safe write), then the signal's default action (exit status
+ * 128 + signal). */
+static void DieBySignal(int sig, const char *msg, size_t len)
 {
-  static const char msg[] = "snapoff: error: stopped by a signal; unfinished output files removed, earlier files left unchanged\n";
   SnapOutputAbandonAll();
-  if (write(STDERR_FILENO, msg, sizeof(msg) - 1) < 0) { /* nothing left to report to */
+  if (write(STDERR_FILENO, msg, len) < 0) { /* nothing left to report to */
   }
   signal(sig, SIG_DFL);
   raise(sig);
 }
 
-/* A crash (a bug): one line, temporary files removed, then the default
- * action (core, exit status 128 + signal). PETSc's own handler would, with
- * the quiet error handler pushed by main(), leave the process waiting in
- * MPI_Abort (seen with a singleton MPI start: the run hung at 0 % CPU). */
+static void SnapSignalHandler(int sig)
+{
+  static const char msg[] = "snapoff: error: stopped by a signal; unfinished output files removed, earlier files left unchanged\n";
+  DieBySignal(sig, msg, sizeof(msg) - 1);
+}
+
+/* A crash (a bug). PETSc's own handler would, with the quiet error handler
+ * pushed by main(), leave the process waiting in MPI_Abort (seen with a
+ * singleton MPI start: the run hung at 0 % CPU). */
 static void SnapCrashHandler(int sig)
 {
   static const char msg[] = "snapoff: error: internal error (crashed with a fatal signal); unfinished output files removed, earlier files left "
                             "unchanged; rerun with -snapoff_traceback for PETSc's trace, and please report it\n";
-  SnapOutputAbandonAll();
-  if (write(STDERR_FILENO, msg, sizeof(msg) - 1) < 0) { /* nothing left to report to */
+  DieBySignal(sig, msg, sizeof(msg) - 1);
+}
+
+static void InstallHandler(const int *sigs, size_t n, void (*handler)(int))
+{
+  for (size_t k = 0; k < n; k++) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(sigs[k], &sa, NULL);
   }
-  signal(sig, SIG_DFL);
-  raise(sig);
 }
 
 void SnapOutputInstallCrashHandlers(void)
 {
   const int sigs[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL};
-  for (size_t k = 0; k < sizeof(sigs) / sizeof(sigs[0]); k++) {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof(sa));
-    sa.sa_handler = SnapCrashHandler;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(sigs[k], &sa, NULL);
-  }
+  InstallHandler(sigs, sizeof(sigs) / sizeof(sigs[0]), SnapCrashHandler);
 }
 
 void SnapOutputInstallSignalHandlers(void)
@@ -110,13 +118,7 @@ void SnapOutputInstallSignalHandlers(void)
    * (kill, Ctrl-C, a closed terminal, a CPU limit); PETSc's would print a
    * trace and call MPI_Abort without removing the temporary files */
   const int sigs[] = {SIGTERM, SIGINT, SIGHUP, SIGXCPU};
-  for (size_t k = 0; k < sizeof(sigs) / sizeof(sigs[0]); k++) {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof(sa));
-    sa.sa_handler = SnapSignalHandler;
-    sigemptyset(&sa.sa_mask);
-    (void)sigaction(sigs[k], &sa, NULL);
-  }
+  InstallHandler(sigs, sizeof(sigs) / sizeof(sigs[0]), SnapSignalHandler);
   /* a file-size limit (ulimit -f) then makes a write fail with EFBIG, which
    * is reported and cleaned up like a full disk, instead of killing the
    * process with a partial temporary file */
