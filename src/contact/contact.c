@@ -100,7 +100,8 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
   PetscCall(PetscOptionsString("-contact_spd_pc_type",
                                "Preconditioner of the symmetric surrogate K + P max(V'', 0) P that the static solver's trust-region steps use "
                                "(snaps across folds): fourier keeps the branch of lattice-trapped minima of the Fourier-diagonal era (woodbury "
-                               "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it)",
+                               "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it; nystrom "
+                               "at R0 = 8 made the trust-region search of the force-free state fail)",
                                types, p->spdtype, p->spdtype, sizeof(p->spdtype), NULL));
   PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, p->coarse_p, &p->coarse_p,
                             NULL));
