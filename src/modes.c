@@ -3,6 +3,7 @@
 #include <snapoff/registry.h>
 #include <snapoff/static.h>
 #include <snapoff/contact.h>
+#include <snapoff/rheology.h>
 #include <snapoff/pull.h>
 #include <snapoff/theory.h>
 
@@ -49,6 +50,7 @@ PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
     SnapContactParams cp;
     PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &cp));
   }
+  PetscCall(SnapRheologyOptionsHelp(PETSC_COMM_WORLD));
   PetscCall(SnapPullOptionsHelp(scene));
   PetscCall(SnapTheoryOptionsHelp(scene));
   PetscFunctionReturn(0);

@@ -50,3 +50,7 @@ PetscErrorCode SnapRheologyCreate_Elastic(SnapRheology, const SnapRheologyParams
 PetscErrorCode SnapRheologyCreate_SLSMaxwell(SnapRheology, const SnapRheologyParams *);
 PetscErrorCode SnapRheologyCreate_SLSKelvin(SnapRheology, const SnapRheologyParams *);
 PetscErrorCode SnapRheologyCreate_Prony(SnapRheology, const SnapRheologyParams *);
+/* -help: the options blocks of every rheology type that has its own options
+ * (registered beside the constructor; today prony's -prony_E, -prony_tau). */
+PetscErrorCode SnapRheologyOptionsHelp(MPI_Comm comm);
+PetscErrorCode SnapRheologyOptionsHelp_Prony(MPI_Comm comm);

@@ -5,19 +5,43 @@
  * The instantaneous modulus is E0 + sum E_i (the scene's -E1 is not used). */
 #include <snapoff/rheology.h>
 
-PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParams *p)
+/* The type's options block (also walked by -help, SnapRheologyOptionsHelp).
+ * E and tau hold SNAP_MAX_ARMS + 1 entries: one slot more than allowed,
+ * since PETSc stops reading a list silently at the buffer's end, so a full
+ * extra slot is how 17 arms are told from 16. */
+static PetscErrorCode PronyOptions(MPI_Comm comm, PetscReal *E, PetscInt *nE, PetscBool *fE, PetscReal *tau, PetscInt *nt, PetscBool *ft)
 {
-  /* one slot more than allowed: PETSc stops reading a list silently at the
-   * buffer's end, so a full extra slot is how 17 arms are told from 16 */
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < SNAP_MAX_ARMS + 1; i++) E[i] = tau[i] = 0; /* no default: -help shows 0 */
+  *nE = *nt = SNAP_MAX_ARMS + 1;
+  *fE = *ft = PETSC_FALSE;
+  PetscOptionsBegin(comm, NULL, "Prony-series rheology (-rheology prony)", NULL);
+  PetscCall(PetscOptionsRealArray("-prony_E", "Moduli E_i of the Maxwell arms, comma-separated, 1 to 16 [stress, units of E0*]", NULL, E, nE, fE));
+  PetscCall(
+      PetscOptionsRealArray("-prony_tau", "Relaxation times tau_i of the Maxwell arms, as many as -prony_E [time, units of tau]", NULL, tau, nt, ft));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapRheologyOptionsHelp_Prony(MPI_Comm comm)
+{
   PetscReal E[SNAP_MAX_ARMS + 1], tau[SNAP_MAX_ARMS + 1];
-  PetscInt  nE = SNAP_MAX_ARMS + 1, nt = SNAP_MAX_ARMS + 1;
-  PetscBool fE = PETSC_FALSE, ft = PETSC_FALSE;
+  PetscInt  nE, nt;
+  PetscBool fE, ft;
 
   PetscFunctionBegin;
-  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "Prony-series rheology (-rheology prony)", NULL);
-  PetscCall(PetscOptionsRealArray("-prony_E", "Moduli E_i of the Maxwell arms [stress, units of E0*]", NULL, E, &nE, &fE));
-  PetscCall(PetscOptionsRealArray("-prony_tau", "Relaxation times tau_i of the Maxwell arms [time, units of tau]", NULL, tau, &nt, &ft));
-  PetscOptionsEnd();
+  PetscCall(PronyOptions(comm, E, &nE, &fE, tau, &nt, &ft));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParams *p)
+{
+  PetscReal E[SNAP_MAX_ARMS + 1], tau[SNAP_MAX_ARMS + 1];
+  PetscInt  nE, nt;
+  PetscBool fE, ft;
+
+  PetscFunctionBegin;
+  PetscCall(PronyOptions(PETSC_COMM_WORLD, E, &nE, &fE, tau, &nt, &ft));
   PetscCheck(fE && ft && nE > 0, PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -rheology prony: needs -prony_E and -prony_tau (comma-separated, 1 to %d values each)", SNAP_MAX_ARMS);
   PetscCheck(nE <= SNAP_MAX_ARMS, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_E: more than %d values given; at most %d arms are allowed",

@@ -4,6 +4,7 @@
 #include <snapoff/registry.h>
 
 static PetscFunctionList SnapRheologyList       = NULL;
+static PetscFunctionList SnapRheologyHelpList   = NULL; /* type name -> its options block, for -help */
 static PetscBool         SnapRheologyRegistered = PETSC_FALSE;
 
 PetscErrorCode SnapRheologyRegister(const char name[], PetscErrorCode (*create)(SnapRheology, const SnapRheologyParams *))
@@ -22,6 +23,25 @@ PetscErrorCode SnapRheologyRegisterAll(void)
   PetscCall(SnapRheologyRegister("sls_maxwell", SnapRheologyCreate_SLSMaxwell));
   PetscCall(SnapRheologyRegister("sls_kelvin", SnapRheologyCreate_SLSKelvin));
   PetscCall(SnapRheologyRegister("prony", SnapRheologyCreate_Prony));
+  PetscCall(PetscFunctionListAdd(&SnapRheologyHelpList, "prony", SnapRheologyOptionsHelp_Prony));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapRheologyOptionsHelp(MPI_Comm comm)
+{
+  const char **names = NULL;
+  int          n     = 0;
+
+  PetscFunctionBegin;
+  PetscCall(SnapRheologyRegisterAll());
+  PetscCall(PetscFunctionListGet(SnapRheologyHelpList, &names, &n));
+  for (int i = 0; i < n; i++) {
+    PetscErrorCode (*help)(MPI_Comm) = NULL;
+    if (!names[i]) continue; /* PETSc 3.18 may report a trailing NULL */
+    PetscCall(PetscFunctionListFind(SnapRheologyHelpList, names[i], &help));
+    if (help) PetscCall((*help)(comm));
+  }
+  PetscCall(PetscFree(names));
   PetscFunctionReturn(0);
 }
 

@@ -45,6 +45,11 @@ done <<'LIST'
 -output
 -fftw_measure
 -fftw_wisdom
+-prony_E stress, units of E0*
+-prony_tau time, units of tau
+-contact_pc_type
+-contact_spd_pc_type
+-contact_nystrom_eps dimensionless
 LIST
 # the component lists name what is registered
 for want in "-geometry:cylinder" "-czm:wang" "-rheology:elastic" "-rheology:sls_maxwell" "-rheology:sls_kelvin" "-rheology:prony" "-mode:static"; do
