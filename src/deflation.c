@@ -10,7 +10,7 @@ struct _p_SnapDeflation {
   PetscInt      ncmax; /* allocated */
   PetscScalar  *E;     /* LU factors, nc x nc, column major */
   PetscBLASInt *piv;
-  PetscReal    *zr, *full, *cfull, *gfull, *w, *T;
+  PetscReal    *zr, *full, *cfull, *w, *T;
   Vec           z0, y0;
 };
 
@@ -23,7 +23,7 @@ PetscErrorCode SnapDeflationCreate(SnapModel m, PetscInt p, SnapDeflation *out)
   PetscCall(PetscNew(&d));
   d->m = m;
   d->p = p;
-  PetscCall(PetscMalloc3(m->N, &d->full, m->N, &d->cfull, m->N, &d->gfull));
+  PetscCall(PetscMalloc2(m->N, &d->full, m->N, &d->cfull));
   PetscCall(SnapModelCreateVec(m, &d->z0));
   PetscCall(SnapModelCreateVec(m, &d->y0));
   *out = d;
@@ -36,7 +36,7 @@ PetscErrorCode SnapDeflationDestroy(SnapDeflation *dfl)
 
   PetscFunctionBegin;
   if (!d) PetscFunctionReturn(0);
-  PetscCall(PetscFree3(d->full, d->cfull, d->gfull));
+  PetscCall(PetscFree2(d->full, d->cfull));
   PetscCall(PetscFree(d->E));
   PetscCall(PetscFree(d->piv));
   PetscCall(PetscFree3(d->zr, d->w, d->T));
@@ -52,7 +52,7 @@ static inline PetscReal Hat(PetscInt k, PetscInt p) { return 1.0 - (PetscReal)Pe
 
 static inline PetscInt Wrap(PetscInt i, PetscInt N) { return ((i % N) + N) % N; }
 
-PetscErrorCode SnapDeflationSetup(SnapDeflation d, Vec g, Vec c, const PetscReal *kmult, PetscReal shift)
+PetscErrorCode SnapDeflationSetup(SnapDeflation d, Vec c, const PetscReal *kmult, PetscReal shift)
 {
   SnapModel      m = d->m;
   const PetscInt N = m->N, p = d->p;
@@ -61,10 +61,9 @@ PetscErrorCode SnapDeflationSetup(SnapDeflation d, Vec g, Vec c, const PetscReal
   PetscBLASInt   n, info;
 
   PetscFunctionBegin;
-  PetscCall(SnapSpectralGather(m->sp, g, d->gfull));
   PetscCall(SnapSpectralGather(m->sp, c, d->cfull));
   for (PetscInt i = 0; i < N; i++)
-    if (d->gfull[i] < m->czm->gc) {
+    if (d->cfull[i] != 0.0) { /* the interacting zone: V'' vanishes exactly where g >= gc */
       if (lo < 0) lo = i;
       hi = i;
     }

@@ -87,7 +87,8 @@ const char    *SnapContactPCType(SnapContact ct);
 /* f_int = -P V'(g(u; z)) into f (or added to f when add is true); V'(g) and
  * V''(g) stay in the model's work vectors m->s, m->c. */
 PetscErrorCode SnapContactInterfaceResidual(SnapContact ct, PetscReal z, Vec u, PetscBool add, Vec f);
-/* Linearisation point: c = V''(g(u; z)) (and the gap, which the zone needs). */
+/* Linearisation point: c = V''(g(u; z)); the zone of the zone types is
+ * {c != 0}, the same as {g < gc} (V'' vanishes exactly where g >= gc). */
 PetscErrorCode SnapContactLinearise(SnapContact ct, PetscReal z, Vec u);
 /* y += P C v (C at the linearisation point). */
 PetscErrorCode SnapContactCurvatureAdd(SnapContact ct, Vec v, Vec y);

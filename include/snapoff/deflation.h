@@ -8,7 +8,7 @@
  * elastic stiffness |q| E/2 of all modes with q < 2 kmax/E: those smooth,
  * contact-localised modes are the outliers that cost Krylov iterations (their
  * number grows with the contact width). A coarse space Z of hat functions of
- * width H = p dx on the interacting zone (g < gc) captures them: the
+ * width H = p dx on the interacting zone (c != 0, i.e. g < gc) captures them: the
  * preconditioner applies y1 = Z (Z^T A Z)^-1 Z^T r, then the Fourier inverse
  * on the remaining residual r - A y1 (a two-level, coarse-first cycle).
  * Z^T K Z is Toeplitz (K is translation invariant and the hats are
@@ -20,10 +20,11 @@ typedef struct _p_SnapDeflation *SnapDeflation;
 
 PetscErrorCode SnapDeflationCreate(SnapModel model, PetscInt p, SnapDeflation *dfl);
 PetscErrorCode SnapDeflationDestroy(SnapDeflation *dfl);
-/* Builds and factorises Z^T A Z for the curvature c = V''(g) and gap g (which
- * selects the zone g < gc), elastic multiplier kmult (as applied by A, incl.
- * the q = 0 entry k0) and the diagonal shift. Empty zone: no coarse space. */
-PetscErrorCode SnapDeflationSetup(SnapDeflation dfl, Vec g, Vec c, const PetscReal *kmult, PetscReal shift);
+/* Builds and factorises Z^T A Z for the curvature c = V''(g), whose support
+ * is the zone (c != 0 exactly where g < gc), elastic multiplier kmult (as
+ * applied by A, incl. the q = 0 entry k0) and the diagonal shift. Empty zone:
+ * no coarse space. */
+PetscErrorCode SnapDeflationSetup(SnapDeflation dfl, Vec c, const PetscReal *kmult, PetscReal shift);
 /* y = Z (Z^T A Z)^-1 Z^T r (y = 0 when there is no coarse space). */
 PetscErrorCode SnapDeflationApply(SnapDeflation dfl, Vec r, Vec y);
 PetscInt       SnapDeflationSize(SnapDeflation dfl);

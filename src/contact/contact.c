@@ -158,18 +158,11 @@ PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
   PetscFunctionBegin;
   PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &p));
   PetscCall(PetscNew(&ct));
-  ct->m           = m;
-  ct->nm          = SnapSpectralNumModes(m->sp);
-  ct->coarse_p    = p.coarse_p;
-  ct->wb_max      = p.wb_max;
-  ct->wb_refactor = p.wb_refactor;
-  ct->wb_aratio   = p.wb_aratio;
-  ct->ny_eps      = p.ny_eps;
-  ct->ny_rmax     = p.ny_rmax;
-  ct->ny_maxfrac  = p.ny_maxfrac;
-  ct->quality     = -1;
+  ct->m       = m;
+  ct->nm      = SnapSpectralNumModes(m->sp);
+  ct->par     = p;
+  ct->quality = -1;
   PetscCall(SnapModelCreateVec(m, &ct->c));
-  PetscCall(SnapModelCreateVec(m, &ct->g));
   PetscCall(SnapModelCreateVec(m, &ct->cpc));
   PetscCall(SnapModelCreateVec(m, &ct->tmp));
   PetscCall(SnapModelCreateVec(m, &ct->rhs));
@@ -190,7 +183,6 @@ PetscErrorCode SnapContactDestroy(SnapContact *ct)
     if ((*ct)->ops.destroy) PetscCall((*(*ct)->ops.destroy)(*ct));
   }
   PetscCall(VecDestroy(&(*ct)->c));
-  PetscCall(VecDestroy(&(*ct)->g));
   PetscCall(VecDestroy(&(*ct)->cpc));
   PetscCall(VecDestroy(&(*ct)->tmp));
   PetscCall(VecDestroy(&(*ct)->rhs));
@@ -232,7 +224,6 @@ PetscErrorCode SnapContactLinearise(SnapContact ct, PetscReal z, Vec u)
   PetscFunctionBegin;
   PetscCall(SnapModelInterface(ct->m, z, u));
   PetscCall(VecCopy(ct->m->c, ct->c));
-  PetscCall(VecCopy(ct->m->g, ct->g));
   PetscFunctionReturn(0);
 }
 
@@ -368,6 +359,23 @@ PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscIn
   PetscCall(SnapSpectralApply(m->sp, kinv, e, work));
   PetscCall(VecAXPY(y, -1.0, work));
   PetscFunctionReturn(0);
+}
+
+PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af)
+{
+  const PetscReal r = ct->par.wb_aratio;
+
+  for (PetscInt k = 0; k < ct->nm; k++)
+    if (ct->a[k] > r * af[k] || af[k] > r * ct->a[k]) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+PetscBool SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies)
+{
+  const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1); /* Krylov iterations per linear solve */
+
+  if (ct->par.wb_refactor == 0 || kps > ct->par.wb_refactor) return PETSC_TRUE;
+  return SnapContactMultiplierMoved(ct, af);
 }
 
 PetscErrorCode SnapContactFourierFallback(SnapContact ct)

@@ -21,30 +21,24 @@ typedef struct {
 } SnapContactPC;
 
 struct _p_SnapContact {
-  SnapModel        m;
-  SnapContactPC    pc[2]; /* [0] exact operator (-contact_pc_type), [1] SPD surrogate (-contact_spd_pc_type) */
-  SnapContactPCOps ops;   /* the operations and data of the last set-up's preconditioner (pc[spd]) */
-  void            *data;
-  PetscInt         nm;          /* number of Fourier modes */
-  Vec              c, g, cpc;   /* V''(g), gap at the linearisation; curvature the preconditioner sees */
-  Vec              tmp;         /* work */
-  PetscReal       *a;           /* multiplier a(q) of the last set-up */
-  PetscReal       *ainv;        /* 1/a(q) (all modes) */
-  PetscReal       *finv;        /* fourier: 1/(a(q) + cbar) (q = 0: 1/a(0)) */
-  PetscReal       *kinv;        /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
-  PetscReal       *mbuf;        /* scratch multiplier */
-  Vec              rhs;         /* scratch field (apply2 without a fused type) */
-  PetscBool        spd;         /* last set-up was the SPD surrogate */
-  PetscReal        cbar;        /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
-  PetscInt         coarse_p;    /* deflation: hat half-width [grid spacings] */
-  PetscInt         wb_max;      /* woodbury: largest zone for the dense path [points] */
-  PetscReal        wb_refactor; /* woodbury: refactorise when the Krylov iterations per linear solve exceeded this */
-  PetscReal        ny_eps;      /* nystrom: neglected eigenvalues of C G below this */
-  PetscInt         ny_rmax;     /* nystrom: largest rank */
-  PetscReal        ny_maxfrac;  /* nystrom: zones larger than this fraction of the cell go to fourier */
-  PetscReal        quality;     /* Krylov iterations per linear solve since the last set-up, as the caller measured it (< 0: unknown) */
-  PetscReal        wb_aratio;   /* woodbury: refactorise when a(q) moved by more than this factor */
-  SnapContactStats st;
+  SnapModel         m;
+  SnapContactPC     pc[2]; /* [0] exact operator (-contact_pc_type), [1] SPD surrogate (-contact_spd_pc_type) */
+  SnapContactPCOps  ops;   /* the operations and data of the last set-up's preconditioner (pc[spd]) */
+  void             *data;
+  PetscInt          nm;      /* number of Fourier modes */
+  Vec               c, cpc;  /* V''(g) at the linearisation; the curvature the preconditioner sees */
+  Vec               tmp;     /* work */
+  PetscReal        *a;       /* multiplier a(q) of the last set-up */
+  PetscReal        *ainv;    /* 1/a(q) (all modes) */
+  PetscReal        *finv;    /* fourier: 1/(a(q) + cbar) (q = 0: 1/a(0)) */
+  PetscReal        *kinv;    /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
+  PetscReal        *mbuf;    /* scratch multiplier */
+  Vec               rhs;     /* scratch field (apply2 without a fused type) */
+  PetscBool         spd;     /* last set-up was the SPD surrogate */
+  PetscReal         cbar;    /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
+  SnapContactParams par;     /* the -contact_* options */
+  PetscReal         quality; /* Krylov iterations per linear solve since the last set-up, as the caller measured it (< 0: unknown) */
+  SnapContactStats  st;
 };
 
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
@@ -58,6 +52,14 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct);
 PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar);
 /* ... and as the fallback of a zone type (counted in the statistics). */
 PetscErrorCode SnapContactFourierFallback(SnapContact ct);
+/* The reuse rule of both zone types (woodbury.c, nystrom.c): whether the
+ * factors built for multiplier af (after `applies` applies since the last
+ * set-up) are to be rebuilt: the caller's quality report (or applies - 1)
+ * above -contact_woodbury_refactor, or a(q) moved by more than
+ * -contact_woodbury_aratio in some mode. */
+PetscBool SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies);
+/* The second half of that rule alone (nystrom's box basis). */
+PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af);
 /* The last step of both zone types: y -= K~^-1 E_Z w for the zone points
  * idx (global grid indices, nz of them) and the multiplier kinv (0 at
  * q = 0); e and work are scratch fields. One FFT pair. */

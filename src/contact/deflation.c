@@ -32,7 +32,7 @@ static PetscErrorCode SetUp_Deflation(SnapContact ct)
 
   PetscFunctionBegin;
   PetscCall(SnapContactFourierSetUp(ct, NULL));
-  PetscCall(SnapDeflationSetup(d->dfl, ct->g, ct->cpc, ct->a, 0.0));
+  PetscCall(SnapDeflationSetup(d->dfl, ct->cpc, ct->a, 0.0));
   ct->st.zone_last = SnapDeflationSize(d->dfl);
   ct->st.zone_max  = PetscMax(ct->st.zone_max, ct->st.zone_last);
   PetscFunctionReturn(0);
@@ -81,7 +81,7 @@ PetscErrorCode SnapContactPCCreate_Deflation(SnapContact ct)
              "-D interface of -geometry %s; the coarse hats are 1-D only (use woodbury or fourier)",
              ct->m->dim, ct->m->scene.geometry);
   PetscCall(PetscNew(&d));
-  PetscCall(SnapDeflationCreate(ct->m, ct->coarse_p, &d->dfl));
+  PetscCall(SnapDeflationCreate(ct->m, ct->par.coarse_p, &d->dfl));
   PetscCall(SnapModelCreateVec(ct->m, &d->y1));
   PetscCall(SnapModelCreateVec(ct->m, &d->r1));
   ct->data        = d;

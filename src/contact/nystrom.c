@@ -50,6 +50,7 @@ typedef struct {
   PetscInt     *zidx; /* zone point -> global index */
   PetscReal    *cz;   /* C_Z */
   PetscReal    *CU;   /* C_Z U, nz x r */
+  PetscReal    *Uz;   /* U: the zone rows of UB, nz x r (contiguous for BLAS) */
   PetscReal    *T;    /* LU of S + U^T C U, r x r */
   PetscBLASInt *piv;
   PetscReal    *t, *v; /* work: nz, r */
@@ -184,7 +185,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   PetscFunctionReturn(0);
 }
 
-/* T = S + U^T C U for the current zone, LU-factorised; CU = C U kept. */
+/* T = S + U^T C U for the current zone, LU-factorised; U and C U kept. */
 static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
 {
   const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
@@ -192,24 +193,21 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
 
   PetscFunctionBegin;
   if (nz > ny->nzmax) {
-    PetscCall(PetscFree(ny->CU));
-    PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->CU));
+    PetscCall(PetscFree2(ny->CU, ny->Uz));
+    PetscCall(PetscMalloc2((size_t)nz * (size_t)r, &ny->CU, (size_t)nz * (size_t)r, &ny->Uz));
     ny->nzmax = nz;
   }
   for (PetscInt c = 0; c < r; c++)
-    for (PetscInt j = 0; j < nz; j++) ny->CU[j + c * nz] = ny->cz[j] * ny->UB[ny->zrow[j] + c * nb];
+    for (PetscInt j = 0; j < nz; j++) {
+      ny->Uz[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
+      ny->CU[j + c * nz] = ny->cz[j] * ny->Uz[j + c * nz];
+    }
   for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->S[k];
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(r, &br));
   {
-    /* T += U^T (C U): U is the zone rows of UB, gathered into a scratch copy */
-    const PetscScalar one = 1.0;
-    PetscReal        *Uz;
-    PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &Uz));
-    for (PetscInt c = 0; c < r; c++)
-      for (PetscInt j = 0; j < nz; j++) Uz[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
-    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bz, &one, Uz, &bz, ny->CU, &bz, &one, ny->T, &br));
-    PetscCall(PetscFree(Uz));
+    const PetscScalar one = 1.0; /* T += U^T (C U) */
+    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bz, &one, ny->Uz, &bz, ny->CU, &bz, &one, ny->T, &br));
   }
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, ny->T, &br, ny->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrf info %d", (int)info);
@@ -254,7 +252,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
      * mean of V'' undiluted, and fourier is good enough at less cost (R0 = 1);
      * deciding once keeps such runs on fourier throughout, as before */
     ny->decided      = PETSC_TRUE;
-    ny->fourier_only = nz > ct->ny_maxfrac * N ? PETSC_TRUE : PETSC_FALSE;
+    ny->fourier_only = nz > ct->par.ny_maxfrac * N ? PETSC_TRUE : PETSC_FALSE;
   }
   if (ny->fourier_only) {
     PetscCall(SnapContactFourierFallback(ct));
@@ -273,8 +271,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   if (!ny->basis_valid) rebuild = PETSC_TRUE;
   for (PetscInt a = 0; a < d && !rebuild; a++)
     if (lo[a] < ny->lo[a] || hi[a] > ny->hi[a] || 2 * (hi[a] - lo[a] + 1) < ny->hi[a] - ny->lo[a] + 1) rebuild = PETSC_TRUE;
-  for (PetscInt k = 0; k < ct->nm && !rebuild; k++)
-    if (ct->a[k] > ct->wb_aratio * ny->af[k] || ny->af[k] > ct->wb_aratio * ct->a[k]) rebuild = PETSC_TRUE;
+  if (!rebuild && SnapContactMultiplierMoved(ct, ny->af)) rebuild = PETSC_TRUE;
   if (rebuild) {
     const PetscInt nside = d == 2 ? n : N;
     for (PetscInt a = 0; a < d; a++) { /* margin: a tenth of the width, at least 4 points, each side */
@@ -285,10 +282,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     PetscCall(BuildBasis(ct, ny));
     PetscCall(SnapSpectralGather(m->sp, ct->cpc, ny->full)); /* full was BuildBasis's scratch */
   }
-  {
-    const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1);
-    refactor = (rebuild || !ny->factored || ct->wb_refactor == 0 || kps > ct->wb_refactor || ny->spd_f != ct->spd) ? PETSC_TRUE : PETSC_FALSE;
-  }
+  refactor = (rebuild || !ny->factored || SnapContactFactorsStale(ct, ny->af, applies)) ? PETSC_TRUE : PETSC_FALSE;
   if (!refactor && PetscAbsInt(nz - ny->nz) > PetscMax(nz, ny->nz) / 10) refactor = PETSC_TRUE;
   if (!refactor) PetscFunctionReturn(0);
   if (nz > ny->nzmax || !ny->zrow) {
@@ -313,23 +307,20 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
 /* y -= K~^-1 E_Z w,  w = t - C U T^-1 U^T t,  t = C (y_Z - shift) */
 static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, Vec y)
 {
-  SnapModel      m  = ct->m;
-  const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
-  PetscBLASInt   br, one = 1, info;
+  SnapModel         m   = ct->m;
+  const PetscInt    nz  = ny->nz;
+  const PetscScalar one = 1.0, zero = 0.0, mone = -1.0;
+  PetscBLASInt      bz, br, inc                 = 1, info;
 
   PetscFunctionBegin;
   PetscCall(SnapSpectralGather(m->sp, y, ny->full));
   for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->full[ny->zidx[j]] - shift);
-  for (PetscInt c = 0; c < r; c++) { /* v = U^T t */
-    PetscReal s = 0;
-    for (PetscInt j = 0; j < nz; j++) s += ny->UB[ny->zrow[j] + c * nb] * ny->t[j];
-    ny->v[c] = s;
-  }
-  PetscCall(PetscBLASIntCast(r, &br));
-  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &one, ny->T, &br, ny->piv, ny->v, &br, &info));
+  PetscCall(PetscBLASIntCast(nz, &bz));
+  PetscCall(PetscBLASIntCast(ny->r, &br));
+  PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uz, &bz, ny->t, &inc, &zero, ny->v, &inc)); /* v = U^T t */
+  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
-  for (PetscInt c = 0; c < r; c++) /* t -= C U v */
-    for (PetscInt j = 0; j < nz; j++) ny->t[j] -= ny->CU[j + c * nz] * ny->v[c];
+  PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &mone, ny->CU, &bz, ny->v, &inc, &one, ny->t, &inc)); /* t -= C U v */
   PetscCall(SnapContactZoneCorrect(ct, nz, ny->zidx, ny->t, ny->kfinv, ny->e, ny->yv, y));
   PetscFunctionReturn(0);
 }
@@ -384,7 +375,7 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
   PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
   PetscCall(PetscFree(ny->t));
-  PetscCall(PetscFree(ny->CU));
+  PetscCall(PetscFree2(ny->CU, ny->Uz));
   PetscCall(PetscFree5(ny->af, ny->afinv, ny->kfinv, ny->full, ny->pos));
   PetscCall(VecDestroy(&ny->e));
   PetscCall(VecDestroy(&ny->yv));
@@ -398,8 +389,8 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&ny));
-  ny->eps  = ct->ny_eps;
-  ny->rmax = ct->ny_rmax;
+  ny->eps  = ct->par.ny_eps;
+  ny->rmax = ct->par.ny_rmax;
   PetscCall(PetscMalloc5(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv, ct->m->N, &ny->full, ct->m->N, &ny->pos));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));

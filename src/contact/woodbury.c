@@ -27,9 +27,9 @@
 #include "contact_impl.h"
 #include <petscblaslapack.h>
 
-/* One factorisation. Two are kept, for the exact operator (Newton) and for
- * the SPD surrogate (trust-region steps), so that alternating between the
- * two solvers across a snap does not refactorise each time. */
+/* The factorisation. One object serves one role (the contact operator keeps
+ * separate preconditioners for the exact operator and the SPD surrogate),
+ * so spd is fixed after the first set-up. */
 typedef struct {
   PetscInt      nz, nzmax; /* zone size, allocated */
   PetscInt     *idx;       /* zone: global grid indices, ascending */
@@ -38,13 +38,12 @@ typedef struct {
   PetscScalar  *M;         /* LU factors of I + C_Z G, column major */
   PetscBLASInt *piv;
   PetscReal    *af, *afinv, *kfinv; /* a_f, 1/a_f, 1/a_f with 0 at q = 0 */
-  PetscBool     factored, fallback;
-  PetscInt64    applies; /* applies of this slot since its previous set-up */
+  PetscBool     factored, fallback, spd;
+  PetscInt64    applies; /* applies since the previous set-up */
 } Slot;
 
 typedef struct {
-  Slot       slot[2]; /* [0] exact operator, [1] SPD surrogate */
-  Slot      *cur;     /* the slot of the last set-up */
+  Slot       slot;
   PetscInt  *idx_new; /* zone of the current set-up (before the decision) */
   PetscInt   nnew_max;
   PetscReal *full, *gk;
@@ -104,7 +103,7 @@ static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
 static PetscErrorCode SetUp_Woodbury(SnapContact ct)
 {
   Woodbury      *wb = (Woodbury *)ct->data;
-  Slot          *sl = &wb->slot[ct->spd ? 1 : 0];
+  Slot          *sl = &wb->slot;
   SnapModel      m  = ct->m;
   const PetscInt N  = m->N;
   PetscInt       nz = 0, common = 0;
@@ -112,14 +111,14 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   PetscInt64     applies = sl->applies;
 
   PetscFunctionBegin;
-  wb->cur     = sl;
   sl->applies = 0;
+  sl->spd     = ct->spd;
   PetscCall(SnapSpectralGather(m->sp, ct->cpc, wb->full));
   for (PetscInt i = 0; i < N; i++)
     if (wb->full[i] != 0.0) nz++;
   ct->st.zone_last = nz;
   ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
-  if (nz > ct->wb_max) { /* too large for the dense path */
+  if (nz > ct->par.wb_max) { /* too large for the dense path */
     PetscCall(SnapContactFourierFallback(ct));
     sl->fallback = PETSC_TRUE;
     sl->factored = PETSC_FALSE;
@@ -134,10 +133,7 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   nz = 0;
   for (PetscInt i = 0; i < N; i++)
     if (wb->full[i] != 0.0) wb->idx_new[nz++] = i;
-  {
-    const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1); /* Krylov iterations per linear solve */
-    refactor            = (!sl->factored || ct->wb_refactor == 0 || kps > ct->wb_refactor) ? PETSC_TRUE : PETSC_FALSE;
-  }
+  refactor = (!sl->factored || SnapContactFactorsStale(ct, sl->af, applies)) ? PETSC_TRUE : PETSC_FALSE;
   if (!refactor) { /* zone moved? (both lists ascending) */
     for (PetscInt i = 0, j = 0; i < nz && j < sl->nz;) {
       if (wb->idx_new[i] == sl->idx[j]) {
@@ -149,12 +145,6 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
     }
     if ((nz - common) + (sl->nz - common) > PetscMax(nz, sl->nz) / 10) refactor = PETSC_TRUE;
   }
-  if (!refactor)
-    for (PetscInt k = 0; k < ct->nm; k++)
-      if (ct->a[k] > ct->wb_aratio * sl->af[k] || sl->af[k] > ct->wb_aratio * ct->a[k]) {
-        refactor = PETSC_TRUE;
-        break;
-      }
   if (!refactor) PetscFunctionReturn(0);
   if (nz > sl->nzmax) {
     PetscCall(PetscFree(sl->M));
@@ -205,11 +195,11 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscR
 static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
 {
   Woodbury *wb    = (Woodbury *)ct->data;
-  Slot     *sl    = wb->cur;
+  Slot     *sl    = &wb->slot;
   PetscReal shift = 0;
 
   PetscFunctionBegin;
-  PetscCheck(sl, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
+  PetscCheck(sl->factored || sl->fallback, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
   sl->applies++;
   if (sl->fallback) {
     PetscCall(SnapSpectralApply(ct->m->sp, ct->finv, r, y));
@@ -217,7 +207,7 @@ static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
   }
   PetscCall(SnapSpectralApply(ct->m->sp, sl->afinv, r, y));
   if (sl->nz == 0) PetscFunctionReturn(0);
-  if (sl == &wb->slot[1]) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
+  if (sl->spd) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
     PetscScalar rsum;
     PetscCall(VecSum(r, &rsum));
     shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * sl->afinv[0];
@@ -230,11 +220,11 @@ static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
 static PetscErrorCode Apply2_Woodbury(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
 {
   Woodbury *wb = (Woodbury *)ct->data;
-  Slot     *sl = wb->cur;
+  Slot     *sl = &wb->slot;
 
   PetscFunctionBegin;
-  PetscCheck(sl, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
-  PetscCheck(sl == &wb->slot[0], PETSC_COMM_SELF, PETSC_ERR_SUP, "contact preconditioner (woodbury): fused apply of the SPD surrogate");
+  PetscCheck(sl->factored || sl->fallback, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
+  PetscCheck(!sl->spd, PETSC_COMM_SELF, PETSC_ERR_SUP, "contact preconditioner (woodbury): fused apply of the SPD surrogate");
   sl->applies++;
   if (sl->fallback) {
     for (PetscInt k = 0; k < ct->nm; k++) ct->mbuf[k] = -ct->finv[k] * m2[k];
@@ -253,8 +243,8 @@ static PetscErrorCode Destroy_Woodbury(SnapContact ct)
   Woodbury *wb = (Woodbury *)ct->data;
 
   PetscFunctionBegin;
-  for (PetscInt k = 0; k < 2; k++) {
-    Slot *sl = &wb->slot[k];
+  {
+    Slot *sl = &wb->slot;
     PetscCall(PetscFree(sl->M));
     PetscCall(PetscFree(sl->piv));
     PetscCall(PetscFree3(sl->idx, sl->cz, sl->w));
@@ -274,7 +264,7 @@ PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&wb));
-  for (PetscInt k = 0; k < 2; k++) PetscCall(PetscMalloc3(ct->nm, &wb->slot[k].af, ct->nm, &wb->slot[k].afinv, ct->nm, &wb->slot[k].kfinv));
+  PetscCall(PetscMalloc3(ct->nm, &wb->slot.af, ct->nm, &wb->slot.afinv, ct->nm, &wb->slot.kfinv));
   PetscCall(PetscMalloc2(ct->m->N, &wb->full, ct->m->N, &wb->gk));
   PetscCall(SnapModelCreateVec(ct->m, &wb->e));
   PetscCall(SnapModelCreateVec(ct->m, &wb->yv));

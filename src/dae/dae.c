@@ -22,7 +22,6 @@ struct _p_SnapDAE {
   Vec             S, T, tmp;
   PetscReal      *kmult; /* |q|/2, 0 at q = 0 */
   PetscReal      *amult; /* Schur multiplier (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
-  PetscReal      *bmult; /* kmult: the internal-variable part of the Schur right-hand side */
   PetscReal       pc_alpha;
   SnapContact     ct; /* interface residual, curvature, preconditioner (include/snapoff/contact.h) */
   SnapDAECounters cnt;
@@ -107,7 +106,7 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(SnapModelCreateVec(m, &d->S));
   PetscCall(SnapModelCreateVec(m, &d->T));
   PetscCall(SnapModelCreateVec(m, &d->tmp));
-  PetscCall(PetscMalloc3(nm, &d->kmult, nm, &d->amult, nm, &d->bmult));
+  PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->amult));
   d->kmult[0] = 0.0;
   for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
   PetscCall(SnapContactCreate(m, &d->ct));
@@ -128,7 +127,7 @@ PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
   PetscCall(VecDestroy(&d->S));
   PetscCall(VecDestroy(&d->T));
   PetscCall(VecDestroy(&d->tmp));
-  PetscCall(PetscFree3(d->kmult, d->amult, d->bmult));
+  PetscCall(PetscFree2(d->kmult, d->amult));
   PetscCall(SnapContactDestroy(&d->ct));
   PetscCall(PetscFree(*dae));
   PetscFunctionReturn(0);
