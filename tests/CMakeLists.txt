@@ -142,6 +142,7 @@ add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TAR
 set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 ENVIRONMENT "${SNAPOFF_TEST_ENV}")
 snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # explicit GFMD vs IDA 1e-8: step halving, first order, Richardson
 snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused
+snapoff_integration_test(static_forcefree static_forcefree.sh LABELS static TIMEOUT 300)  # force-free state by load control = by the bracket in z where both find the same state; F(0) = 0
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
 snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU

@@ -92,6 +92,17 @@ PetscErrorCode SnapContactInterfaceResidual(SnapContact ct, PetscReal z, Vec u, 
 PetscErrorCode SnapContactLinearise(SnapContact ct, PetscReal z, Vec u);
 /* y += P C v (C at the linearisation point). */
 PetscErrorCode SnapContactCurvatureAdd(SnapContact ct, Vec v, Vec y);
+/* The operator's form: projected (A = F_a + P C, the default, as above) or
+ * not (A = F_a + C: the load-controlled force-free problem, with a(0) a
+ * positive stand-in for its zero mean-mode stiffness). The preconditioners
+ * follow: woodbury and nystrom use F_a^-1 with its mean mode in G (exact
+ * inverse of F_a + C, symmetric), fourier 1/(a(0) + cbar) at q = 0; a change
+ * of form rebuilds them at the next set-up. */
+PetscErrorCode SnapContactSetUnprojected(SnapContact ct, PetscBool unprojected);
+/* y += <C v>: after SnapContactCurvatureAdd, y holds C v in full, not
+ * projected (the load-controlled force-free problem, whose mean row is the
+ * force). */
+PetscErrorCode SnapContactCurvatureMeanAdd(SnapContact ct, Vec v, Vec y);
 /* y = A v = F^-1[a F v] + P C v: one FFT pair. */
 PetscErrorCode SnapContactApply(SnapContact ct, const PetscReal *a, Vec v, Vec y);
 /* Preconditioner of A for the multiplier a (copied) at the linearisation

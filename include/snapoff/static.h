@@ -35,7 +35,29 @@ typedef struct {
   PetscInt  start;                     /* -mode static only: SNAP_STATIC_START_FORCEFREE or _NEAR_MAX */
   PetscReal start_b;                   /* near_max: half-width of the conforming start / continuum b_c */
   PetscReal stop_drop;                 /* near_max: stop the continuation once F < (1 - stop_drop) x best sample */
+  PetscInt  forcefree;                 /* SNAP_STATIC_FORCEFREE_AUTO, _LOAD or _BRACKET (-static_forcefree) */
+  PetscBool ff_conforming;             /* load: start from the conforming surface even where the JKR field is known */
 } SnapStaticParams;
+
+/* How the force-free state is found (-static_forcefree):
+ * AUTO (default): LOAD where the tip has a continuum JKR start (the
+ *   cylinder), else BRACKET. From the conforming start on the sphere the
+ *   load-controlled minimiser stops in a shallower lattice-trapped minimum
+ *   (measured at 128^2 and 256^2: energy 0.35 % higher, z0 2.5 % off in
+ *   either direction, F_p 2.4 % low and not grid-converged), which the
+ *   bracket's approach in z does not.
+ * LOAD: one solve under load control at F = 0. The unknown is w = u - z
+ *   (gap g = h - w) with no stiffness in the mean mode, so the mean row of
+ *   the force balance is <V'(g)> = 0, i.e. F = 0, and z = -<w>: the state is
+ *   a minimum of the total energy 1/2 w.K w + sum V(h - w) over the surface
+ *   and the indenter height together. From the surface conforming to the tip
+ *   over the continuum zero-load half-width, Newton (the trust-region
+ *   minimiser where Newton finds no root) reaches it in one solve, with no
+ *   lattice hop to cross on the way to another z. Then polished at fixed z.
+ * BRACKET: displacement control, F(z) = 0 by bracketing and regula falsi,
+ *   each solve continued from the last (every solve crosses the lattice hops
+ *   between its z and the previous one). The method of releases <= 0.5. */
+enum { SNAP_STATIC_FORCEFREE_AUTO = 0, SNAP_STATIC_FORCEFREE_LOAD = 1, SNAP_STATIC_FORCEFREE_BRACKET = 2 };
 
 /* Where -mode static starts its continuation (-static_start):
  * FORCEFREE: the force-free state z0 of spec section 5, continued through

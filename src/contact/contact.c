@@ -239,6 +239,16 @@ PetscErrorCode SnapContactCurvatureAdd(SnapContact ct, Vec v, Vec y)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapContactCurvatureMeanAdd(SnapContact ct, Vec v, Vec y)
+{
+  PetscScalar dot;
+
+  PetscFunctionBegin;
+  PetscCall(VecDot(ct->c, v, &dot));
+  PetscCall(VecShift(y, PetscRealPart(dot) / (PetscReal)ct->m->N));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactApply(SnapContact ct, const PetscReal *a, Vec v, Vec y)
 {
   PetscFunctionBegin;
@@ -255,7 +265,7 @@ static PetscErrorCode SetMultiplier(SnapContact ct, const PetscReal *a)
                (double)a[k]);
     ct->a[k]    = a[k];
     ct->ainv[k] = 1.0 / a[k];
-    ct->kinv[k] = k ? 1.0 / a[k] : 0.0;
+    ct->kinv[k] = (k || ct->unprojected) ? 1.0 / a[k] : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -266,7 +276,10 @@ PetscErrorCode SnapContactPCSetMultiplier(SnapContact ct, const PetscReal *a)
   PetscCall(SetMultiplier(ct, a));
   ct->quality = 0; /* only the multiplier moved: no verdict on the factors */
   PetscCall(PetscLogEventBegin(SNAP_ContactPCSetUp, 0, 0, 0, 0));
+  ct->rebuild = ct->pc[ct->spd ? 1 : 0].unproj != ct->unprojected ? PETSC_TRUE : PETSC_FALSE;
   PetscCall((*ct->ops.setup)(ct));
+  ct->pc[ct->spd ? 1 : 0].unproj = ct->unprojected;
+  ct->rebuild                    = PETSC_FALSE;
   PetscCall(PetscLogEventEnd(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   ct->st.pc_setups++;
   ct->quality = -1;
@@ -294,10 +307,20 @@ static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
     for (PetscInt i = 0; i < n; i++) ca[i] = PetscMax(PetscRealPart(ca[i]), 0.0);
     PetscCall(VecRestoreArray(ct->cpc, &ca));
   }
+  ct->rebuild = ct->pc[spd ? 1 : 0].unproj != ct->unprojected ? PETSC_TRUE : PETSC_FALSE;
   PetscCall((*ct->ops.setup)(ct));
+  ct->pc[spd ? 1 : 0].unproj = ct->unprojected;
+  ct->rebuild                = PETSC_FALSE;
   PetscCall(PetscLogEventEnd(SNAP_ContactPCSetUp, 0, 0, 0, 0));
   ct->st.pc_setups++;
   ct->quality = -1;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactSetUnprojected(SnapContact ct, PetscBool unprojected)
+{
+  PetscFunctionBegin;
+  ct->unprojected = unprojected;
   PetscFunctionReturn(0);
 }
 
@@ -365,6 +388,7 @@ PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af)
 {
   const PetscReal r = ct->par.wb_aratio;
 
+  if (ct->rebuild) return PETSC_TRUE;
   for (PetscInt k = 0; k < ct->nm; k++)
     if (ct->a[k] > r * af[k] || af[k] > r * ct->a[k]) return PETSC_TRUE;
   return PETSC_FALSE;

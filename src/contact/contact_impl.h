@@ -18,6 +18,7 @@ typedef struct {
   char             type[32];
   SnapContactPCOps ops;
   void            *data;
+  PetscBool        unproj; /* the operator form (SnapContactSetUnprojected) its factors were built for */
 } SnapContactPC;
 
 struct _p_SnapContact {
@@ -39,6 +40,8 @@ struct _p_SnapContact {
   SnapContactParams par;     /* the -contact_* options */
   PetscReal         quality; /* Krylov iterations per linear solve since the last set-up, as the caller measured it (< 0: unknown) */
   SnapContactStats  st;
+  PetscBool         unprojected; /* operator F_a + C (no projection; SnapContactSetUnprojected) */
+  PetscBool         rebuild;     /* the form changed since this preconditioner's last set-up: rebuild everything */
 };
 
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
@@ -58,7 +61,8 @@ PetscErrorCode SnapContactFourierFallback(SnapContact ct);
  * above -contact_woodbury_refactor, or a(q) moved by more than
  * -contact_woodbury_aratio in some mode. */
 PetscBool SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies);
-/* The second half of that rule alone (nystrom's box basis). */
+/* The second half of that rule alone (nystrom's box basis); also true when
+ * the operator's form (projected or not) changed since the last set-up. */
 PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af);
 /* The last step of both zone types: y -= K~^-1 E_Z w for the zone points
  * idx (global grid indices, nz of them) and the multiplier kinv (0 at

@@ -9,7 +9,7 @@ PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar)
   PetscFunctionBegin;
   /* ct->cbar: the mean of V'' itself at the set-up's linearisation (also
    * for the SPD surrogate, and kept when only the multiplier changes) */
-  ct->finv[0] = 1.0 / ct->a[0];
+  ct->finv[0] = 1.0 / (ct->a[0] + (ct->unprojected ? ct->cbar : 0.0)); /* unprojected: the mean row holds <C v> too */
   for (PetscInt k = 1; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + ct->cbar);
   if (cbar) *cbar = ct->cbar;
   PetscFunctionReturn(0);

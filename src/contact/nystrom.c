@@ -44,6 +44,7 @@ typedef struct {
   PetscReal *S;            /* W^T G_BB W, r x r */
   PetscReal *af, *afinv, *kfinv;
   PetscBool  basis_valid;
+  PetscReal  delta; /* SPD surrogate: bound on the largest eigenvalue of G_BB - U_B S^-1 U_B^T (0: not computed) */
   /* zone factorisation */
   PetscInt      nz, nzmax;
   PetscInt     *zrow; /* zone point -> row of UB */
@@ -71,6 +72,65 @@ static PetscBool InDisk(PetscInt kx, PetscInt ky, const PetscInt nax[2], PetscRe
   const PetscReal qx = PETSC_PI * kx / (nax[0] * dx), qy = PETSC_PI * ky / (nax[1] * dx);
   if (qstar == PETSC_MAX_REAL) return PETSC_TRUE;
   return (qx * qx + qy * qy <= qstar * qstar + PETSC_PI * PETSC_PI / (dx * dx * nax[0] * nax[1])) ? PETSC_TRUE : PETSC_FALSE;
+}
+
+/* The SPD surrogate must be positive definite (STCG refuses an indefinite
+ * preconditioner). With G~ = U S^-1 U^T <= G (a Nystrom approximation never
+ * exceeds G), M = F^-1 - F^-1 E (C^-1 + G~)^-1 E^T F^-1 is positive definite
+ * iff C^-1 + G~ - G > 0 on the zone, which fails where the residual G - G~
+ * exceeds 1/c in the contact core (measured at R0 = 8: every trust-region
+ * step refused). The surrogate therefore uses C_d = (C^-1 + delta)^-1, i.e.
+ * c/(1 + delta c), with delta >= lambda_max(G_BB - G~_BB) (the zone's
+ * principal submatrix has no larger eigenvalue): M is then the Woodbury
+ * inverse for C_d and positive definite. delta: 12 power iterations on the
+ * box (one FFT pair each), the Rayleigh quotient (a lower bound) times 2. */
+static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
+{
+  SnapModel      m  = ct->m;
+  const PetscInt nb = ny->nb, r = ny->r;
+  PetscReal     *x, *y, *Sf, *sv, lam = 0;
+  PetscBLASInt  *spiv, br, bn, inc = 1, one_i = 1, info;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc5(nb, &x, nb, &y, (size_t)r * (size_t)r, &Sf, r, &sv, r, &spiv));
+  PetscCall(PetscBLASIntCast(r, &br));
+  PetscCall(PetscBLASIntCast(nb, &bn));
+  for (PetscInt k = 0; k < r * r; k++) Sf[k] = ny->S[k];
+  PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, Sf, &br, spiv, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): S singular (LAPACK getrf info %d)", (int)info);
+  for (PetscInt b = 0; b < nb; b++) x[b] = 1.0 + 0.5 * PetscSinReal(0.7 * b); /* deterministic start with every frequency */
+  for (PetscInt it = 0; it < 12; it++) {
+    PetscReal    nx = 0, xy = 0;
+    PetscScalar *ea;
+    for (PetscInt b = 0; b < nb; b++) nx += x[b] * x[b];
+    nx = PetscSqrtReal(nx);
+    for (PetscInt b = 0; b < nb; b++) x[b] /= nx;
+    /* y = G_BB x: one FFT pair */
+    PetscCall(VecSet(ny->e, 0.0));
+    PetscCall(VecGetArray(ny->e, &ea));
+    for (PetscInt b = 0; b < nb; b++) {
+      const PetscInt i = ny->bidx[b] - m->rstart;
+      if (i >= 0 && i < m->nlocal) ea[i] = x[b];
+    }
+    PetscCall(VecRestoreArray(ny->e, &ea));
+    PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
+    PetscCall(SnapSpectralGather(m->sp, ny->yv, ny->full));
+    for (PetscInt b = 0; b < nb; b++) y[b] = ny->full[ny->bidx[b]];
+    /* y -= U_B S^-1 U_B^T x */
+    {
+      const PetscScalar one = 1.0, zero = 0.0, mone = -1.0;
+      PetscCallBLAS("BLASgemv", BLASgemv_("T", &bn, &br, &one, ny->UB, &bn, x, &inc, &zero, sv, &inc));
+      PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &one_i, Sf, &br, spiv, sv, &br, &info));
+      PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
+      PetscCallBLAS("BLASgemv", BLASgemv_("N", &bn, &br, &mone, ny->UB, &bn, sv, &inc, &one, y, &inc));
+    }
+    for (PetscInt b = 0; b < nb; b++) xy += x[b] * y[b];
+    lam = PetscMax(lam, xy);
+    for (PetscInt b = 0; b < nb; b++) x[b] = y[b];
+  }
+  ny->delta = 2.0 * lam;
+  PetscCall(PetscFree5(x, y, Sf, sv, spiv));
+  PetscFunctionReturn(0);
 }
 
 /* Box basis for the zone box lo..hi and the multiplier ct->a: W, U_B, S. */
@@ -178,6 +238,8 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bn, &one, W, &bn, ny->UB, &bn, &zero, ny->S, &br));
   }
   PetscCall(PetscFree(W));
+  ny->delta = 0;
+  if (ct->spd) PetscCall(ResidualBound(ct, ny));
   ny->basis_valid = PETSC_TRUE;
   ny->factored    = PETSC_FALSE;
   ct->st.basis_builds++;
@@ -297,7 +359,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     if (ny->full[i] != 0.0) {
       ny->zidx[ny->nz] = i;
       ny->zrow[ny->nz] = ny->pos[i];
-      ny->cz[ny->nz]   = ny->full[i];
+      ny->cz[ny->nz]   = ct->spd ? ny->full[i] / (1.0 + ny->delta * ny->full[i]) : ny->full[i]; /* SPD: C_d (ResidualBound) */
       ny->nz++;
     }
   PetscCall(Factorise(ct, ny));
@@ -338,7 +400,7 @@ static PetscErrorCode Apply_Nystrom(SnapContact ct, Vec r, Vec y)
   }
   PetscCall(SnapSpectralApply(ct->m->sp, ny->afinv, r, y));
   if (ny->nz == 0) PetscFunctionReturn(0);
-  if (ny->spd_f) { /* symmetric surrogate: the zone sees K~^-1 r = y - <r>/a(0) (woodbury.c) */
+  if (ny->spd_f && !ct->unprojected) { /* symmetric surrogate: the zone sees K~^-1 r = y - <r>/a(0) (woodbury.c) */
     PetscScalar rsum;
     PetscCall(VecSum(r, &rsum));
     shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * ny->afinv[0];

@@ -207,7 +207,7 @@ static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
   }
   PetscCall(SnapSpectralApply(ct->m->sp, sl->afinv, r, y));
   if (sl->nz == 0) PetscFunctionReturn(0);
-  if (sl->spd) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
+  if (sl->spd && !ct->unprojected) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
     PetscScalar rsum;
     PetscCall(VecSum(r, &rsum));
     shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * sl->afinv[0];

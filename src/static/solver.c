@@ -3,6 +3,7 @@
 #include <petsctao.h>
 #include <snapoff/static.h>
 #include <snapoff/contact.h>
+#include <string.h>
 
 struct _p_SnapStatic {
   SnapModel        m;
@@ -17,30 +18,37 @@ struct _p_SnapStatic {
   Vec              Pv;
   PetscReal        z, shift, E, atol;
   PetscReal       *kmult, *amult, *kinv; /* |q| E/2 (k0 at q = 0); the same + shift; 1/kmult */
-  PetscInt         newton, krylov, ptc_steps;
-  PetscBool        ff_loaded;          /* last force-free state came from -static_state */
-  PetscInt         maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
-  PetscReal        fnorm_prev;         /* residual norm of the previous Newton iteration (stall test) */
-  PetscInt         stalled;            /* consecutive non-contracting Newton iterations */
-  PetscLogEvent    ev_solve;
+  /* Load control at F = 0 (the force-free search, ForceFreeLoadControl):
+   * the unknown is w = u - z, g = h - w, with no mean-mode stiffness, so the
+   * mean row of the force balance is <V'(g)> = 0, i.e. F = 0, and <w> = -z. */
+  PetscBool     lc;
+  PetscReal    *kmult_lc, *amult_lc; /* kmult with 0 at q = 0; the same + shift */
+  PetscInt      newton, krylov, ptc_steps;
+  PetscBool     ff_loaded;          /* last force-free state came from -static_state */
+  PetscInt      maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
+  PetscReal     fnorm_prev;         /* residual norm of the previous Newton iteration (stall test) */
+  PetscInt      stalled;            /* consecutive non-contracting Newton iterations */
+  PetscLogEvent ev_solve;
 };
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
 {
   PetscFunctionBegin;
-  p->dz           = 0;
-  p->ztol         = 0;
-  p->dmax         = 0;
-  p->maxsteps     = 100000;
-  p->rtol         = 1e-10;
-  p->ptc_shift0   = 0.1;
-  p->snap_tao     = PETSC_TRUE;
-  p->fine_n       = 64;
-  p->newton_stall = 0; /* off: see NewtonConverged */
-  p->state[0]     = 0;
-  p->start        = SNAP_STATIC_START_FORCEFREE;
-  p->start_b      = 1.1;
-  p->stop_drop    = 0.005;
+  p->dz            = 0;
+  p->ztol          = 0;
+  p->dmax          = 0;
+  p->maxsteps      = 100000;
+  p->rtol          = 1e-10;
+  p->ptc_shift0    = 0.1;
+  p->snap_tao      = PETSC_TRUE;
+  p->fine_n        = 64;
+  p->newton_stall  = 0; /* off: see NewtonConverged */
+  p->state[0]      = 0;
+  p->start         = SNAP_STATIC_START_FORCEFREE;
+  p->start_b       = 1.1;
+  p->stop_drop     = 0.005;
+  p->forcefree     = SNAP_STATIC_FORCEFREE_AUTO;
+  p->ff_conforming = PETSC_FALSE;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
                              NULL, p->dz, &p->dz, NULL));
@@ -76,6 +84,18 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
         "-static_start_b x b_c; cylinder only), continued only across the maximum (z0, d_max, W not computed)",
         NULL, starts, 2, starts[p->start], &p->start, NULL));
   }
+  {
+    const char *ff[] = {"auto", "load", "bracket"};
+    PetscCall(PetscOptionsEList("-static_forcefree",
+                                "How the force-free state is found: load (one solve under load control at F = 0 from the continuum JKR state, a "
+                                "minimum of the energy over the surface and the height together), bracket (displacement control, F(z) = 0 by "
+                                "bracketing and regula falsi), auto (load for the cylinder, bracket for the sphere: docs/numerics.md)",
+                                NULL, ff, 3, ff[p->forcefree], &p->forcefree, NULL));
+  }
+  PetscCall(PetscOptionsBool("-static_forcefree_conforming",
+                             "load: start from the surface conforming to the tip over the zero-load half-width even for the cylinder, whose "
+                             "start is otherwise the continuum JKR field at F = 0 (closer: only the cohesive zones relax)",
+                             NULL, p->ff_conforming, &p->ff_conforming, NULL));
   PetscCall(PetscOptionsReal("-static_start_b",
                              "near_max: half-width of the JKR start in units of the continuum b_c [dimensionless]; must lie before the maximum "
                              "(> 1); moved back by 1.25x automatically if F does not rise after it",
@@ -110,8 +130,13 @@ static PetscErrorCode FormFunction(SNES snes, Vec u, Vec r, void *ctx)
 
   PetscFunctionBegin;
   (void)snes;
-  PetscCall(SnapSpectralApply(st->m->sp, st->kmult, u, r));
+  PetscCall(SnapSpectralApply(st->m->sp, st->lc ? st->kmult_lc : st->kmult, u, r));
   PetscCall(SnapContactInterfaceResidual(st->ct, st->z, u, PETSC_TRUE, r));
+  if (st->lc) { /* the mean row: -<V'>, i.e. -F/L (SnapContactInterfaceResidual removed it) */
+    PetscScalar sum;
+    PetscCall(VecSum(st->m->s, &sum));
+    PetscCall(VecShift(r, -PetscRealPart(sum) / (PetscReal)st->m->N));
+  }
   if (st->shift > 0) {
     PetscCall(VecAXPY(r, st->shift, u));
     PetscCall(VecAXPY(r, -st->shift, st->uprev));
@@ -125,7 +150,10 @@ static PetscErrorCode JacobianMult(Mat J, Vec v, Vec y)
 
   PetscFunctionBegin;
   PetscCall(MatShellGetContext(J, &st));
-  PetscCall(SnapContactApply(st->ct, st->amult, v, y)); /* amult = kmult + shift */
+  if (st->lc) {
+    PetscCall(SnapContactApply(st->ct, st->amult_lc, v, y));
+    PetscCall(SnapContactCurvatureMeanAdd(st->ct, v, y));      /* + <C v>: C v in full, not projected */
+  } else PetscCall(SnapContactApply(st->ct, st->amult, v, y)); /* amult = kmult + shift */
   PetscFunctionReturn(0);
 }
 
@@ -139,6 +167,13 @@ static PetscErrorCode Linearise(SnapStatic st, Vec u, PetscBool spd)
   PetscFunctionBegin;
   for (PetscInt k = 0; k < n; k++) st->amult[k] = st->kmult[k] + st->shift;
   PetscCall(SnapContactLinearise(st->ct, st->z, u));
+  if (st->lc) {
+    /* The operator K' + C (+ shift) has no stiffness in the mean mode; the
+     * preconditioners (unprojected form, SnapContactSetUnprojected) get
+     * a(0) = k0 as a positive stand-in: a rank-one difference, which costs
+     * the Krylov solver about one iteration, since k0 << <V''>. */
+    for (PetscInt k = 0; k < n; k++) st->amult_lc[k] = st->kmult_lc[k] + st->shift;
+  }
   if (spd) PetscCall(SnapContactPCSetUpSPD(st->ct, st->amult));
   else PetscCall(SnapContactPCSetUp(st->ct, st->amult));
   PetscFunctionReturn(0);
@@ -166,9 +201,14 @@ static PetscErrorCode NewtonConverged(SNES snes, PetscInt it, PetscReal xnorm, P
   PetscFunctionBegin;
   PetscCall(SNESConvergedDefault(snes, it, xnorm, snorm, fnorm, reason, NULL));
   if (it == 0) st->stalled = 0;
-  else if (*reason == SNES_CONVERGED_ITERATING && st->p.newton_stall > 0) {
-    st->stalled = (fnorm > 0.5 * st->fnorm_prev) ? st->stalled + 1 : 0;
-    if (st->stalled >= st->p.newton_stall) *reason = SNES_DIVERGED_LOCAL_MIN;
+  else if (*reason == SNES_CONVERGED_ITERATING && (st->p.newton_stall > 0 || st->lc)) {
+    /* load control (the force-free solve, one per run): two stalled
+     * iterations hand it on; the minimiser's landing point did not depend
+     * on where Newton stopped (R0 = 8: same state after 3, 4 or 12
+     * iterations) */
+    const PetscInt stall = st->lc ? 2 : st->p.newton_stall;
+    st->stalled          = (fnorm > 0.5 * st->fnorm_prev) ? st->stalled + 1 : 0;
+    if (st->stalled >= stall) *reason = SNES_DIVERGED_LOCAL_MIN;
   }
   st->fnorm_prev = fnorm;
   PetscFunctionReturn(0);
@@ -215,11 +255,13 @@ static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
 
   PetscFunctionBegin;
   (void)tao;
-  PetscCall(VecSum(u, &mean));
   PetscCall(VecCopy(u, st->Pv));
-  PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
+  if (!st->lc) { /* load control: the gap uses w in full (its mean is -z) */
+    PetscCall(VecSum(u, &mean));
+    PetscCall(VecShift(st->Pv, -PetscRealPart(mean) / (PetscReal)m->N));
+  }
   PetscCall(SnapModelInterface(m, st->z, st->Pv));
-  PetscCall(SnapSpectralApply(m->sp, st->kmult, u, grad));
+  PetscCall(SnapSpectralApply(m->sp, st->lc ? st->kmult_lc : st->kmult, u, grad));
   PetscCall(VecDot(grad, u, &uKu));
   PetscCall(VecGetArrayRead(m->g, &ga));
   PetscCall(VecGetArray(st->tmp, &va));
@@ -230,7 +272,7 @@ static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
   *f = 0.5 * PetscRealPart(uKu) + PetscRealPart(sum);
   PetscCall(VecSum(m->s, &sum));
   PetscCall(VecAXPY(grad, -1.0, m->s));
-  PetscCall(VecShift(grad, PetscRealPart(sum) / (PetscReal)m->N));
+  if (!st->lc) PetscCall(VecShift(grad, PetscRealPart(sum) / (PetscReal)m->N));
   PetscFunctionReturn(0);
 }
 
@@ -243,6 +285,11 @@ static PetscErrorCode TaoHessMult(Mat H, Vec v, Vec y)
   PetscFunctionBegin;
   PetscCall(MatShellGetContext(H, &st));
   m = st->m;
+  if (st->lc) { /* K' v + C v */
+    PetscCall(SnapContactApply(st->ct, st->kmult_lc, v, y));
+    PetscCall(SnapContactCurvatureMeanAdd(st->ct, v, y));
+    PetscFunctionReturn(0);
+  }
   PetscCall(SnapSpectralApply(m->sp, st->kmult, v, y));
   PetscCall(VecSum(v, &mean));
   PetscCall(VecCopy(v, st->Pv));
@@ -260,6 +307,10 @@ static PetscErrorCode TaoHessian(Tao tao, Vec u, Mat H, Mat P, void *ctx)
   (void)tao;
   (void)H;
   (void)P;
+  if (st->lc) {
+    PetscCall(Linearise(st, u, PETSC_TRUE));
+    PetscFunctionReturn(0);
+  }
   PetscCall(VecSum(u, &sum)); /* the objective's gap uses P u */
   PetscCall(VecCopy(u, st->Pv));
   PetscCall(VecShift(st->Pv, -PetscRealPart(sum) / (PetscReal)st->m->N));
@@ -306,8 +357,10 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   /* 2-norm of the residual over N points: RMS tolerance times sqrt(N) */
   st->atol = p->rtol * m->czm->sigma_c * PetscSqrtReal((PetscReal)m->N);
   PetscCall(PetscMalloc3(nmodes, &st->kmult, nmodes, &st->amult, nmodes, &st->kinv));
+  PetscCall(PetscMalloc2(nmodes, &st->kmult_lc, nmodes, &st->amult_lc));
   PetscCall(SnapModelStiffnessMultiplier(m, st->E, 0.0, st->kmult));
   for (PetscInt k = 0; k < nmodes; k++) st->kinv[k] = 1.0 / st->kmult[k];
+  for (PetscInt k = 0; k < nmodes; k++) st->kmult_lc[k] = k ? st->kmult[k] : 0.0;
   PetscCall(SnapContactCreate(m, &st->ct));
   PetscCall(SnapModelCreateVec(m, &st->r));
   PetscCall(SnapModelCreateVec(m, &st->uprev));
@@ -394,6 +447,7 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(VecDestroy(&(*st)->ubak_ptc));
   PetscCall(SnapContactDestroy(&(*st)->ct));
   PetscCall(PetscFree3((*st)->kmult, (*st)->amult, (*st)->kinv));
+  PetscCall(PetscFree2((*st)->kmult_lc, (*st)->amult_lc));
   PetscCall(PetscFree(*st));
   PetscFunctionReturn(0);
 }
@@ -492,6 +546,7 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
 }
 
 static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0);
+static PetscErrorCode JKRGuess(SnapStatic st, PetscReal b, Vec u, PetscReal *z);
 
 PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
 {
@@ -512,7 +567,85 @@ PetscErrorCode SnapStaticSetStart(SnapStatic st, PetscInt start)
   PetscFunctionReturn(0);
 }
 
+/* First contact, common to both methods: starting from a flat surface, the
+ * contact would zip open one grid point (one lattice snap) at a time; instead
+ * start from the surface conforming to the tip, u = h, over the continuum
+ * zero-load contact half-width b with F(b) = 0: b^3 = 32 dgamma R0^2/(pi E)
+ * (spec section 7's F(b)), the rest flat, mean removed; the solve then only
+ * adjusts the edges. */
+static PetscErrorCode ForceFreeGuess(SnapStatic st, Vec u, PetscReal *z)
+{
+  SnapModel          m = st->m;
+  const PetscReal    b = PetscCbrtReal(32.0 * m->scene.dgamma * m->scene.R0 * m->scene.R0 / (PETSC_PI * st->E));
+  const PetscScalar *xa, *ha;
+  PetscScalar       *ua, mean;
+  PetscReal          hb = 0.5 * b * b / m->scene.R0;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(m->x, &xa));
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  PetscCall(VecGetArray(u, &ua));
+  for (PetscInt i = 0; i < m->nlocal; i++) ua[i] = (PetscAbsReal(xa[i]) < b) ? ha[i] - hb : 0.0;
+  PetscCall(VecRestoreArray(u, &ua));
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecRestoreArrayRead(m->x, &xa));
+  PetscCall(VecSum(u, &mean));
+  PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
+  *z = -hb - PetscRealPart(mean) / (PetscReal)m->N;
+  PetscFunctionReturn(0);
+}
+
+/* Whether the tip has the line-contact JKR state as a start */
+static PetscBool JKRStart(SnapStatic st) { return (st->m->geo->dim == 1 && !strcmp(st->m->geo->type, "cylinder")) ? PETSC_TRUE : PETSC_FALSE; }
+
+/* -static_forcefree load (include/snapoff/static.h). ok false: no minimum
+ * found under load control (u, z0 then undefined). */
+static PetscErrorCode ForceFreeLoadControl(SnapStatic st, Vec u, PetscReal *z0, PetscBool *ok)
+{
+  PetscReal   z;
+  PetscScalar mean;
+
+  PetscFunctionBegin;
+  if (JKRStart(st) && !st->p.ff_conforming) {
+    /* the continuum JKR state at F = 0: b0^3 = 32 dgamma R0^2/(pi E), only the cohesive zones to relax */
+    PetscCall(JKRGuess(st, PetscCbrtReal(32.0 * st->m->scene.dgamma * st->m->scene.R0 * st->m->scene.R0 / (PETSC_PI * st->E)), u, &z));
+  } else PetscCall(ForceFreeGuess(st, u, &z));
+  PetscCall(VecShift(u, -z)); /* w = u - z */
+  st->lc = PETSC_TRUE;
+  PetscCall(SnapContactSetUnprojected(st->ct, PETSC_TRUE));
+  PetscCall(SnapStaticSolve(st, 0.0, u, ok));
+  PetscCall(SnapContactSetUnprojected(st->ct, PETSC_FALSE));
+  st->lc = PETSC_FALSE;
+  if (!*ok) PetscFunctionReturn(0);
+  PetscCall(VecSum(u, &mean));
+  z = -PetscRealPart(mean) / (PetscReal)st->m->N;
+  PetscCall(VecShift(u, z)); /* u = w + z, mean free */
+  /* the same state under displacement control at z: polish to that
+   * residual (the mean row aside, the two residuals are the same) */
+  PetscCall(SnapStaticSolve(st, z, u, ok));
+  *z0 = z;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ForceFreeBracket(SnapStatic st, Vec u, PetscReal *z0);
+
 static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
+{
+  PetscBool ok   = PETSC_FALSE;
+  PetscBool load = st->p.forcefree == SNAP_STATIC_FORCEFREE_LOAD ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBegin;
+  if (st->p.forcefree == SNAP_STATIC_FORCEFREE_AUTO) load = JKRStart(st);
+  if (load) {
+    PetscCall(ForceFreeLoadControl(st, u, z0, &ok));
+    if (ok) PetscFunctionReturn(0);
+    PetscCall(PetscInfo(NULL, "force-free state: no minimum under load control, falling back to the bracket in z\n"));
+  }
+  PetscCall(ForceFreeBracket(st, u, z0));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ForceFreeBracket(SnapStatic st, Vec u, PetscReal *z0)
 {
   SnapModel m = st->m;
   PetscReal z = 0, F, Fscale, Fb, bb;
@@ -521,27 +654,7 @@ static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
   PetscFunctionBegin;
   PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bb));
   Fscale = Fb;
-  /* First contact. Starting from a flat surface, the contact would zip open
-   * one grid point (one lattice snap) at a time; instead start from the
-   * surface conforming to the tip, u = h, over the continuum zero-load contact
-   * half-width b with F(b) = 0: b^3 = 32 dgamma R0^2/(pi E) (spec section 7's
-   * F(b)), the rest flat, mean removed; the solve then only adjusts the edges. */
-  {
-    const PetscReal    b = PetscCbrtReal(32.0 * m->scene.dgamma * m->scene.R0 * m->scene.R0 / (PETSC_PI * st->E));
-    const PetscScalar *xa, *ha;
-    PetscScalar       *ua, mean;
-    PetscReal          hb = 0.5 * b * b / m->scene.R0;
-    PetscCall(VecGetArrayRead(m->x, &xa));
-    PetscCall(VecGetArrayRead(m->h, &ha));
-    PetscCall(VecGetArray(u, &ua));
-    for (PetscInt i = 0; i < m->nlocal; i++) ua[i] = (PetscAbsReal(xa[i]) < b) ? ha[i] - hb : 0.0;
-    PetscCall(VecRestoreArray(u, &ua));
-    PetscCall(VecRestoreArrayRead(m->h, &ha));
-    PetscCall(VecRestoreArrayRead(m->x, &xa));
-    PetscCall(VecSum(u, &mean));
-    PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
-    z = -hb - PetscRealPart(mean) / (PetscReal)m->N;
-  }
+  PetscCall(ForceFreeGuess(st, u, &z));
   PetscCall(SnapStaticSolve(st, z, u, &ok));
   PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no adhesive contact found at z = %g", (double)z);
   PetscCall(SnapModelForce(m, z, u, &F));
@@ -637,20 +750,17 @@ static PetscReal CellIntInvSqrt(PetscReal b, PetscReal x) /* int_0^x dt / sqrt(b
   return PetscAsinReal(x / b);
 }
 
-PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscReal *z_start, PetscReal *b_start, PetscReal *F_start, PetscBool *ok)
+/* The continuum JKR state of half-width b as a surface field u (mean free)
+ * and height z: see the comment above. Line contact of a parabolic tip. */
+static PetscErrorCode JKRGuess(SnapStatic st, PetscReal b, Vec u, PetscReal *zout)
 {
   SnapModel          m = st->m;
   const PetscReal    E = st->E, R = m->scene.R0, dx = m->scene.dx;
-  PetscReal          Fb, bc, b, PF, z;
+  const PetscReal    PF = PetscSqrtReal(2.0 * PETSC_PI * E * b * m->scene.dgamma);
   const PetscScalar *xa, *ha;
   PetscScalar       *sa, *ma, *ua, mean, zsum, cnt;
-  SnapObservables    o;
-  PetscBool          conv;
 
   PetscFunctionBegin;
-  PetscCall(m->geo->ops.pulloff_theory(m->geo, E, m->scene.dgamma, &Fb, &bc));
-  b  = s * bc;
-  PF = PetscSqrtReal(2.0 * PETSC_PI * E * b * m->scene.dgamma);
   /* surface stress (tensile positive) = -p, cell averages */
   PetscCall(VecGetArrayRead(m->x, &xa));
   PetscCall(VecGetArray(st->tmp, &sa));
@@ -681,7 +791,20 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
   PetscCall(VecRestoreArrayRead(m->h, &ha));
   PetscCall(VecSum(st->tmp, &zsum));
   PetscCall(VecSum(st->mask, &cnt));
-  z = PetscRealPart(zsum) / PetscRealPart(cnt);
+  *zout = PetscRealPart(zsum) / PetscRealPart(cnt);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscReal *z_start, PetscReal *b_start, PetscReal *F_start, PetscBool *ok)
+{
+  SnapModel       m = st->m;
+  PetscReal       Fb, bc, z;
+  SnapObservables o;
+  PetscBool       conv;
+
+  PetscFunctionBegin;
+  PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bc));
+  PetscCall(JKRGuess(st, s * bc, u, &z));
   PetscCall(SnapStaticSolve(st, z, u, &conv));
   PetscCheck(conv, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at the near-maximum start z = %g", (double)z);
   PetscCall(SnapModelObserve(m, z, u, &o));

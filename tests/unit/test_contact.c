@@ -20,6 +20,11 @@
  *    fourier (counted as a fallback) and P^-1 is then fourier's exactly.
  * 4. The interface residual is -P V'(g): mean zero, and equal to
  *    -(V' - <V'>) evaluated pointwise from the cohesive law.
+ * 5. The unprojected form F_a + C (the load-controlled force-free problem,
+ *    SnapContactSetUnprojected): woodbury is its exact inverse (1e-9, one
+ *    GMRES iteration); the nystrom SPD surrogate (default eps and rank cap)
+ *    is positive definite: preconditioned CG on the surrogate converges
+ *    without an indefinite-preconditioner breakdown, projected and not.
  * Runs on 1 and 2 ranks (the zone solve is replicated). */
 #include <snapoff/contact.h>
 #include <petscksp.h>
@@ -28,8 +33,35 @@
 typedef struct {
   SnapContact ct;
   PetscReal  *a;
-  PetscBool   spd;
+  PetscBool   spd, unproj;
+  SnapModel   m;
 } Op;
+
+/* A_s v = F_a v + P C_+ P v (C_+ = max(V'', 0)), or F_a v + C_+ v unprojected: built pointwise here */
+static PetscErrorCode SurrogateMult(SnapModel m, Op *op, Vec v, Vec Av)
+{
+  Vec         Pv, cp;
+  PetscScalar s, *ca;
+
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(v, &Pv));
+  PetscCall(VecDuplicate(v, &cp));
+  PetscCall(SnapSpectralApply(m->sp, op->a, v, Av));
+  PetscCall(VecCopy(v, Pv));
+  PetscCall(VecSum(v, &s));
+  if (!op->unproj) PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
+  PetscCall(VecCopy(m->c, cp));
+  PetscCall(VecGetArray(cp, &ca));
+  for (PetscInt i = 0; i < m->nlocal; i++) ca[i] = PetscMax(PetscRealPart(ca[i]), 0.0);
+  PetscCall(VecRestoreArray(cp, &ca));
+  PetscCall(VecPointwiseMult(Pv, cp, Pv));
+  PetscCall(VecSum(Pv, &s));
+  if (!op->unproj) PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
+  PetscCall(VecAXPY(Av, 1.0, Pv));
+  PetscCall(VecDestroy(&Pv));
+  PetscCall(VecDestroy(&cp));
+  PetscFunctionReturn(0);
+}
 
 /* y = A v (exact operator) or A_s v = F_a v + P C_+ P v (surrogate) */
 static PetscErrorCode OpMult(Mat A, Vec v, Vec y)
@@ -38,7 +70,12 @@ static PetscErrorCode OpMult(Mat A, Vec v, Vec y)
 
   PetscFunctionBegin;
   PetscCall(MatShellGetContext(A, &op));
+  if (op->spd) {
+    PetscCall(SurrogateMult(op->m, op, v, y));
+    PetscFunctionReturn(0);
+  }
   PetscCall(SnapContactApply(op->ct, op->a, v, y));
+  if (op->unproj) PetscCall(SnapContactCurvatureMeanAdd(op->ct, v, y));
   PetscFunctionReturn(0);
 }
 
@@ -70,8 +107,9 @@ static PetscErrorCode ContactState(SnapModel m, PetscReal depth, Vec u, PetscRea
   PetscFunctionReturn(0);
 }
 
-/* GMRES iterations to rtol 1e-10 on A x = b with the contact preconditioner */
-static PetscErrorCode KrylovIts(SnapModel m, Op *op, Vec b, PetscInt *its)
+/* GMRES (CG for the surrogate) iterations to rtol 1e-10 on A x = b with the
+ * contact preconditioner; 100000 if it did not converge (reason: why) */
+static PetscErrorCode KrylovItsReason(SnapModel m, Op *op, Vec b, PetscInt *its, KSPConvergedReason *why)
 {
   Mat                A;
   KSP                ksp;
@@ -84,8 +122,11 @@ static PetscErrorCode KrylovIts(SnapModel m, Op *op, Vec b, PetscInt *its)
   PetscCall(MatShellSetOperation(A, MATOP_MULT, (void (*)(void))OpMult));
   PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
   PetscCall(KSPSetOperators(ksp, A, A));
-  PetscCall(KSPSetType(ksp, KSPGMRES));
-  PetscCall(KSPGMRESSetRestart(ksp, 300));
+  if (op->spd) PetscCall(KSPSetType(ksp, KSPCG));
+  else {
+    PetscCall(KSPSetType(ksp, KSPGMRES));
+    PetscCall(KSPGMRESSetRestart(ksp, 300));
+  }
   PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-300, PETSC_DEFAULT, 300));
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCSHELL));
@@ -96,9 +137,17 @@ static PetscErrorCode KrylovIts(SnapModel m, Op *op, Vec b, PetscInt *its)
   PetscCall(KSPGetConvergedReason(ksp, &reason));
   PetscCall(KSPGetIterationNumber(ksp, its));
   if (reason <= 0) *its = 100000;
+  if (why) *why = reason;
   PetscCall(VecDestroy(&x));
   PetscCall(KSPDestroy(&ksp));
   PetscCall(MatDestroy(&A));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode KrylovIts(SnapModel m, Op *op, Vec b, PetscInt *its)
+{
+  PetscFunctionBegin;
+  PetscCall(KrylovItsReason(m, op, b, its, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -111,26 +160,11 @@ static PetscErrorCode InverseDefect(SnapModel m, Op *op, Vec v, PetscReal *rel)
   PetscFunctionBegin;
   PetscCall(VecDuplicate(v, &Av));
   PetscCall(VecDuplicate(v, &PAv));
-  if (op->spd) { /* A_s v = F_a v + P C_+ P v, C_+ = max(V'', 0): built pointwise here */
-    Vec         Pv, cp;
-    PetscScalar s, *ca;
-    PetscCall(VecDuplicate(v, &Pv));
-    PetscCall(VecDuplicate(v, &cp));
-    PetscCall(SnapSpectralApply(m->sp, op->a, v, Av));
-    PetscCall(VecCopy(v, Pv));
-    PetscCall(VecSum(v, &s));
-    PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
-    PetscCall(VecCopy(m->c, cp));
-    PetscCall(VecGetArray(cp, &ca));
-    for (PetscInt i = 0; i < m->nlocal; i++) ca[i] = PetscMax(PetscRealPart(ca[i]), 0.0);
-    PetscCall(VecRestoreArray(cp, &ca));
-    PetscCall(VecPointwiseMult(Pv, cp, Pv));
-    PetscCall(VecSum(Pv, &s));
-    PetscCall(VecShift(Pv, -PetscRealPart(s) / (PetscReal)m->N));
-    PetscCall(VecAXPY(Av, 1.0, Pv));
-    PetscCall(VecDestroy(&Pv));
-    PetscCall(VecDestroy(&cp));
-  } else PetscCall(SnapContactApply(op->ct, op->a, v, Av));
+  if (op->spd) PetscCall(SurrogateMult(m, op, v, Av));
+  else {
+    PetscCall(SnapContactApply(op->ct, op->a, v, Av));
+    if (op->unproj) PetscCall(SnapContactCurvatureMeanAdd(op->ct, v, Av));
+  }
   PetscCall(SnapContactPCApply(op->ct, Av, PAv));
   PetscCall(VecAXPY(PAv, -1.0, v));
   PetscCall(VecNorm(v, NORM_2, &nv));
@@ -184,7 +218,9 @@ static PetscErrorCode TestDim(PetscInt dim)
   PetscCall(SnapContactCreate(m, &op.ct));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
   PetscCall(PetscMalloc1(nm, &op.a));
-  op.spd = PETSC_FALSE;
+  op.spd    = PETSC_FALSE;
+  op.unproj = PETSC_FALSE;
+  op.m      = m;
   PetscCall(SnapModelCreateVec(m, &u));
   PetscCall(VecDuplicate(u, &v));
   PetscCall(VecDuplicate(u, &w));
@@ -335,6 +371,40 @@ static PetscErrorCode TestDim(PetscInt dim)
     SNAP_CHECK(rel <= 1e-14 * m->czm->sigma_c, "%dD interface residual = -(V' - <V'>): max diff %.3g", (int)dim, (double)rel);
     PetscCall(VecDestroy(&g));
   }
+  /* 5. unprojected form F_a + C; SPD surrogates under CG, with the rank cut
+   * to 4 so that the Nystrom residual G - G~ is large (without its bound the
+   * surrogate is then indefinite: CG breaks down, checked by hand) */
+  PetscCall(SnapContactDestroy(&op.ct));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "4"));
+  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
+  PetscCall(ContactState(m, depth, u, &z));
+  PetscCall(SnapContactLinearise(op.ct, z, u));
+  PetscCall(SnapModelStiffnessMultiplier(m, 1.0, 0.0, op.a)); /* a(0) = k0: the stand-in for the missing mean-mode stiffness */
+  PetscCall(SnapContactSetUnprojected(op.ct, PETSC_TRUE));
+  op.unproj = PETSC_TRUE;
+  PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(InverseDefect(m, &op, v, &rel));
+  SNAP_CHECK(rel <= 1e-9, "%dD woodbury, unprojected form: ||P^-1 A v - v||/||v|| = %.3g", (int)dim, (double)rel);
+  PetscCall(KrylovIts(m, &op, v, &its));
+  SNAP_CHECK(its == 1, "%dD woodbury, unprojected form: GMRES iterations %d (expected 1)", (int)dim, (int)its);
+  for (PetscInt up = 0; up < 2; up++) {
+    KSPConvergedReason why;
+    PetscCall(SnapContactSetUnprojected(op.ct, up ? PETSC_TRUE : PETSC_FALSE));
+    op.unproj = up ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(SnapContactSetSPDPCType(op.ct, "nystrom"));
+    PetscCall(SnapContactPCSetUpSPD(op.ct, op.a));
+    op.spd = PETSC_TRUE;
+    PetscCall(KrylovItsReason(m, &op, v, &its, &why));
+    SNAP_CHECK(why > 0, "%dD nystrom SPD surrogate (%s): CG %s after %d iterations", (int)dim, up ? "unprojected" : "projected",
+               KSPConvergedReasons[why], (int)its);
+    PetscCall(
+        PetscPrintf(PETSC_COMM_WORLD, "%dD nystrom SPD surrogate (%s): CG iterations %d\n", (int)dim, up ? "unprojected" : "projected", (int)its));
+    op.spd = PETSC_FALSE;
+  }
+  PetscCall(SnapContactSetUnprojected(op.ct, PETSC_FALSE));
+  op.unproj = PETSC_FALSE;
   PetscCall(PetscRandomDestroy(&rnd));
   PetscCall(VecDestroy(&u));
   PetscCall(VecDestroy(&v));
