@@ -13,9 +13,28 @@ hand). Every option can also be given in an options file
 (`-options_file FILE`, one `-option value` per line, `#` comments); command-line
 options override the file. Units are in brackets: stress in E0*, time in tau,
 length in R0 (spec section 1). Each line reads `-option <default : current>:
-meaning [unit]`. PETSc's own options (`-log_view`, `-options_left`, and the
-`-static_snes_*`, `-static_ksp_*`, `-static_tao_*`, `-ts_*`, `-snes_*`,
-`-ksp_*` families of the solvers) also apply; `snapoff -help` lists them all.
+meaning [unit]`. Each component configures itself: the scene, the
+geometry (`-geometry`; its types have no options of their own today), the
+cohesive law (`-czm`: `-dgamma`, `-gc`, `-gc_lattice_rule`), the rheology
+(`-rheology`; `prony` has `-prony_E`, `-prony_tau`), the integrators
+(`-integrator`: `-ida_*`, `-tsi_*`, `-gfmd_*`) and the modes each have their own
+block below.
+
+PETSc's own options of the solvers a mode creates are left out below; `snapoff
+-help -mode M` lists them with their current values (the solver objects are
+created with their prefixes and destroyed without a solve):
+
+| `-help` with | solver | options |
+|---|---|---|
+| `-mode static` | Newton (SNES newtonls, KSP gmres, PC shell) | `-static_snes_*`, `-static_ksp_*`, `-static_pc_*` |
+| `-mode static` | trust-region snaps (TAO ntr; KSP stcg, PC shell) | `-static_tao_*`, `-static_tao_ksp_*`, `-static_tao_pc_*` |
+| `-mode pull` | the static solver for the force-free state | as `-mode static` |
+| `-mode pull` | initial rate with `-reg_eta 0` (KSP gmres) | `-dae_ic_ksp_*`, `-dae_ic_pc_*` |
+| `-mode pull -integrator ts` | TS bdf, TSAdapt basic, SNES newtonls, KSP gmres | `-ts_*`, `-ts_adapt_*`, `-snes_*`, `-ksp_*`, `-pc_*` |
+| `-mode pull -integrator ida` or `gfmd` | none (SUNDIALS, explicit) | only `-ida_*`, `-gfmd_*` below |
+| `-mode theory` | none | |
+
+PETSc's general options (`-log_view`, `-options_left`, ...) apply as always.
 An option that no component of the run reads (a misspelling, or an option of
 another mode or integrator) stops the run before it starts, with one line
 naming it and the nearest known option; `-snapoff_allow_unused` lets it
@@ -23,5 +42,5 @@ through. Every number must be finite (docs/robustness.md, section 4).
 
 ```
 HDR
-"$exe" -help 2>&1 | sed -n '/^snapoff scene/,$p' | grep -v -E '^\s*-(ts|snes|ksp|pc|static_snes|static_ksp|static_pc|static_tao|dae_ic|mat|vec|tao|log|options|viewer|draw)_' | awk '/^----------/ {print ""; next} {print}'
+"$exe" -help 2>&1 | sed -n '/^snapoff scene/,/^==== PETSc solvers of -mode/p' | grep -v '^==== PETSc solvers' | awk '/^----------/ {print ""; next} {print}' | sed -e :a -e '/^\n*$/{$d;N;ba' -e '}'
 echo '```'

@@ -195,16 +195,8 @@ PetscErrorCode SnapOptionsCheckValues(MPI_Comm comm)
 static NameList *HelpNames = NULL;
 static NameList  Known     = {NULL, 0, 0};
 
-static PetscErrorCode CollectHelp(MPI_Comm comm, const char format[], ...)
+static PetscErrorCode CollectHelpLines(char *buf)
 {
-  char    buf[8192];
-  va_list ap;
-
-  (void)comm;
-  va_start(ap, format);
-  vsnprintf(buf, sizeof(buf), format, ap);
-  va_end(ap);
-  if (!HelpNames) return 0;
   for (char *line = buf; line && *line;) {
     char *next = strchr(line, '\n'), *s = line;
     if (next) *next++ = 0;
@@ -217,6 +209,32 @@ static PetscErrorCode CollectHelp(MPI_Comm comm, const char format[], ...)
     line = next;
   }
   return 0;
+}
+
+static PetscErrorCode CollectHelp(MPI_Comm comm, const char format[], ...)
+{
+  char    buf[8192];
+  va_list ap;
+
+  (void)comm;
+  va_start(ap, format);
+  vsnprintf(buf, sizeof(buf), format, ap);
+  va_end(ap);
+  if (!HelpNames) return 0;
+  return CollectHelpLines(buf);
+}
+
+/* PETSc prints the "-X_type <now ...>" line of a solver's type list with
+ * PetscFPrintf(stdout), not PetscHelpPrintf: during the walk, stdout goes
+ * here too (other streams pass through). */
+static PetscErrorCode (*SavedVFPrintf)(FILE *, const char[], va_list) = NULL;
+static PetscErrorCode CollectVFPrintf(FILE *fd, const char format[], va_list ap)
+{
+  char buf[8192];
+
+  if (fd != stdout || !HelpNames) return SavedVFPrintf(fd, format, ap);
+  vsnprintf(buf, sizeof(buf), format, ap);
+  return CollectHelpLines(buf);
 }
 
 PetscErrorCode SnapOptionsCollectKnown(MPI_Comm comm)
@@ -234,9 +252,12 @@ PetscErrorCode SnapOptionsCollectKnown(MPI_Comm comm)
   PetscCall(PetscOptionsSetValue(NULL, "-help", NULL));
   HelpNames       = &Known;
   PetscHelpPrintf = CollectHelp;
+  SavedVFPrintf   = PetscVFPrintf;
+  PetscVFPrintf   = CollectVFPrintf;
   /* its errors (a bad value) only shorten the list: the run proper reports them */
   ierr = SnapSceneFromOptions(comm, &tmp);
   if (!ierr) ierr = SnapAllOptionsHelp(&tmp);
+  PetscVFPrintf   = SavedVFPrintf;
   PetscHelpPrintf = save;
   HelpNames       = NULL;
   PetscCall(PetscOptionsClearValue(NULL, "-help"));

@@ -11,8 +11,6 @@
 #include <string.h>
 #include <sys/stat.h>
 
-PetscReal SnapSceneSigmaC(const SnapScene *s) { return PETSC_PI * s->dgamma / (2.0 * s->gc); }
-
 PetscErrorCode SnapCheckWritable(const char *option, const char *path)
 {
   char        dir[PETSC_MAX_PATH_LEN], probe[PETSC_MAX_PATH_LEN + 64], *d;
@@ -59,14 +57,10 @@ static PetscErrorCode CheckFinite(MPI_Comm comm, const char *option, PetscReal v
   PetscFunctionReturn(0);
 }
 
-/* Lattice rule of spec section 1: max V'' = one tenth of the largest relaxed
- * elastic stiffness, gc = sqrt(10 pi dgamma dx / E0*). */
-static PetscReal LatticeRuleGc(PetscReal dgamma, PetscReal dx, PetscReal E0) { return PetscSqrtReal(10.0 * PETSC_PI * dgamma * dx / E0); }
-
 /* The cell must hold the initial contact with room. The largest contact of a
  * run is the first one, the relaxed force-free state; its continuum size at
- * E0* is the zero-load JKR half-width (cylinder: a_0 = 16^(1/3) b_c, the root
- * of F(b) = 0 in geometry/cylinder.c) or radius (sphere: a_0 = 4^(1/3) a_c).
+ * E0* is the zero-load JKR half-width or radius that the geometry reports
+ * (ops.zeroload_theory; cylinder: a_0 = 16^(1/3) b_c, sphere: a_0 = 4^(1/3) a_c).
  * "Room": the free surface between the contact and its periodic image,
  * L - 2 a_0, is at least a_0, i.e. L >= 3 a_0. With less, the images of the
  * indenter interact through the periodic elastic field and the contact may
@@ -76,14 +70,13 @@ static PetscReal LatticeRuleGc(PetscReal dgamma, PetscReal dx, PetscReal E0) { r
 PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *s)
 {
   SnapGeometry geo;
-  PetscReal    Fp, b, a0;
+  PetscReal    a0;
   PetscInt     dim;
 
   PetscFunctionBegin;
   PetscCall(SnapGeometryCreate(s->geometry, s->R0, &geo));
-  PetscCall(geo->ops.pulloff_theory(geo, s->E0, s->dgamma, &Fp, &b));
+  PetscCall(geo->ops.zeroload_theory(geo, s->E0, s->dgamma, &a0));
   dim = geo->dim;
-  a0  = (dim == 1 ? PetscCbrtReal(16.0) : PetscCbrtReal(4.0)) * b;
   PetscCall(SnapGeometryDestroy(&geo));
   PetscCheck(3.0 * a0 <= s->L, comm, PETSC_ERR_USER,
              "option %s: the cell L = %g is too small for the contact of -R0 %g, -dgamma %g, -E0 %g: its zero-load %s a_0 = %g needs L >= 3 a_0 = %g "
@@ -95,20 +88,19 @@ PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *s)
 
 PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
 {
-  PetscBool set, setL, setgc, gcrule = PETSC_FALSE;
-  char      types[512];
-  PetscReal ratio;
+  PetscBool     set, setL;
+  char          types[512];
+  PetscReal     ratio;
+  SnapCZMParams cp;
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(s, sizeof(*s)));
-  s->R0     = 1.0;
-  s->dx     = 1.0 / 1024.0;
-  s->E0     = 1.0;
-  s->E1     = 100.0;
-  s->tau    = 1.0;
-  s->dgamma = 0.01;
-  s->gc     = 0.0175156;
-  s->vp     = 0.1;
+  s->R0  = 1.0;
+  s->dx  = 1.0 / 1024.0;
+  s->E0  = 1.0;
+  s->E1  = 100.0;
+  s->tau = 1.0;
+  s->vp  = 0.1;
   PetscCall(PetscStrncpy(s->geometry, "cylinder", sizeof(s->geometry)));
   PetscCall(PetscStrncpy(s->czm, "wang", sizeof(s->czm)));
   PetscCall(PetscStrncpy(s->rheology, "sls_maxwell", sizeof(s->rheology)));
@@ -123,11 +115,6 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCall(PetscOptionsReal("-E0", "Relaxed (low-frequency) contact modulus E0* = E0/(1-nu^2) [stress]", NULL, s->E0, &s->E0, NULL));
   PetscCall(PetscOptionsReal("-E1", "Instantaneous (high-frequency) contact modulus [stress]; E1 >= E0", NULL, s->E1, &s->E1, NULL));
   PetscCall(PetscOptionsReal("-tau", "Creep (retardation) time of the Kelvin form [time]", NULL, s->tau, &s->tau, NULL));
-  PetscCall(PetscOptionsReal("-dgamma", "Interfacial energy (work of adhesion) [stress*length]", NULL, s->dgamma, &s->dgamma, NULL));
-  PetscCall(PetscOptionsReal("-gc", "Range of the cohesive law [length]; held fixed when -dx changes unless -gc_lattice_rule", NULL, s->gc, &s->gc,
-                             &setgc));
-  PetscCall(PetscOptionsBool("-gc_lattice_rule", "Set gc = sqrt(10 pi dgamma dx/E0*) (max V'' = 1/10 of the largest elastic stiffness)", NULL, gcrule,
-                             &gcrule, NULL));
   PetscCall(PetscOptionsReal("-vp", "Pull-off velocity of the indenter [length/time]", NULL, s->vp, &s->vp, NULL));
   PetscCall(SnapGeometryTypes(types, sizeof(types)));
   PetscCall(PetscOptionsString("-geometry", "Indenter geometry", types, s->geometry, s->geometry, sizeof(s->geometry), NULL));
@@ -150,8 +137,8 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
 
   /* ---- validation: one line naming the option, the value and what is allowed */
   {
-    const char     *names[]  = {"-R0", "-L", "-dx", "-E0", "-E1", "-tau", "-dgamma", "-gc", "-vp"};
-    const PetscReal values[] = {s->R0, s->L, s->dx, s->E0, s->E1, s->tau, s->dgamma, s->gc, s->vp};
+    const char     *names[]  = {"-R0", "-L", "-dx", "-E0", "-E1", "-tau", "-vp"};
+    const PetscReal values[] = {s->R0, s->L, s->dx, s->E0, s->E1, s->tau, s->vp};
     for (size_t k = 0; k < sizeof(values) / sizeof(values[0]); k++) PetscCall(CheckFinite(comm, names[k], values[k]));
   }
   PetscCheck(s->R0 > 0, comm, PETSC_ERR_USER, "option -R0: value %g is not allowed; the tip radius must be > 0", (double)s->R0);
@@ -168,10 +155,9 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   s->N = (PetscInt)PetscFloorReal(ratio + 0.5);
   PetscCheck(s->N >= 8 && s->N % 2 == 0, comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points; it must be even and >= 8", s->N);
   {
-    SnapGeometry geo;
-    PetscCall(SnapGeometryCreate(s->geometry, s->R0, &geo));
-    s->dim = geo->dim;
-    PetscCall(SnapGeometryDestroy(&geo));
+    SnapGeometryCaps caps;
+    PetscCall(SnapGeometryGetCaps(s->geometry, &caps));
+    s->dim = caps.dim;
   }
   PetscCheck(s->N <= (1 << 26), comm, PETSC_ERR_USER, "option -L: L/dx = %" PetscInt_FMT " grid points is more than the allowed 2^26", s->N);
   PetscCheck(s->dim == 1 || s->N <= (1 << 13), comm, PETSC_ERR_USER,
@@ -183,10 +169,10 @@ PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *s)
   PetscCheck(s->E1 >= s->E0, comm, PETSC_ERR_USER, "option -E1: value %g is not allowed; the instantaneous modulus must be >= E0 = %g", (double)s->E1,
              (double)s->E0);
   PetscCheck(s->tau > 0, comm, PETSC_ERR_USER, "option -tau: value %g is not allowed; the creep time must be > 0", (double)s->tau);
-  PetscCheck(s->dgamma > 0, comm, PETSC_ERR_USER, "option -dgamma: value %g is not allowed; the work of adhesion must be > 0", (double)s->dgamma);
-  PetscCheck(!(gcrule && setgc), comm, PETSC_ERR_USER, "option -gc: given together with -gc_lattice_rule; use one of them");
-  if (gcrule) s->gc = LatticeRuleGc(s->dgamma, s->dx, s->E0);
-  PetscCheck(s->gc > 0, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; the range of the cohesive law must be > 0", (double)s->gc);
+  /* the cohesive law reads and checks its own parameters (src/czm/registry.c) */
+  PetscCall(SnapCZMParamsFromOptions(comm, s->czm, s->dx, s->E0, &cp));
+  s->dgamma = cp.dgamma;
+  s->gc     = cp.gc;
   PetscCheck(s->vp > 0, comm, PETSC_ERR_USER, "option -vp: value %g is not allowed; the pull-off velocity must be > 0", (double)s->vp);
   PetscCheck(s->gc < 0.5 * s->L, comm, PETSC_ERR_USER, "option -gc: value %g is not allowed; it must be well below the cell length L = %g",
              (double)s->gc, (double)s->L);

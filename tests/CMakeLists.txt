@@ -86,6 +86,7 @@ snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, ga
 snapoff_unit_test(test_spectral2d)        # 2-D operator (sphere) on single modes cos/sin(q.r): sigma = |q| E/2 u; sphere grid, h, total force
 snapoff_unit_test(test_spectral2d NP 2)   # the same on 2 ranks
 snapoff_unit_test(test_rheology)   # complex/effective moduli against the spec's closed form
+snapoff_unit_test(test_contract)   # issue 13 item 5: every registered czm, rheology, geometry, integrator keeps its header's contract
 
 # ---------------------------------------------------------------- integration tests
 snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, one stderr line, no files touched

@@ -48,6 +48,8 @@ typedef struct {
 /* eta < 0 is not allowed; z(t) = z0 + vp t. */
 PetscErrorCode SnapDAECreate(SnapModel model, PetscReal z0, PetscReal vp, PetscReal eta, SnapDAE *dae);
 PetscErrorCode SnapDAEDestroy(SnapDAE *dae);
+/* -help: lists the options of the -dae_ic_ KSP (SnapDAEInitialState with -reg_eta 0). */
+PetscErrorCode SnapDAESolverOptionsHelp(MPI_Comm comm);
 /* A zeroed state Vec of the block layout. */
 PetscErrorCode SnapDAECreateState(SnapDAE dae, Vec *Y);
 PetscInt       SnapDAENumInternal(SnapDAE dae); /* m */

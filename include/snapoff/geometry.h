@@ -15,6 +15,9 @@ typedef struct {
    * per unit length for dim = 1, total for dim = 2; half_width: the contact
    * half-width (dim 1) or radius (dim 2) at pull-off. */
   PetscErrorCode (*pulloff_theory)(SnapGeometry geo, PetscReal Estar, PetscReal dgamma, PetscReal *Fp, PetscReal *half_width);
+  /* Continuum (JKR, short-range) contact half-width (dim 1) or radius
+   * (dim 2) at zero load: the size of the force-free contact [length]. */
+  PetscErrorCode (*zeroload_theory)(SnapGeometry geo, PetscReal Estar, PetscReal dgamma, PetscReal *a0);
   PetscErrorCode (*destroy)(SnapGeometry geo);
 } SnapGeometryOps;
 
@@ -23,14 +26,28 @@ struct _p_SnapGeometry {
   SnapGeometryOps ops;
   PetscInt        dim; /* interface dimension: 1 for line contacts, 2 for the sphere */
   PetscReal       R0;  /* radius of curvature [length] */
-  void           *data;
+  /* capabilities (asked by the modes, never the type name) */
+  PetscBool line_jkr_state; /* h = x^2/(2 R0) in 1-D: the line-contact JKR state (-static_start near_max) applies */
+  void     *data;
 };
+
+/* What a type offers, without building more than the geometry itself. */
+typedef struct {
+  PetscInt  dim;
+  PetscBool line_jkr_state;
+} SnapGeometryCaps;
 
 PetscErrorCode SnapGeometryRegisterAll(void);
 PetscErrorCode SnapGeometryRegister(const char name[], PetscErrorCode (*create)(SnapGeometry));
 PetscErrorCode SnapGeometryCreate(const char type[], PetscReal R0, SnapGeometry *geo);
 PetscErrorCode SnapGeometryDestroy(SnapGeometry *geo);
 PetscErrorCode SnapGeometryTypes(char *buf, size_t len);
+PetscErrorCode SnapGeometryGetCaps(const char type[], SnapGeometryCaps *caps);
+/* A type's own options block (read by its constructor; -help walks them all,
+ * SnapGeometryOptionsHelp). Today's types, cylinder and sphere, have none:
+ * their only parameter is the scene's -R0. */
+PetscErrorCode SnapGeometryRegisterOptions(const char name[], PetscErrorCode (*options)(MPI_Comm));
+PetscErrorCode SnapGeometryOptionsHelp(MPI_Comm comm);
 
 PetscErrorCode SnapGeometryCreate_Cylinder(SnapGeometry);
 PetscErrorCode SnapGeometryCreate_Sphere(SnapGeometry);

@@ -42,14 +42,26 @@ typedef struct {
   PetscErrorCode (*interpolate)(SnapIntegrator, PetscReal t, PetscInt k, Vec out);
   PetscErrorCode (*getstats)(SnapIntegrator, SnapIntegratorStats *);
   PetscErrorCode (*destroy)(SnapIntegrator);
+  /* -help: create the PETSc solver objects the integrator would use, with
+   * their prefixes, and call their SetFromOptions so that PETSc lists their
+   * options; NULL if it uses none (ida: SUNDIALS; gfmd: explicit) */
+  PetscErrorCode (*solver_help)(SnapIntegrator);
 } SnapIntegratorOps;
 
+/* What a type offers (set by its constructor; asked, never the type name). */
+typedef struct {
+  PetscBool adaptive;      /* step size chosen by a local error test (else a fixed -X_dt) */
+  PetscInt  max_internal;  /* most internal variables of the rheology it integrates; -1: any */
+  PetscBool petsc_solvers; /* uses PETSc solver objects (then ops.solver_help lists their options) */
+} SnapIntegratorCaps;
+
 struct _p_SnapIntegrator {
-  char              type[64];
-  SnapIntegratorOps ops;
-  SnapDAE           dae;
-  PetscReal         rtol; /* relative tolerance in use (for the summary) */
-  void             *data;
+  char               type[64];
+  SnapIntegratorOps  ops;
+  SnapDAE            dae;
+  PetscReal          rtol; /* relative tolerance in use (for the summary) */
+  SnapIntegratorCaps caps;
+  void              *data;
 };
 
 PetscErrorCode SnapIntegratorRegisterAll(void);
@@ -64,6 +76,8 @@ PetscErrorCode SnapIntegratorGetStats(SnapIntegrator intg, SnapIntegratorStats *
 PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *intg);
 /* Reads the option blocks of every registered integrator (for -help). */
 PetscErrorCode SnapIntegratorOptionsHelp(void);
+/* -help of a run with -integrator type: the PETSc solver options it uses. */
+PetscErrorCode SnapIntegratorSolverHelp(const char type[]);
 
 /* Implementations */
 PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator);

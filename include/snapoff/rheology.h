@@ -28,7 +28,23 @@ struct _p_SnapRheology {
   PetscReal b[SNAP_MAX_ARMS], c[SNAP_MAX_ARMS], d[SNAP_MAX_ARMS], tau[SNAP_MAX_ARMS];
   PetscReal w_eq[SNAP_MAX_ARMS];  /* relaxed equilibrium: w_i = w_eq[i] u */
   PetscReal E_relaxed, E_instant; /* [stress] */
+  /* for messages: the option that sets the time of internal variable i, and
+   * the value given there (sls_*: -tau, prony: -prony_tau) */
+  char      time_option[32];
+  PetscReal time_value[SNAP_MAX_ARMS];
 };
+
+/* Capabilities: what integrators and modes ask instead of the type name. */
+/* Number of internal variables m. */
+static inline PetscInt SnapRheologyNumInternal(SnapRheology rh) { return rh->m; }
+/* Relaxation time at fixed u of internal variable i, tau_i/(-d_i) [time]
+ * (PETSC_MAX_REAL if d_i >= 0, i.e. it does not relax). */
+static inline PetscReal SnapRheologyRelaxationTime(SnapRheology rh, PetscInt i) { return rh->d[i] < 0 ? rh->tau[i] / (-rh->d[i]) : PETSC_MAX_REAL; }
+/* The three-element (standard linear) solid or its elastic limit: at most one
+ * internal variable, so one relaxation time tau_R and one creep time
+ * tau_R E_instant/E_relaxed, whatever form (Maxwell, Kelvin, one-arm Prony)
+ * it is written in. */
+static inline PetscBool SnapRheologyIsStandardSolid(SnapRheology rh) { return rh->m <= 1 ? PETSC_TRUE : PETSC_FALSE; }
 
 /* Scene-level parameters the constructors read (spec section 3). */
 typedef struct {

@@ -20,7 +20,7 @@ typedef struct {
   PetscReal E0;  /* relaxed modulus [stress] */
   PetscReal E1;  /* instantaneous modulus [stress] */
   PetscReal tau; /* creep (retardation) time of the Kelvin form [time] */
-  /* cohesive zone */
+  /* cohesive zone (read and checked by the cohesive law: SnapCZMParamsFromOptions) */
   PetscReal dgamma; /* work of adhesion [stress*length] */
   PetscReal gc;     /* range of the cohesive law [length] */
   /* protocol */
@@ -50,5 +50,3 @@ PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *scene);
  * it, but creates and removes a probe file there), that path is not a folder
  * and, if it exists, is writable. */
 PetscErrorCode SnapCheckWritable(const char *option, const char *path);
-/* Derived quantity: peak tensile stress of the cohesive law (spec section 1). */
-PetscReal SnapSceneSigmaC(const SnapScene *scene);

@@ -32,12 +32,17 @@ static void WangEval(SnapCZM c, PetscInt n, const PetscReal *g, PetscReal *V, Pe
   }
 }
 
+/* Lattice rule: kmax = (pi/gc)^2 dgamma/2 = pi E0/(20 dx) gives
+ * gc^2 = 10 pi dgamma dx/E0 (spec section 1). */
+static PetscReal WangLatticeGc(SnapCZM c, PetscReal dx, PetscReal E0) { return PetscSqrtReal(10.0 * PETSC_PI * c->dgamma * dx / E0); }
+
 PetscErrorCode SnapCZMCreate_Wang(SnapCZM c)
 {
   PetscFunctionBegin;
-  c->ops.eval = WangEval;
-  c->sigma_c  = PETSC_PI * c->dgamma / (2.0 * c->gc);
-  c->g_peak   = 0.5 * c->gc;
-  c->kmax     = 0.5 * c->dgamma * (PETSC_PI / c->gc) * (PETSC_PI / c->gc);
+  c->ops.eval       = WangEval;
+  c->ops.lattice_gc = WangLatticeGc;
+  c->sigma_c        = PETSC_PI * c->dgamma / (2.0 * c->gc);
+  c->g_peak         = 0.5 * c->gc;
+  c->kmax           = 0.5 * c->dgamma * (PETSC_PI / c->gc) * (PETSC_PI / c->gc);
   PetscFunctionReturn(0);
 }

@@ -549,3 +549,22 @@ PetscErrorCode SnapDAEStress(SnapDAE d, Vec Y, Vec sigma)
   PetscCall(BlocksRestore(d, &d->A));
   PetscFunctionReturn(0);
 }
+
+/* -help of -mode pull: the KSP of the consistent initial rate (-reg_eta 0,
+ * SnapDAEInitialState), prefix -dae_ic_ (GMRES, PC shell), so that PETSc
+ * lists its options. */
+PetscErrorCode SnapDAESolverOptionsHelp(MPI_Comm comm)
+{
+  KSP ksp;
+  PC  pc;
+
+  PetscFunctionBegin;
+  PetscCall(KSPCreate(comm, &ksp));
+  PetscCall(KSPSetOptionsPrefix(ksp, "dae_ic_"));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(KSPSetFromOptions(ksp));
+  PetscCall(KSPDestroy(&ksp));
+  PetscFunctionReturn(0);
+}

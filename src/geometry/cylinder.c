@@ -20,11 +20,24 @@ static PetscErrorCode CylinderPulloff(SnapGeometry geo, PetscReal E, PetscReal d
   PetscFunctionReturn(0);
 }
 
+/* Zero load: F(a_0) = 0, a_0^3 = 32 dgamma R0^2/(pi E*) = 16 b_c^3. */
+static PetscErrorCode CylinderZeroLoad(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *a0)
+{
+  PetscReal Fp, b;
+
+  PetscFunctionBegin;
+  PetscCall(CylinderPulloff(geo, E, dgamma, &Fp, &b));
+  *a0 = PetscCbrtReal(16.0) * b;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapGeometryCreate_Cylinder(SnapGeometry geo)
 {
   PetscFunctionBegin;
-  geo->dim                = 1;
-  geo->ops.height         = CylinderHeight;
-  geo->ops.pulloff_theory = CylinderPulloff;
+  geo->dim                 = 1;
+  geo->line_jkr_state      = PETSC_TRUE;
+  geo->ops.height          = CylinderHeight;
+  geo->ops.pulloff_theory  = CylinderPulloff;
+  geo->ops.zeroload_theory = CylinderZeroLoad;
   PetscFunctionReturn(0);
 }

@@ -2,8 +2,46 @@
 #include <snapoff/geometry.h>
 #include <snapoff/registry.h>
 
-static PetscFunctionList SnapGeometryList       = NULL;
-static PetscBool         SnapGeometryRegistered = PETSC_FALSE;
+static PetscFunctionList SnapGeometryList        = NULL;
+static PetscFunctionList SnapGeometryOptionsList = NULL; /* type name -> its own options block */
+static PetscBool         SnapGeometryRegistered  = PETSC_FALSE;
+
+PetscErrorCode SnapGeometryRegisterOptions(const char name[], PetscErrorCode (*options)(MPI_Comm))
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListAdd(&SnapGeometryOptionsList, name, options));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapGeometryOptionsHelp(MPI_Comm comm)
+{
+  const char **names = NULL;
+  int          n     = 0;
+
+  PetscFunctionBegin;
+  PetscCall(SnapGeometryRegisterAll());
+  PetscCall(PetscFunctionListGet(SnapGeometryOptionsList, &names, &n));
+  for (int i = 0; i < n; i++) {
+    PetscErrorCode (*options)(MPI_Comm) = NULL;
+    if (!names[i]) continue; /* PETSc 3.18 may report a trailing NULL */
+    PetscCall(PetscFunctionListFind(SnapGeometryOptionsList, names[i], &options));
+    if (options) PetscCall((*options)(comm));
+  }
+  PetscCall(PetscFree(names));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapGeometryGetCaps(const char type[], SnapGeometryCaps *caps)
+{
+  SnapGeometry g;
+
+  PetscFunctionBegin;
+  PetscCall(SnapGeometryCreate(type, 1.0, &g));
+  caps->dim            = g->dim;
+  caps->line_jkr_state = g->line_jkr_state;
+  PetscCall(SnapGeometryDestroy(&g));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SnapGeometryRegister(const char name[], PetscErrorCode (*create)(SnapGeometry))
 {
@@ -19,6 +57,7 @@ PetscErrorCode SnapGeometryRegisterAll(void)
   SnapGeometryRegistered = PETSC_TRUE;
   PetscCall(SnapGeometryRegister("cylinder", SnapGeometryCreate_Cylinder));
   PetscCall(SnapGeometryRegister("sphere", SnapGeometryCreate_Sphere));
+  /* no type has options of its own yet (SnapGeometryRegisterOptions) */
   PetscFunctionReturn(0);
 }
 

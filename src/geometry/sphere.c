@@ -25,11 +25,23 @@ static PetscErrorCode SpherePulloff(SnapGeometry geo, PetscReal E, PetscReal dga
   PetscFunctionReturn(0);
 }
 
+/* JKR zero-load radius a_0 = 4^(1/3) a_c (see above). */
+static PetscErrorCode SphereZeroLoad(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *a0)
+{
+  PetscReal Fp, a;
+
+  PetscFunctionBegin;
+  PetscCall(SpherePulloff(geo, E, dgamma, &Fp, &a));
+  *a0 = PetscCbrtReal(4.0) * a;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapGeometryCreate_Sphere(SnapGeometry geo)
 {
   PetscFunctionBegin;
-  geo->dim                = 2;
-  geo->ops.height         = SphereHeight;
-  geo->ops.pulloff_theory = SpherePulloff;
+  geo->dim                 = 2;
+  geo->ops.height          = SphereHeight;
+  geo->ops.pulloff_theory  = SpherePulloff;
+  geo->ops.zeroload_theory = SphereZeroLoad;
   PetscFunctionReturn(0);
 }

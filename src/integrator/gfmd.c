@@ -149,14 +149,14 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
   MPI_Comm         comm = PETSC_COMM_WORLD;
   const PetscReal *q;
   PetscInt         nm;
-  PetscBool        ok;
 
   PetscFunctionBegin;
   (void)Ydot0;
-  PetscCall(PetscStrcmp(rh->type, "sls_maxwell", &ok));
-  if (!ok) PetscCall(PetscStrcmp(rh->type, "sls_kelvin", &ok));
-  if (!ok) PetscCall(PetscStrcmp(rh->type, "elastic", &ok));
-  PetscCheck(ok, comm, PETSC_ERR_USER, "-integrator gfmd: rheology '%s' is not supported; use sls_maxwell, sls_kelvin or elastic", rh->type);
+  /* the scheme is written for the three-element solid: one relaxation and one creep time (a capability, not a list of names) */
+  PetscCheck(SnapRheologyIsStandardSolid(rh) && SnapRheologyNumInternal(rh) <= in->caps.max_internal, comm, PETSC_ERR_USER,
+             "-integrator gfmd: rheology '%s' has %" PetscInt_FMT
+             " internal variables; the GFMD scheme needs the three-element solid, at most one (elastic, sls_maxwell, sls_kelvin, a one-arm prony)",
+             rh->type, SnapRheologyNumInternal(rh));
   d->dae   = dae;
   d->m     = m;
   d->rh    = rh;
@@ -166,7 +166,7 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
   d->eta   = SnapDAEEta(dae);
   d->tstop = tstop;
   /* relaxation time at fixed u and creep time of the standard solid */
-  d->tauR = rh->m > 0 ? rh->tau[0] / (-rh->d[0]) : 0;
+  d->tauR = rh->m > 0 ? SnapRheologyRelaxationTime(rh, 0) : 0;
   d->tau  = rh->m > 0 ? d->tauR * rh->E_instant / rh->E_relaxed : 0;
   if (d->dt == 0) d->dt = 1e-2 * SnapDAETimeScale(dae);
   if (d->variant == GFMD_PAPER && rh->m > 0) {
@@ -432,12 +432,15 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
   PetscCheck(d->lpf >= 0, comm, PETSC_ERR_USER, "option -gfmd_lpf: value %g is not allowed; must be >= 0 (0 = no filter)", (double)d->lpf);
   PetscCheck(d->growth > 1, comm, PETSC_ERR_USER, "option -gfmd_growth: value %g is not allowed; must be > 1", (double)d->growth);
   PetscCheck(d->osc_steps >= 2, comm, PETSC_ERR_USER, "option -gfmd_osc_steps: value %" PetscInt_FMT " is not allowed; must be >= 2", d->osc_steps);
-  in->data            = d;
-  in->rtol            = 0;
-  in->ops.setup       = SetUp_GFMD;
-  in->ops.step        = Step_GFMD;
-  in->ops.interpolate = Interpolate_GFMD;
-  in->ops.getstats    = GetStats_GFMD;
-  in->ops.destroy     = Destroy_GFMD;
+  in->caps.adaptive      = PETSC_FALSE;
+  in->caps.max_internal  = 1; /* SnapRheologyIsStandardSolid, checked at set-up */
+  in->caps.petsc_solvers = PETSC_FALSE;
+  in->data               = d;
+  in->rtol               = 0;
+  in->ops.setup          = SetUp_GFMD;
+  in->ops.step           = Step_GFMD;
+  in->ops.interpolate    = Interpolate_GFMD;
+  in->ops.getstats       = GetStats_GFMD;
+  in->ops.destroy        = Destroy_GFMD;
   PetscFunctionReturn(0);
 }

@@ -314,12 +314,15 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
              "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
   (void)flg;
-  in->data            = d;
-  in->rtol            = d->rtol;
-  in->ops.setup       = SetUp_IDA;
-  in->ops.step        = Step_IDA;
-  in->ops.interpolate = Interpolate_IDA;
-  in->ops.getstats    = GetStats_IDA;
-  in->ops.destroy     = Destroy_IDA;
+  in->caps.adaptive      = PETSC_TRUE;
+  in->caps.max_internal  = -1;
+  in->caps.petsc_solvers = PETSC_FALSE; /* SUNDIALS IDA with its own SPGMR; -ida_* are snapoff's options */
+  in->data               = d;
+  in->rtol               = d->rtol;
+  in->ops.setup          = SetUp_IDA;
+  in->ops.step           = Step_IDA;
+  in->ops.interpolate    = Interpolate_IDA;
+  in->ops.getstats       = GetStats_IDA;
+  in->ops.destroy        = Destroy_IDA;
   PetscFunctionReturn(0);
 }

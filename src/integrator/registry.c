@@ -41,6 +41,7 @@ PetscErrorCode SnapIntegratorCreate(const char type[], SnapIntegrator *out)
   PetscCall(SnapRegistryFind(SnapIntegratorList, "-integrator", type, &create));
   PetscCall(PetscNew(&in));
   PetscCall(PetscStrncpy(in->type, type, sizeof(in->type)));
+  in->caps.max_internal = -2; /* not set: the contract test checks each type sets its capabilities */
   PetscCall((*create)(in));
   *out = in;
   PetscFunctionReturn(0);
@@ -101,5 +102,16 @@ PetscErrorCode SnapIntegratorOptionsHelp(void)
     PetscCall(SnapIntegratorDestroy(&in));
   }
   PetscCall(PetscFree(names));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapIntegratorSolverHelp(const char type[])
+{
+  SnapIntegrator in;
+
+  PetscFunctionBegin;
+  PetscCall(SnapIntegratorCreate(type, &in));
+  if (in->ops.solver_help) PetscCall(in->ops.solver_help(in));
+  PetscCall(SnapIntegratorDestroy(&in));
   PetscFunctionReturn(0);
 }

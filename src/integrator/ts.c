@@ -481,6 +481,35 @@ static PetscErrorCode Destroy_TS(SnapIntegrator in)
   PetscFunctionReturn(0);
 }
 
+/* -help: the TS of SetUp_TS with its types (no prefix: -ts_*, -ts_adapt_*,
+ * -snes_*, -ksp_*, -pc_*), so that PETSc lists the options that apply. */
+static PetscErrorCode SolverHelp_TS(SnapIntegrator in)
+{
+  TS       ts;
+  TSAdapt  adapt;
+  SNES     snes;
+  KSP      ksp;
+  PC       pc;
+  MPI_Comm comm = PETSC_COMM_WORLD;
+
+  PetscFunctionBegin;
+  (void)in;
+  PetscCall(TSCreate(comm, &ts));
+  PetscCall(TSSetProblemType(ts, TS_NONLINEAR));
+  PetscCall(TSSetType(ts, TSBDF));
+  PetscCall(TSGetAdapt(ts, &adapt));
+  PetscCall(TSAdaptSetType(adapt, TSADAPTBASIC));
+  PetscCall(TSGetSNES(ts, &snes));
+  PetscCall(SNESSetType(snes, SNESNEWTONLS));
+  PetscCall(SNESGetKSP(snes, &ksp));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(TSSetFromOptions(ts));
+  PetscCall(TSDestroy(&ts));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator in)
 {
   TSIData *d;
@@ -519,12 +548,27 @@ PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator in)
              (double)d->min_step);
   PetscCheck(d->snes_atol_factor > 0, comm, PETSC_ERR_USER, "option -tsi_snes_atol_factor: value %g is not allowed; must be > 0",
              (double)d->snes_atol_factor);
-  in->data            = d;
-  in->rtol            = 1e-6;
-  in->ops.setup       = SetUp_TS;
-  in->ops.step        = Step_TS;
-  in->ops.interpolate = Interpolate_TS;
-  in->ops.getstats    = GetStats_TS;
-  in->ops.destroy     = Destroy_TS;
+  /* the tolerances now, before any solver exists: TSSetTolerances would
+   * refuse a negative atol at set-up with a message that names no option */
+  {
+    PetscReal rtol = 1e-6, atol = 1;
+    PetscBool set;
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_rtol", &rtol, NULL));
+    PetscCheck(rtol > 0 && rtol < 0.1, comm, PETSC_ERR_USER, "option -ts_rtol: value %g is not allowed with -integrator ts; must be in (0, 0.1)",
+               (double)rtol);
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_atol", &atol, &set));
+    PetscCheck(!set || atol > 0, comm, PETSC_ERR_USER, "option -ts_atol: value %g is not allowed with -integrator ts; must be > 0", (double)atol);
+  }
+  in->caps.adaptive      = PETSC_TRUE;
+  in->caps.max_internal  = -1;
+  in->caps.petsc_solvers = PETSC_TRUE;
+  in->data               = d;
+  in->rtol               = 1e-6;
+  in->ops.setup          = SetUp_TS;
+  in->ops.step           = Step_TS;
+  in->ops.interpolate    = Interpolate_TS;
+  in->ops.getstats       = GetStats_TS;
+  in->ops.destroy        = Destroy_TS;
+  in->ops.solver_help    = SolverHelp_TS;
   PetscFunctionReturn(0);
 }

@@ -540,9 +540,6 @@ static PetscErrorCode Summary(const SnapScene *scene, const SnapPullParams *pp, 
 }
 
 /* Checks of the pull that need the model, made before anything is computed:
- * - -integrator ts: -ts_rtol, -ts_atol by the rule of src/integrator/ts.c,
- *   which applies it only after TSSetTolerances has refused a negative atol
- *   with a message that names no option;
  * - the relaxation times: an arm faster than 1e-12 of the loading time g_c/v_p
  *   is relaxed to 1e-12 at every step (use its relaxed limit, -rheology
  *   elastic), and its rates E_i/tau_i overflow the energy integrals (-tau
@@ -553,27 +550,15 @@ static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParam
 {
   const MPI_Comm  comm = PETSC_COMM_WORLD;
   const PetscReal tl   = scene->gc / scene->vp;
-  PetscBool       ists;
 
   PetscFunctionBegin;
-  PetscCall(PetscStrcmp(pp->integrator, "ts", &ists));
-  if (ists) {
-    PetscReal rtol = 1e-6, atol = 1;
-    PetscBool set;
-    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_rtol", &rtol, NULL));
-    PetscCheck(rtol > 0 && rtol < 0.1, comm, PETSC_ERR_USER, "option -ts_rtol: value %g is not allowed with -integrator ts; must be in (0, 0.1)",
-               (double)rtol);
-    PetscCall(PetscOptionsGetReal(NULL, NULL, "-ts_atol", &atol, &set));
-    PetscCheck(!set || atol > 0, comm, PETSC_ERR_USER, "option -ts_atol: value %g is not allowed with -integrator ts; must be > 0", (double)atol);
-  }
+  /* (-ts_rtol, -ts_atol: checked by the ts integrator's constructor) */
   for (PetscInt i = 0; i < m->rheo->m; i++) {
-    PetscBool       prony;
-    const PetscReal tr = m->rheo->d[i] < 0 ? m->rheo->tau[i] / (-m->rheo->d[i]) : PETSC_MAX_REAL;
-    PetscCall(PetscStrcmp(m->rheo->type, "prony", &prony));
+    const PetscReal tr = SnapRheologyRelaxationTime(m->rheo, i);
     PetscCheck(tr >= 1e-12 * tl, comm, PETSC_ERR_USER,
                "option %s: value %g is not allowed here; the relaxation time %g of arm %" PetscInt_FMT
                " is below 1e-12 of the loading time g_c/v_p = %g, i.e. the solid is relaxed at every step (use -rheology elastic)",
-               prony ? "-prony_tau" : "-tau", (double)(prony ? m->rheo->tau[i] : scene->tau), (double)tr, i + 1, (double)tl);
+               m->rheo->time_option, (double)m->rheo->time_value[i], (double)tr, i + 1, (double)tl);
   }
   {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};

@@ -62,11 +62,13 @@ PetscErrorCode SnapRheologyCreate_Prony(SnapRheology rh, const SnapRheologyParam
     PetscCheck(tau[i] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER, "option -prony_tau: value %g at position %" PetscInt_FMT " must be > 0", (double)tau[i],
                i + 1);
     rh->a += E[i];
-    rh->b[i]    = -E[i];
-    rh->c[i]    = 1.0;
-    rh->d[i]    = -1.0;
-    rh->tau[i]  = tau[i];
-    rh->w_eq[i] = 1.0;
+    rh->b[i]          = -E[i];
+    rh->c[i]          = 1.0;
+    rh->d[i]          = -1.0;
+    rh->tau[i]        = tau[i];
+    rh->w_eq[i]       = 1.0;
+    rh->time_value[i] = tau[i];
   }
+  PetscCall(PetscStrncpy(rh->time_option, "-prony_tau", sizeof(rh->time_option)));
   PetscFunctionReturn(0);
 }

@@ -21,5 +21,7 @@ PetscErrorCode SnapRheologyCreate_SLSKelvin(SnapRheology rh, const SnapRheologyP
   rh->d[0]    = -(1.0 + r);
   rh->tau[0]  = p->tau;
   rh->w_eq[0] = 1.0 - p->E0 / p->E1;
+  PetscCall(PetscStrncpy(rh->time_option, "-tau", sizeof(rh->time_option)));
+  rh->time_value[0] = p->tau;
   PetscFunctionReturn(0);
 }

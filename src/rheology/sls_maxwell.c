@@ -15,5 +15,7 @@ PetscErrorCode SnapRheologyCreate_SLSMaxwell(SnapRheology rh, const SnapRheology
   rh->d[0]    = -1.0;
   rh->tau[0]  = p->tau * p->E0 / p->E1;
   rh->w_eq[0] = 1.0;
+  PetscCall(PetscStrncpy(rh->time_option, "-tau", sizeof(rh->time_option)));
+  rh->time_value[0] = p->tau;
   PetscFunctionReturn(0);
 }

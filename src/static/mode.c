@@ -5,6 +5,7 @@
 #include <snapoff/static.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include <snapoff/geometry.h>
 
 PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
 {
@@ -17,6 +18,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   Vec              u;
   PetscReal        z0 = 0, Fth, bth, s_used = 0, b_start = 0, z_start = 0;
   PetscBool        near;
+  SnapGeometryCaps gcaps = {1, PETSC_FALSE};
   PetscInt         start_used;
   PetscLogDouble   t0, t1;
   PetscLogStage    stage;
@@ -29,7 +31,8 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   near = (p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(!(near && p.state[0]), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_state: not used with -static_start near_max (the force-free state is not computed); drop one of them");
-  PetscCheck(!near || !strcmp(scene->geometry, "cylinder"), PETSC_COMM_WORLD, PETSC_ERR_USER,
+  if (near) PetscCall(SnapGeometryGetCaps(scene->geometry, &gcaps));
+  PetscCheck(!near || gcaps.line_jkr_state, PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option -static_start: near_max is implemented for -geometry cylinder only (its start is the line-contact JKR state), not '%s'",
              scene->geometry);
   {

@@ -27,7 +27,8 @@ PetscErrorCode SnapTheoryParamsFromOptions(MPI_Comm comm, const SnapScene *scene
   p->q0 = 2.0 * PETSC_PI / 0.019; /* the paper's a0 = 0.019, read as a0 = 2 pi/q0 */
   p->nv = 25;                     /* 4 per decade, 1e-4 .. 1e2 */
   for (PetscInt k = 0; k < p->nv; k++) p->v[k] = PetscPowReal(10.0, -4.0 + 0.25 * (PetscReal)k);
-  sls       = (!strcmp(scene->rheology, "sls_maxwell") || !strcmp(scene->rheology, "sls_kelvin")) ? PETSC_TRUE : PETSC_FALSE;
+  /* the closed form is the three-element solid's: one internal variable (asked of the rheology, not its name) */
+  sls       = SnapRheologyNumInternal(rh) == 1 ? PETSC_TRUE : PETSC_FALSE;
   p->method = sls ? SNAP_THEORY_CLOSED_FORM : SNAP_THEORY_QUADRATURE;
   /* what -help shows as the current values */
   PetscCall(PetscArrayzero(buf, SNAP_THEORY_MAX_V + 1));
@@ -43,7 +44,7 @@ PetscErrorCode SnapTheoryParamsFromOptions(MPI_Comm comm, const SnapScene *scene
                                   NULL, buf, &nv, &vset));
   PetscCall(PetscOptionsEnum("-theory_method",
                              "Evaluation of I(omega): closed_form (three-element model only) or quadrature (any rheology); default closed_form for "
-                             "sls_maxwell/sls_kelvin, quadrature otherwise",
+                             "a rheology with one internal variable (sls_maxwell, sls_kelvin, one-arm prony), quadrature otherwise",
                              "SnapTheoryMethod", SnapTheoryMethods, (PetscEnum)p->method, (PetscEnum *)&p->method, &p->method_set));
   PetscCall(PetscOptionsRealArray("-theory_fit_v",
                                   "Fit q0 to these small-v crack-tip speeds [length/time] (with -theory_fit_Fp_ratio; replaces -theory_q0)", NULL,
@@ -230,7 +231,16 @@ PetscErrorCode SnapTheoryOptionsHelp(const SnapScene *scene)
   rp.E0  = scene->E0;
   rp.E1  = scene->E1;
   rp.tau = scene->tau;
-  PetscCall(SnapRheologyCreate("elastic", &rp, &rh));
+  {
+    /* the scene's rheology, for the defaults that depend on it; one that
+     * cannot be made from the options given (prony without -prony_E) is
+     * replaced by the elastic one: -help lists the options all the same */
+    PetscErrorCode ierr;
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    ierr = SnapRheologyCreate(scene->rheology, &rp, &rh);
+    PetscCall(PetscPopErrorHandler());
+    if (ierr) PetscCall(SnapRheologyCreate("elastic", &rp, &rh));
+  }
   PetscCall(PetscNew(&p));
   PetscCall(SnapTheoryParamsFromOptions(PETSC_COMM_WORLD, scene, rh, p));
   PetscCall(PetscFree(p));

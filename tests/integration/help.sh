@@ -61,6 +61,58 @@ for want in "-geometry:cylinder" "-czm:wang" "-rheology:elastic" "-rheology:sls_
     fail=1
   fi
 done
+# -help with a mode also lists the PETSc options of the solvers that mode
+# creates (with their prefixes), and only those: the objects are made and
+# destroyed without a solve (src/modes.c, SnapModeSolverHelp)
+modehelp() { # name: args...; then lines "+opt" (listed) or "-opt" (not listed)
+  local name=$1; shift
+  local rc2=0
+  timeout 60 "$exe" -help "$@" > "$tmp/mh.txt" 2>&1 || rc2=$?
+  if [[ $rc2 -ne 0 ]]; then echo "FAIL: snapoff -help $* exited with $rc2"; fail=1; return; fi
+  while read -r want; do
+    [[ -z "$want" ]] && continue
+    local opt=${want:1}
+    if grep -qE -- "^ *${opt}[ :<]" "$tmp/mh.txt"; then have=+; else have=-; fi
+    if [[ "$have" == "+" ]]; then what=listed; else what="not listed"; fi
+    if [[ "$have" == "${want:0:1}" ]]; then
+      echo "ok   -help $name: $opt $what"
+    else
+      echo "FAIL: -help $name: $opt is $what"
+      fail=1
+    fi
+  done
+}
+modehelp "-mode static" -mode static <<'L'
++-static_snes_type
++-static_snes_rtol
++-static_ksp_type
++-static_pc_type
++-static_tao_type
++-static_tao_ksp_type
+--ts_type
+--dae_ic_ksp_type
+L
+modehelp "-mode pull -integrator ts" -mode pull -integrator ts <<'L'
++-static_snes_type
++-static_tao_type
++-dae_ic_ksp_type
++-ts_type
++-ts_adapt_type
++-ts_rtol
++-snes_type
++-ksp_type
+L
+modehelp "-mode pull (ida)" -mode pull <<'L'
++-static_snes_type
++-dae_ic_ksp_type
++-ida_rtol
+--ts_type
+L
+modehelp "-mode theory" -mode theory <<'L'
++-theory_q0
+--static_snes_type
+--ts_type
+L
 # a list of names never ends in a separator ("(cylinder, )" would mean an
 # empty name: the NULL terminator of PETSc 3.18's PetscFunctionListGet)
 if grep -nE ', \)|: [a-z_, ]+, $' "$tmp/help.txt"; then
