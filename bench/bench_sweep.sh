@@ -7,7 +7,8 @@
 # 2 cores.
 #
 # Prints the total wall time (static run and collection included), every
-# point's process wall time, CPU time (user + system, /usr/bin/time), steps,
+# point's process wall time, CPU time (user + system, from the grid runner's
+# record, scripts/gridrun.py), steps,
 # residual evaluations and FFT pairs, the slowest points, the summed CPU time
 # and the load average before and after. Wall time depends on what else runs
 # on the machine; the CPU time and the counts (steps, residual_evals,
@@ -58,7 +59,7 @@ if [[ $rc != 0 ]]; then
   exit 1
 fi
 python3 - "$out" "$t0" "$t1" "$target" "$jobs" "$load_after" <<'PY'
-import os, sys
+import json, os, sys
 out, t0, t1, target, jobs, load_after = sys.argv[1:7]
 total = float(t1) - float(t0)
 target, jobs = float(target), int(jobs)
@@ -72,12 +73,13 @@ for line in open(os.path.join(out, "sweep.csv")):
     else:
         rows.append(dict(zip(hdr, c)))
 def tm(path):
+    """CPU (user + system) and wall seconds of a run, from the grid runner's record (scripts/gridrun.py)."""
     try:
-        u, s, e = open(path).read().strip().splitlines()[-1].split()[:3]
-        return float(u) + float(s), float(e)
+        m = json.load(open(path))
+        return float(m["cpu_s"]), float(m["wall_s"])
     except Exception:
         return float("nan"), float("nan")
-scpu, swall = tm(os.path.join(out, "static.time"))
+scpu, swall = tm(os.path.join(out, "static.meta.json"))
 f = lambda r, k: float(r[k]) if r.get(k, "") != "" else float("nan")
 print("%-9s %-9s %8s %8s %7s %7s %9s %9s" % ("vp", "status", "wall_s", "cpu_s", "steps", "rej", "res_evals", "fft_pairs"))
 print("%-9s %-9s %8.1f %8.1f" % ("static", "-", swall, scpu))

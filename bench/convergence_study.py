@@ -30,9 +30,11 @@ step of the longest GFMD run done so far and its step count t_sep/dt (t_sep of t
 reference); a run estimated above --max-cpu seconds is not launched and appears in the
 table as status "not_run" with the estimated (extrapolated) cost.
 
-Resumable: every run writes OUTDIR/runs/KEY.json (the snapoff summary) and KEY.meta.json
-(command, exit status, CPU and wall time, last stderr line); a run whose .meta.json
-exists is not run again (--rerun-failed repeats those that did not separate).
+Resumable: runs go through the grid runner scripts/gridrun.py (docs/robustness.md, "Grids
+of runs"): every run writes OUTDIR/runs/KEY.json (the snapoff summary, atomically) and
+KEY.meta.json (the runner's record, atomically: command, exit status, CPU and wall time,
+last stderr line); a run that ended by itself (its .meta.json exists) is not run again, one
+killed with the study is (--rerun-failed repeats those that did not separate).
 
 Outputs in OUTDIR: workprecision.csv (one row per run), reference.csv (the reference and
 its check), best.csv (per curve and rule: "robust" = the loosest setting from which on every
@@ -63,11 +65,12 @@ import os
 import shutil
 import subprocess
 import sys
-import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(SRC, "scripts"))
+import gridrun  # noqa: E402  the one grid runner
 
 
 def floats(s):
@@ -166,62 +169,40 @@ def build_runs(a):
 def run_one(a, run, always_repeat=False):
     """Run snapoff (unless done), return run with .summary and .meta filled in."""
     d = os.path.join(a.out, "runs")
-    js, mf = os.path.join(d, run.key + ".json"), os.path.join(d, run.key + ".meta.json")
-    if os.path.exists(mf):
-        run.meta = json.load(open(mf))
-        if os.path.exists(js):
-            run.summary = json.load(open(js))
-        if always_repeat or not (a.rerun_failed and run.summary.get("status") != "separated"
-                                 and not run.meta.get("refused")):
-            return run
-    for f in (js, mf):
-        if os.path.exists(f):
-            os.remove(f)
-    cmd = [a.binary] + scene_args(a) + run.args + ["-summary", js]
+    js = os.path.join(d, run.key + ".json")
+    # rerun_failed: a run that did not separate (and was not refused) is not finished
+    meta0 = gridrun.load_meta(d, run.key)
+    summ0 = gridrun.load_summary(d, run.key) or {}
+    rerun = a.rerun_failed and meta0 is not None and summ0.get("status") != "separated" and not meta0.get("refused")
+    cmd = [a.binary] + scene_args(a) + run.args + ["-summary", "{summary}"]
     if a.dry_run:
-        print(" ".join(cmd))
+        print(" ".join(c.replace("{summary}", js) for c in cmd))
         return run
-    errf = os.path.join(d, run.key + ".err")
-    rc, cpu, user, sys_, wall, killed, last = execute(a, cmd, errf)
-    samples = [cpu]
-    # cheap runs: repeat and keep the smallest CPU time (noise on a shared machine only adds)
-    nrep = a.repeats if (rc == 0 or always_repeat) and cpu < a.repeat_below else 1
-    for _ in range(nrep - 1):
-        tmpjs = js + ".rep"
-        c2 = [x if x != js else tmpjs for x in cmd]
-        samples.append(execute(a, c2, errf + ".rep")[1])
-        for f in (tmpjs, errf + ".rep"):
-            if os.path.exists(f):
-                os.remove(f)
-    run.meta = {"cmd": cmd, "rc": rc, "cpu_s": min(samples), "cpu_samples": samples,
-                "user_s": user, "sys_s": sys_, "shell_wall_s": wall,
-                "timeout": killed, "stderr_last": last[:400],
-                "refused": rc != 0 and "is not allowed" in last,
+    point = gridrun.Point(run.key, cmd, accept="exit")
+
+    def extra(p, meta):
+        # cheap runs: repeat and keep the smallest CPU time (noise on a shared machine only adds)
+        samples = [meta["cpu_s"]]
+        nrep = a.repeats if (meta["rc"] == 0 or always_repeat) and meta["cpu_s"] < a.repeat_below else 1
+        errf = os.path.join(d, run.key + ".rep.log")
+        for _ in range(nrep - 1):
+            tmpjs = js + ".rep"
+            samples.append(gridrun.execute([x if x != js else tmpjs for x in meta["cmd"]], errf, timeout=a.timeout)["cpu_s"])
+            for f in (tmpjs, errf):
+                if os.path.exists(f):
+                    os.remove(f)
+        return {"cpu_s": min(samples), "cpu_samples": samples, "shell_wall_s": meta["wall_s"],
+                "refused": meta["rc"] != 0 and "is not allowed" in meta["stderr_last"],
                 "load": open("/proc/loadavg").read().split()[:3]}
-    if os.path.exists(js):
-        run.summary = json.load(open(js))
-    json.dump(run.meta, open(mf, "w"), indent=1)
-    print(f"conv: {run.key}: rc {rc} {run.summary.get('status', '-')} "
-          f"cpu {run.meta['cpu_s']:.2f} s (min of {len(samples)}) wall {wall:.1f} s", flush=True)
+
+    what, meta = gridrun.run_point(d, point, force=rerun, timeout=a.timeout,
+                                   log=lambda m: print(m, flush=True), extra_meta=extra)
+    run.meta = meta or gridrun.load_meta(d, run.key) or {}
+    run.summary = gridrun.load_summary(d, run.key) or {}
+    if what == "ran":
+        print(f"conv: {run.key}: rc {run.meta['rc']} {run.summary.get('status', '-')} "
+              f"cpu {run.meta['cpu_s']:.2f} s (min of {len(run.meta['cpu_samples'])}) wall {run.meta['wall_s']:.1f} s", flush=True)
     return run
-
-
-def execute(a, cmd, errf):
-    """Run cmd; return (rc, cpu_s = user + sys, user, sys, wall, killed, last stderr line)."""
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    t0 = time.time()
-    with open(errf, "w") as ef:
-        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=ef, env=env)
-        killed = []
-        timer = threading.Timer(a.timeout, lambda: (killed.append(1), p.kill()))
-        timer.start()
-        _, status, ru = os.wait4(p.pid, 0)
-        timer.cancel()
-        p.returncode = os.waitstatus_to_exitcode(status)
-    wall = time.time() - t0
-    err = open(errf).read().strip().splitlines()
-    return (p.returncode, ru.ru_utime + ru.ru_stime, ru.ru_utime, ru.ru_stime, wall, bool(killed),
-            err[-1] if err else "")
 
 
 def status_of(run):
@@ -550,7 +531,7 @@ def timed(a, d, r):
         for n in range(a.time):
             for lab in ("setup", "implicit", "gfmd"):
                 js = os.path.join(d, "timing", keys[lab] + ".json")
-                rc, cpu, *_ = execute(a, cmds[lab], os.path.join(d, "timing", keys[lab] + ".err"))
+                cpu = gridrun.execute(cmds[lab], os.path.join(d, "timing", keys[lab] + ".err"), timeout=a.timeout)["cpu_s"]
                 t["samples"][lab].append(cpu)
                 if lab != "setup" and os.path.exists(js):
                     s = json.load(open(js))

@@ -28,9 +28,12 @@
 # "...linearly stable..." or the run-time "explicit scheme unstable") | bounded
 # (stopped by -pull_max_steps) | timeout | failed (anything else).
 #
-# Results in OUTDIR: <case>.json (summary), .err (stderr), .meta (exit status,
-# CPU user+sys seconds, wall seconds); extremes.csv and extremes.md (table).
-# Resumable: a case with a .meta file is not run again (--fresh: all again).
+# Results in OUTDIR: <case>.json (summary), .log (stderr), .meta.json (the
+# runner's record: exit status, CPU user+sys seconds, wall seconds, timeout);
+# extremes.csv and extremes.md (table). Run by the grid runner
+# scripts/gridrun.py (docs/robustness.md, "Grids of runs"), points accepted
+# on exit: a case that ended by itself (separated, refused, bounded, timed
+# out) is not run again; one killed with the runner is (--fresh: all again).
 # Cost of the full set: about 25 min of CPU time (docs/robustness.md); -s ci
 # (the subset of tests/integration/extremes.sh): about 10 min.
 #
@@ -98,40 +101,31 @@ if [[ $list -eq 1 ]]; then
 fi
 [[ -x $exe ]] || { echo "extremes.sh: snapoff binary '$exe' not found or not executable (-b)" >&2; exit 2; }
 mkdir -p "$out"
-[[ $fresh -eq 1 ]] && rm -f "$out"/*.json "$out"/*.err "$out"/*.meta "$out"/*.out
+[[ $fresh -eq 1 ]] && rm -f "$out"/*.json "$out"/*.log "$out"/*.out
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
-run_case() {
-  local name=$1
-  shift
-  local base=$EXT_OUT/$name rc=0
-  [[ -f $base.meta ]] && { echo "extremes: skip $name (done)"; return 0; }
-  rm -f "$base.json"
-  local TIMEFORMAT='%U %S %R'
-  { time timeout "$EXT_TMO" "$EXT_EXE" -options_file "$EXT_SRC/options/cylinder-R1.opts" -mode pull -quiet \
-      -summary "$base.json" "$@" > "$base.out" 2> "$base.err"; } 2> "$base.time" || rc=$?
-  local cpu wall
-  cpu=$(awk '{ printf "%.2f", $1 + $2 }' "$base.time")
-  wall=$(awk '{ printf "%.2f", $3 }' "$base.time")
-  printf '{"rc": %d, "cpu_s": %s, "wall_s": %s}\n' "$rc" "$cpu" "$wall" > "$base.meta"
-  echo "extremes: $name rc=$rc cpu=$cpu s"
-}
-export -f run_case
-export EXT_OUT=$out EXT_EXE=$exe EXT_SRC=$src EXT_TMO=$tmo
-cases | awk -F'|' -v s="$subset" '$2 ~ s { print $1 " " $4 }' | xargs -P "$jobs" -L 1 bash -c 'run_case "$@"' _
+# the points (snapoff options of a case are plain words, no quoting needed)
+cases | awk -F'|' -v s="$subset" '$2 ~ s { print $1 " " $4 }' | while read -r name args; do
+  # shellcheck disable=SC2086
+  printf '%s\texit\t-\t%s\n' "$name" "$(printf '%q ' "$exe" -options_file "$src/options/cylinder-R1.opts" -mode pull -quiet \
+    -summary '{summary}' $args)"
+done > "$out/points"
+python3 "$src/scripts/gridrun.py" run -o "$out" -j "$jobs" --timeout "$tmo" "$out/points"
 
 cases | awk -F'|' -v s="$subset" '$2 ~ s { print $1 "|" $3 "|" $4 }' > "$out/cases.txt"
-python3 - "$out" <<'PY'
+python3 - "$out" "$src/scripts" <<'PY'
 import csv, json, os, re, sys
 out = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+import gridrun
 rows, bad = [], 0
 ida_ref = {}
 cases = [l.rstrip("\n").split("|") for l in open(os.path.join(out, "cases.txt"))]
 def load(name):
     base = os.path.join(out, name)
-    s = json.load(open(base + ".json")) if os.path.exists(base + ".json") and os.path.getsize(base + ".json") else {}
-    meta = json.load(open(base + ".meta")) if os.path.exists(base + ".meta") else {}
-    err = open(base + ".err").read().strip() if os.path.exists(base + ".err") else ""
+    s = gridrun.load_summary(out, name) or {}
+    meta = gridrun.load_meta(out, name) or {}
+    err = open(base + ".log").read().strip() if os.path.exists(base + ".log") else ""
     return s, meta, err
 for name, expect, args in cases:
     s, meta, err = load(name)
@@ -140,7 +134,7 @@ for name, expect, args in cases:
         outcome = "not run"
     elif rc == 0 and s.get("status") == "separated":
         outcome = "separated"
-    elif rc == 124:
+    elif meta.get("timeout"):
         outcome = "timeout"
     elif rc != 0 and ("linearly stable" in err or "explicit scheme unstable" in err):
         outcome = "stability"
@@ -162,7 +156,7 @@ for name, expect, args in cases:
     rows.append(dict(case=name, integrator=integ, E1=e1, vp=vp, rtol=rtol, setting=setting, expected=expect, outcome=outcome,
                      ok="yes" if ok else "NO", Fp=s.get("Fp", ""), W=s.get("W", ""), d_max=s.get("d_max", ""),
                      steps=s.get("steps", ""), rejected=s.get("rejected_steps", ""), d_last=s.get("d_last", ""),
-                     cpu_s=meta.get("cpu_s", ""), message=msg))
+                     cpu_s=round(meta["cpu_s"], 2) if "cpu_s" in meta else "", message=msg))
     if integ == "ida" and rtol == "1e-10" and outcome == "separated":
         ida_ref[(e1, vp)] = s
 for r in rows:

@@ -19,9 +19,12 @@
 # fit of X = a + b E_int_0 over the grids with n >= 768 (how much of the dx
 # dependence comes from the initial state).
 #
-# Results in OUTDIR: vp<vp>_n<n>_r<rtol>.json / .meta (exit status, CPU
-# user+sys, wall), spatial.csv (one row per run) and spatial.md (the tables).
-# Resumable: a run with a .meta file is not repeated (--fresh: all again).
+# Results in OUTDIR: vp<vp>_n<n>_r<rtol>.json / .log / .meta.json (the
+# runner's record: exit status, CPU user+sys, wall), spatial.csv (one row per
+# run) and spatial.md (the tables). Run by the grid runner scripts/gridrun.py
+# (docs/robustness.md, "Grids of runs"), points accepted on exit: a run that
+# ended by itself is not repeated, one killed with the runner is (--fresh:
+# all again).
 # Cost: 1460 s of CPU time for the default set; -r "1e-10 1e-8" with
 # -n "256 512 1024 2048" adds 125 s.
 #
@@ -55,52 +58,41 @@ while [[ $# -gt 0 ]]; do
 done
 [[ -x $exe ]] || { echo "spatial_study.sh: snapoff binary '$exe' not found or not executable (-b)" >&2; exit 2; }
 mkdir -p "$out"
-[[ $fresh -eq 1 ]] && rm -f "$out"/vp*_n*_r*.json "$out"/vp*_n*_r*.meta "$out"/vp*_n*_r*.err
+[[ $fresh -eq 1 ]] && rm -f "$out"/vp*_n*_r*.json "$out"/vp*_n*_r*.log
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
-run_one() {
-  local vp=$1 n=$2 r=$3
-  local base=$SP_OUT/vp${vp}_n${n}_r${r} rc=0
-  [[ -f $base.meta ]] && { echo "spatial: skip vp=$vp n=$n rtol=$r (done)"; return 0; }
-  local dx
-  dx=$(python3 -c "import sys; print(repr(1.0 / int(sys.argv[1])))" "$n")
-  local TIMEFORMAT='%U %S %R'
-  { time timeout "$SP_TMO" "$SP_EXE" -options_file "$SP_SRC/options/cylinder-R1.opts" -mode pull -quiet \
-      -dx "$dx" -vp "$vp" -ida_rtol "$r" -summary "$base.json" > /dev/null 2> "$base.err"; } 2> "$base.time" || rc=$?
-  local cpu wall
-  cpu=$(awk '{ printf "%.2f", $1 + $2 }' "$base.time")
-  wall=$(awk '{ printf "%.2f", $3 }' "$base.time")
-  printf '{"rc": %d, "cpu_s": %s, "wall_s": %s}\n' "$rc" "$cpu" "$wall" > "$base.meta"
-  echo "spatial: vp=$vp n=$n rtol=$r rc=$rc cpu=$cpu s"
-}
-export -f run_one
-export SP_OUT=$out SP_EXE=$exe SP_SRC=$src SP_TMO=$tmo
-# largest grids and slowest pulls first, so that the two slots stay busy
+# the points: largest grids and slowest pulls first, so that the two slots stay busy
 for r in $rtols; do
   for n in $(echo "$ns" | tr ' ' '\n' | sort -rn); do
-    for vp in $vps; do echo "$vp $n $r"; done
+    dx=$(python3 -c "import sys; print(repr(1.0 / int(sys.argv[1])))" "$n")
+    for vp in $vps; do
+      printf '%s\texit\t-\t%s\n' "vp${vp}_n${n}_r${r}" "$(printf '%q ' "$exe" -options_file "$src/options/cylinder-R1.opts" -mode pull -quiet \
+        -dx "$dx" -vp "$vp" -ida_rtol "$r" -summary '{summary}')"
+    done
   done
-done | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
+done > "$out/points"
+python3 "$src/scripts/gridrun.py" run -o "$out" -j "$jobs" --timeout "$tmo" "$out/points"
 
-python3 - "$out" "$vps" "$ns" "$rtols" <<'PY'
+python3 - "$out" "$vps" "$ns" "$rtols" "$src/scripts" <<'PY'
 import csv, json, math, os, sys
 out, vps, rtols = sys.argv[1], sys.argv[2].split(), sys.argv[4].split()
+sys.path.insert(0, sys.argv[5])
+import gridrun
 ns = sorted(int(n) for n in sys.argv[3].split())
 rfine = min(rtols, key=float)
 data, rows, bad = {}, [], 0
 for vp in vps:
     for n in ns:
         for r in rtols:
-            base = os.path.join(out, f"vp{vp}_n{n}_r{r}")
-            s = json.load(open(base + ".json")) if os.path.exists(base + ".json") and os.path.getsize(base + ".json") else {}
-            meta = json.load(open(base + ".meta")) if os.path.exists(base + ".meta") else {}
+            s = gridrun.load_summary(out, f"vp{vp}_n{n}_r{r}") or {}
+            meta = gridrun.load_meta(out, f"vp{vp}_n{n}_r{r}") or {}
             ok = s.get("status") == "separated"
             bad += not ok
             if ok:
-                s["cpu_s"] = meta.get("cpu_s", "")
+                s["cpu_s"] = round(meta["cpu_s"], 2) if "cpu_s" in meta else ""
             data[(vp, n, r)] = s if ok else None
             rows.append([vp, n, r, s.get("status", "missing"), s.get("Fp", ""), s.get("W", ""), s.get("d_max", ""),
-                         s.get("z0", ""), s.get("E_int_0", ""), s.get("steps", ""), meta.get("cpu_s", "")])
+                         s.get("z0", ""), s.get("E_int_0", ""), s.get("steps", ""), round(meta["cpu_s"], 2) if "cpu_s" in meta else ""])
 with open(os.path.join(out, "spatial.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["vp", "n", "rtol", "status", "Fp", "W", "d_max", "z0", "E_int_0", "steps", "cpu_s"])

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Robustness matrix of -mode pull (docs/robustness.md): the R0 = 1 cylinder
 # (options/cylinder-R1.opts) for E1/E0 in {10, 100, 1000} x v_p in {1e-3,
-# 1e-2, 0.1, 1, 10} x integrators {ida, ts}, two runs at a time (xargs -P).
+# 1e-2, 0.1, 1, 10} x integrators {ida, ts}, two runs at a time, by the grid
+# runner scripts/gridrun.py (docs/robustness.md, "Grids of runs").
 #
-# Resumable: a point whose summary JSON exists with "status": "separated" is
-# not run again; a failed or missing one is. Results in OUTDIR:
-#   <integrator>_E<E1>_vp<vp>.json / .log   summary and stderr of each run
+# Resumable: a point whose summary JSON is valid with "status": "separated"
+# is not run again; a failed, missing or killed one is. Results in OUTDIR:
+#   <integrator>_E<E1>_vp<vp>.json / .log / .meta.json   summary, stderr and
+#                the runner's record (exit status, CPU, wall, timeout) of each run
 #   matrix.csv   E1, vp, integrator, status, Fp, d_max, W, steps, wall_s,
 #                energy_balance_rel (one row per point)
 #   matrix.md    the same as a Markdown table
@@ -55,40 +57,22 @@ done
 [[ -x $exe ]] || { echo "matrix.sh: snapoff binary '$exe' not found or not executable (-b)" >&2; exit 2; }
 mkdir -p "$out"
 if [[ $fresh -eq 1 ]]; then
-  rm -f "$out"/*_E*_vp*.json "$out"/*_E*_vp*.meta "$out"/*_E*_vp*.log "$out"/*_E*_vp*.out
+  rm -f "$out"/*_E*_vp*.json "$out"/*_E*_vp*.log "$out"/*_E*_vp*.out
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
-# run_point INTEGRATOR E1 VP: one run unless its summary says separated
-run_point() {
-  local integ=$1 e1=$2 vp=$3
-  local base=$MATRIX_OUT/${integ}_E${e1}_vp${vp}
-  if [[ -f $base.json ]] && python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1])).get("status") == "separated" else 1)' "$base.json" 2>/dev/null; then
-    echo "matrix: skip $integ E1=$e1 vp=$vp (done)"
-    return 0
-  fi
-  rm -f "$base.json" "$base.meta"
-  local t0 t1 rc=0
-  t0=$(date +%s%N)
-  # shellcheck disable=SC2086
-  timeout "$MATRIX_TIMEOUT" "$MATRIX_EXE" -options_file "$MATRIX_SRC/options/cylinder-R1.opts" -mode pull \
-    -integrator "$integ" -E1 "$e1" -vp "$vp" -quiet -summary "$base.json" $MATRIX_EXTRA > "$base.out" 2> "$base.log" || rc=$?
-  t1=$(date +%s%N)
-  local wall
-  wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
-  printf '{"rc": %d, "wall_shell_s": %s}\n' "$rc" "$wall" > "$base.meta"
-  echo "matrix: $integ E1=$e1 vp=$vp rc=$rc ($wall s)"
-  return 0
-}
-export -f run_point
-export MATRIX_OUT=$out MATRIX_EXE=$exe MATRIX_SRC=$src MATRIX_TIMEOUT=$tmo MATRIX_EXTRA="${extra[*]:-}"
+# the points, slowest (small vp) first so that the two slots stay busy
+: > "$out/points"
+for vp in $vps; do for e1 in $e1s; do for integ in $integrators; do
+  printf '%s\tok\t-\t%s\n' "${integ}_E${e1}_vp${vp}" "$(printf '%q ' "$exe" -options_file "$src/options/cylinder-R1.opts" -mode pull \
+    -integrator "$integ" -E1 "$e1" -vp "$vp" -quiet -summary '{summary}' "${extra[@]}")" >> "$out/points"
+done; done; done
+python3 "$src/scripts/gridrun.py" run -o "$out" -j "$jobs" --timeout "$tmo" "$out/points"
 
-# slowest points (small vp) first, so that the two slots stay busy
-for vp in $vps; do for e1 in $e1s; do for integ in $integrators; do echo "$integ $e1 $vp"; done; done; done |
-  xargs -P "$jobs" -n 3 bash -c 'run_point "$@"' _
-
-python3 - "$out" "$src/docs/robustness.md" "$docs" "$strict" "$integrators" "$e1s" "$vps" <<'PY'
+python3 - "$out" "$src/docs/robustness.md" "$docs" "$strict" "$integrators" "$e1s" "$vps" "$src/scripts" <<'PY'
 import csv, json, os, sys
+sys.path.insert(0, sys.argv[8])
+import gridrun
 out, doc, docs, strict = sys.argv[1], sys.argv[2], sys.argv[3] == "1", sys.argv[4] == "1"
 integs, e1s, vps = sys.argv[5].split(), sys.argv[6].split(), sys.argv[7].split()
 rows, nfail, nunavail = [], 0, 0
@@ -96,11 +80,7 @@ for integ in integs:
     for e1 in e1s:
         for vp in vps:
             base = os.path.join(out, f"{integ}_E{e1}_vp{vp}")
-            s, meta, log = {}, {}, ""
-            if os.path.exists(base + ".json"):
-                s = json.load(open(base + ".json"))
-            if os.path.exists(base + ".meta"):
-                meta = json.load(open(base + ".meta"))
+            s, meta, log = gridrun.load_summary(out, os.path.basename(base)) or {}, gridrun.load_meta(out, os.path.basename(base)) or {}, ""
             if os.path.exists(base + ".log"):
                 log = open(base + ".log").read().strip()
             if s.get("status") == "separated":
@@ -109,13 +89,13 @@ for integ in integs:
                 status, nunavail = "unavailable", nunavail + 1
             else:
                 rc = meta.get("rc")
-                status = "timeout" if rc == 124 else ("failed" if s else f"error (rc {rc})")
+                status = "timeout" if meta.get("timeout") else ("failed" if s else f"error (rc {rc})")
                 nfail += 1
             def g(k, fmt):
                 return format(s[k], fmt) if k in s else ""
             rows.append({"E1": e1, "vp": vp, "integrator": integ, "status": status,
                          "Fp": g("Fp", ".8g"), "d_max": g("d_max", ".6g"), "W": g("W", ".8g"),
-                         "steps": g("steps", "d"), "wall_s": g("wall_s", ".3g") or format(meta.get("wall_shell_s", 0), ".3g"),
+                         "steps": g("steps", "d"), "wall_s": g("wall_s", ".3g") or format(meta.get("wall_s", 0), ".3g"),
                          "energy_balance_rel": g("energy_balance_rel", ".2g"),
                          "note": (s.get("failure") or (log.splitlines()[-1] if log and status != "ok" else ""))[:160]})
 cols = ["E1", "vp", "integrator", "status", "Fp", "d_max", "W", "steps", "wall_s", "energy_balance_rel"]

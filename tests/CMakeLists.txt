@@ -144,7 +144,8 @@ set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 E
 snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # explicit GFMD vs IDA 1e-8: step halving, first order, Richardson
 snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
-snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder
+snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder, kill -9 mid-run + resume = uninterrupted
+snapoff_integration_test(gridrun gridrun.sh)  # scripts/gridrun.py on stand-in commands: -j bound, finished rule, timeout, SIGTERM
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU
 snapoff_integration_test(sphere_pull sphere_pull.sh LABELS pull TIMEOUT 600)         # sphere pull 128^2/256^2: separates, energy balance, a_0 vs JKR, JKR < Fp <= sigma_c A, grid agreement (~30 s CPU)
 snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 3600)   # sphere v_p scan: exponents of the Fp, W excess in the 'roughly sqrt' band [0.35, 0.75]

@@ -24,7 +24,18 @@
 #     rerun and the third stays untouched.
 #  4. Sharing: while another process holds the lock of a point
 #     (flock vp_<vp>.lock), a sweep skips it and does not write its summary.
-# Cost: about 10 runs of 1-2 s.
+#  5. Kill (scripts/gridrun.py, the one runner of sweep, matrix, extremes,
+#     spatial and convergence studies): a sweep of 5 points is killed with
+#     SIGKILL (its whole process group: runner and snapoff processes) once 2
+#     points are finished. Every summary left is valid JSON (atomic writes);
+#     the resume runs exactly the unfinished points ("5 points, K to run",
+#     K = 5 - finished), leaves the finished ones byte-identical with the same
+#     mtime, and the collected sweep.csv equals that of an uninterrupted sweep
+#     of the same points in another folder, column by column except the
+#     timings (wall_s, wall_static_s, cpu_s, proc_wall_s): deterministic
+#     plans, and the cached force-free state loads bit for bit
+#     (static_state.sh).
+# Cost: about 25 runs of 1-2 s.
 # Usage: sweep_resume.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1
@@ -109,9 +120,77 @@ sleep 0.5
 bash "$sw" -j 2 -b "$exe" -x "$x" "$opts" 100 10 "$out" 2>"$tmp/e4"
 kill "$holder" 2>/dev/null || true
 wait "$holder" 2>/dev/null || true
-if grep -q "vp=10 is being run by another sweep, skipped" "$tmp/e4" && [[ ! -e "$out/vp_10.json" ]]; then
+if grep -q "vp_10 is being run by another grid, skipped" "$tmp/e4" && [[ ! -e "$out/vp_10.json" ]]; then
   ok "locked point skipped, not written"
 else
   bad "locked point: $(cat "$tmp/e4")"
 fi
+
+# 5: kill mid-run, resume, compare with an uninterrupted sweep
+vps=0.1,0.3,1,3,10
+kout=$tmp/killed
+setsid bash "$sw" -j 2 -b "$exe" -x "$x" "$opts" 100 "$vps" "$kout" 2>"$tmp/e5" &
+pid=$!
+ndone() { python3 - "$kout" <<'PY'
+import glob, json, sys
+n = 0
+for f in glob.glob(sys.argv[1] + "/vp_*.json"):
+    if f.endswith(".meta.json"):
+        continue
+    try:
+        n += json.load(open(f)).get("status") == "separated"
+    except Exception:
+        pass
+print(n)
+PY
+}
+for _ in $(seq 1 600); do
+  [[ $(ndone 2>/dev/null || echo 0) -ge 2 ]] && break
+  sleep 0.1
+done
+kill -KILL -- -"$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true  # (bash reports the kill)
+sleep 0.5
+nfin=$(ndone)
+if [[ $nfin -ge 2 && $nfin -lt 5 ]]; then ok "killed with $nfin of 5 points finished"; else bad "kill came too late or too early: $nfin of 5 finished"; fi
+python3 - "$kout" <<'PY' && ok "after the kill every summary is valid JSON" || bad "a summary is corrupt after the kill"
+import glob, json, sys
+for f in glob.glob(sys.argv[1] + "/*.json"):
+    json.load(open(f))
+PY
+fins() { for f in "$kout"/vp_*.json; do
+  [[ $f == *.meta.json ]] && continue
+  python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1])).get("status")=="separated" else 1)' "$f" 2>/dev/null &&
+    echo "$(basename "$f") $(stat -c %Y.%y "$f") $(md5sum < "$f")"
+done; }
+before=$(fins)
+sleep 1
+bash "$sw" -j 2 -b "$exe" -x "$x" "$opts" 100 "$vps" "$kout" 2>"$tmp/e6"
+after=$(fins)
+left=$(( 5 - nfin ))
+if grep -q "5 points, $left to run" "$tmp/e6"; then ok "resume runs the $left unfinished points only"; else bad "resume: $(grep 'to run' "$tmp/e6" | tail -n 1), expected $left to run"; fi
+if [[ "$(grep -F -f <(cut -d' ' -f1 <<<"$before") <<<"$after")" == "$before" ]]; then
+  ok "the $nfin finished summaries are untouched (same bytes, same mtime)"
+else
+  bad "a finished summary was redone: before [$before] after [$after]"
+fi
+bash "$sw" -j 2 -b "$exe" -x "$x" "$opts" 100 "$vps" "$tmp/whole" 2>"$tmp/e7"
+python3 - "$kout/sweep.csv" "$tmp/whole/sweep.csv" <<'PY' || fail=1
+import sys
+def table(p):
+    lines = [l.strip().split(",") for l in open(p) if not l.startswith("#")]
+    hdr = lines[0]
+    skip = {"wall_s", "wall_static_s", "cpu_s", "proc_wall_s"}
+    keep = [i for i, h in enumerate(hdr) if h not in skip]
+    return [[r[i] for i in keep] for r in lines]
+a, b = table(sys.argv[1]), table(sys.argv[2])
+if a == b and len(a) == 6:
+    print("ok   killed + resumed sweep.csv = uninterrupted sweep.csv (%d rows, timings aside)" % (len(a) - 1))
+    sys.exit(0)
+print("FAIL killed + resumed sweep.csv differs from the uninterrupted one:")
+for r, s in zip(a, b):
+    if r != s:
+        print("  %s\n  %s" % (",".join(r), ",".join(s)))
+sys.exit(1)
+PY
 exit $fail
