@@ -3,7 +3,6 @@
 #include <petsctao.h>
 #include <snapoff/static.h>
 #include <snapoff/contact.h>
-#include <string.h>
 
 struct _p_SnapStatic {
   SnapModel        m;
@@ -567,12 +566,15 @@ PetscErrorCode SnapStaticSetStart(SnapStatic st, PetscInt start)
   PetscFunctionReturn(0);
 }
 
-/* First contact, common to both methods: starting from a flat surface, the
+/* First contact, common to both methods (where the load method has no JKR
+ * start): starting from a flat surface, the
  * contact would zip open one grid point (one lattice snap) at a time; instead
  * start from the surface conforming to the tip, u = h, over the continuum
  * zero-load contact half-width b with F(b) = 0: b^3 = 32 dgamma R0^2/(pi E)
  * (spec section 7's F(b)), the rest flat, mean removed; the solve then only
- * adjusts the edges. */
+ * adjusts the edges. The sphere gets the same line-contact b (not its own
+ * zero-load radius): kept as it was, since another start moves the
+ * lattice-trapped state it ends in. */
 static PetscErrorCode ForceFreeGuess(SnapStatic st, Vec u, PetscReal *z)
 {
   SnapModel          m = st->m;
@@ -596,7 +598,7 @@ static PetscErrorCode ForceFreeGuess(SnapStatic st, Vec u, PetscReal *z)
 }
 
 /* Whether the tip has the line-contact JKR state as a start */
-static PetscBool JKRStart(SnapStatic st) { return (st->m->geo->dim == 1 && !strcmp(st->m->geo->type, "cylinder")) ? PETSC_TRUE : PETSC_FALSE; }
+static PetscBool JKRStart(SnapStatic st) { return st->m->geo->line_jkr_state; }
 
 /* -static_forcefree load (include/snapoff/static.h). ok false: no minimum
  * found under load control (u, z0 then undefined). */
@@ -607,8 +609,10 @@ static PetscErrorCode ForceFreeLoadControl(SnapStatic st, Vec u, PetscReal *z0, 
 
   PetscFunctionBegin;
   if (JKRStart(st) && !st->p.ff_conforming) {
-    /* the continuum JKR state at F = 0: b0^3 = 32 dgamma R0^2/(pi E), only the cohesive zones to relax */
-    PetscCall(JKRGuess(st, PetscCbrtReal(32.0 * st->m->scene.dgamma * st->m->scene.R0 * st->m->scene.R0 / (PETSC_PI * st->E)), u, &z));
+    /* the continuum JKR state at F = 0 (b0^3 = 32 dgamma R0^2/(pi E)): only the cohesive zones to relax */
+    PetscReal b0;
+    PetscCall(st->m->geo->ops.zeroload_theory(st->m->geo, st->E, st->m->scene.dgamma, &b0));
+    PetscCall(JKRGuess(st, b0, u, &z));
   } else PetscCall(ForceFreeGuess(st, u, &z));
   PetscCall(VecShift(u, -z)); /* w = u - z */
   st->lc = PETSC_TRUE;
