@@ -213,6 +213,17 @@ static void SnapFileAbandon(struct _p_SnapFile *f)
   }
 }
 
+PetscErrorCode SnapFileWriteAtomic(const char option[], const char path[], const void *data, size_t n)
+{
+  struct _p_SnapFile f;
+
+  PetscFunctionBegin;
+  PetscCall(SnapFileOpen(option, path, &f));
+  if (n && fwrite(data, 1, n, f.fp) != n) PetscCall(SnapFileFail(&f, "writing", errno ? errno : EIO));
+  PetscCall(SnapFileCommit(&f));
+  PetscFunctionReturn(0);
+}
+
 /* Only rank 0 writes, but every rank must stop when a write fails there:
  * the others would otherwise wait in the next collective call forever.
  * ierr is rank 0's result (0 elsewhere), deliberately not PetscCall'ed

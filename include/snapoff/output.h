@@ -42,6 +42,10 @@ PetscErrorCode SnapCPUSeconds(MPI_Comm comm, PetscReal *cpu);
 PetscErrorCode SnapSummaryWrite(SnapSummary s, MPI_Comm comm, const char path[], PetscBool print);
 PetscErrorCode SnapSummaryDestroy(SnapSummary *s);
 
+/* One binary file written atomically (the same temporary, checked writes,
+ * sync and rename as the CSV); called on one rank. */
+PetscErrorCode SnapFileWriteAtomic(const char option[], const char path[], const void *data, size_t n);
+
 /* The full command line, as given (set once by main). */
 void        SnapSetCommandLine(int argc, char **argv);
 const char *SnapCommandLine(void);

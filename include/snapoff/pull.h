@@ -12,8 +12,11 @@ typedef struct {
   PetscInt  max_steps; /* accepted steps at most */
   PetscReal progress;  /* seconds between progress lines on stderr; 0: none */
   char      integrator[SNAP_NAME_LEN];
-  PetscBool energy;                        /* energies and their balance in the CSV and summary */
-  char      snapshots[PETSC_MAX_PATH_LEN]; /* prefix of the snapshot CSV files; "" for none */
+  PetscBool energy;                         /* energies and their balance in the CSV and summary */
+  char      snapshots[PETSC_MAX_PATH_LEN];  /* prefix of the snapshot CSV files; "" for none */
+  char      checkpoint[PETSC_MAX_PATH_LEN]; /* checkpoint file; "" for none */
+  PetscReal checkpoint_interval;            /* wall seconds between checkpoints [s] */
+  char      restart[PETSC_MAX_PATH_LEN];    /* checkpoint to continue from; "" for none */
 } SnapPullParams;
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p);

@@ -96,12 +96,19 @@ typedef struct {
   PetscReal F_start;        /* force at the start of the continuation */
 } SnapStaticResult;
 
+/* Called at every continuation point with its height z, the start z0, its
+ * observables and the Newton iterations so far. */
+typedef struct {
+  PetscErrorCode (*fn)(void *ctx, PetscReal z, PetscReal z0, const SnapObservables *o, PetscInt newton_total);
+  void *ctx;
+} SnapStaticMonitor;
+
 /* Quasi-static pull-off from the state u at z0 (force-free state, or with
  * st's start = NEAR_MAX the near-maximum start) to separation (near_max: until
  * F has fallen past the maximum; res->start_past_max says when the maximum
  * was not preceded by a rise, and then nothing else in res is valid);
- * writes one CSV row per continuation point if csv is not NULL. */
-PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res);
+ * calls the monitor (if not NULL) at every continuation point. */
+PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapStaticMonitor *monitor, SnapStaticResult *res);
 /* The contact operator the solver uses (its preconditioner statistics). */
 SnapContact SnapStaticContact(SnapStatic st);
 /* Counters. */

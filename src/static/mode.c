@@ -1,26 +1,64 @@
 /* -mode static: the quasi-static pull-off of the relaxed solid, F_p(0) beside
- * the continuum value of spec section 7. */
+ * the continuum value of spec section 7. Every continuation point is handed
+ * to the observers (include/snapoff/observer.h) with z in place of t: the
+ * CSV columns d, z, F (force), x_lc, x_rc, w (tips), E_el, E_int (energy, of
+ * the relaxed solid) and newton_total (steps) are theirs; the summary is the
+ * solver's (its force maximum is located on the branch, not among the
+ * observed points). */
 #include <string.h>
 #include <snapoff/modes.h>
 #include <snapoff/static.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include <snapoff/observer.h>
+
+/* A continuation point as an observed point. */
+static PetscErrorCode StaticPoint(void *ctx, PetscReal z, PetscReal z0, const SnapObservables *o, PetscInt newton)
+{
+  SnapObsCtx   c = (SnapObsCtx)ctx;
+  SnapObsPoint p;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&p, sizeof(p)));
+  p.kind         = SNAP_POINT_STATIC;
+  p.t            = z;
+  p.z            = z;
+  p.d            = z - z0;
+  p.F            = o->F;
+  p.gmin         = o->gmin;
+  p.separated    = o->separated;
+  p.contact      = o->contact;
+  p.xl           = o->x_lc;
+  p.xr           = o->x_rc;
+  p.w            = o->w;
+  p.area         = o->area;
+  p.E_el         = o->E_el;
+  p.E_int        = o->E_int;
+  p.newton_total = (PetscReal)newton;
+  p.have_tips = p.have_energy = PETSC_TRUE;
+  c->z0                       = z0;
+  PetscCall(SnapObserversPoint(c, &p));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
 {
-  SnapModel        m;
-  SnapStatic       st;
-  SnapStaticParams p;
-  SnapStaticResult r;
-  SnapCSV          csv = NULL;
-  SnapSummary      sum;
-  Vec              u;
-  PetscReal        z0 = 0, Fth, bth, s_used = 0, b_start = 0, z_start = 0;
-  PetscBool        near;
-  PetscInt         start_used;
-  PetscLogDouble   t0, t1;
-  PetscLogStage    stage;
-  const char      *cols[] = {"d", "z", "F", "x_lc", "x_rc", "w", "E_el", "E_int", "newton_total"};
+  SnapModel            m;
+  SnapStatic           st;
+  SnapStaticParams     p;
+  SnapStaticResult     r;
+  SnapSummary          sum;
+  struct _p_SnapObsCtx obsctx;
+  SnapObsCtx           oc = &obsctx;
+  SnapStaticMonitor    mon;
+  const char          *cols[SNAP_OBS_MAX * SNAP_OBS_MAXCOL];
+  PetscInt             ncol;
+  Vec                  u;
+  PetscReal            z0 = 0, Fth, bth, s_used = 0, b_start = 0, z_start = 0;
+  PetscBool            near;
+  PetscInt             start_used;
+  PetscLogDouble       t0, t1;
+  PetscLogStage        stage;
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
@@ -38,9 +76,17 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   }
   PetscCall(SnapModelCreate(scene, &m));
   PetscCall(SnapStaticCreate(m, &p, &st));
+  PetscCall(PetscMemzero(oc, sizeof(*oc)));
+  oc->mode  = SNAP_OBS_STATIC;
+  oc->scene = scene;
+  oc->m     = m;
+  PetscCall(SnapObserversSetUp(oc));
+  PetscCall(SnapObserversColumns(oc, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));
+  mon.fn  = StaticPoint;
+  mon.ctx = oc;
   PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
   /* every option is read and validated: only now are files created */
-  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, 9, &csv));
+  if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, ncol, &oc->csv));
   PetscCall(SnapModelCreateVec(m, &u));
   PetscCall(PetscLogStageRegister("Static pull-off", &stage));
   PetscCall(PetscLogStagePush(stage));
@@ -60,7 +106,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
                               (double)s, (double)b_start));
         continue;
       }
-      PetscCall(SnapStaticPulloff(st, u, z_start, csv, &r));
+      PetscCall(SnapStaticPulloff(st, u, z_start, &mon, &r));
       if (r.start_past_max) {
         PetscCall(
             PetscPrintf(PETSC_COMM_WORLD,
@@ -77,7 +123,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   if (start_used == SNAP_STATIC_START_FORCEFREE) {
     PetscCall(SnapStaticSetStart(st, SNAP_STATIC_START_FORCEFREE));
     PetscCall(SnapStaticForceFree(st, u, &z0));
-    PetscCall(SnapStaticPulloff(st, u, z0, csv, &r));
+    PetscCall(SnapStaticPulloff(st, u, z0, &mon, &r));
   }
   PetscCall(PetscLogStagePop());
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
@@ -141,7 +187,8 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryReal(sum, "wall_s", (PetscReal)(t1 - t0)));
   PetscCall(SnapSummaryCPU(sum, PETSC_COMM_WORLD));
   PetscCall(SnapSummaryWrite(sum, PETSC_COMM_WORLD, scene->summary, scene->quiet ? PETSC_FALSE : PETSC_TRUE));
-  PetscCall(SnapCSVClose(&csv)); /* after the summary: a full disk at the end leaves both earlier files */
+  PetscCall(SnapCSVClose(&oc->csv)); /* after the summary: a full disk at the end leaves both earlier files */
+  PetscCall(SnapObserversDestroy(oc));
   PetscCall(SnapSummaryDestroy(&sum));
   PetscCall(VecDestroy(&u));
   PetscCall(SnapStaticDestroy(&st));

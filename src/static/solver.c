@@ -694,22 +694,13 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
 
 /* ----------------------------------------------------------- pull-off */
 
-static PetscErrorCode Row(SnapStatic st, SnapCSV csv, PetscReal z, PetscReal z0, Vec u, SnapObservables *o)
+/* The observables of a continuation point, handed to the monitor (-mode
+ * static feeds them to the observers, include/snapoff/observer.h). */
+static PetscErrorCode Row(SnapStatic st, const SnapStaticMonitor *mon, PetscReal z, PetscReal z0, Vec u, SnapObservables *o)
 {
-  PetscReal row[9];
-
   PetscFunctionBegin;
   PetscCall(SnapModelObserve(st->m, z, u, o));
-  row[0] = z - z0;
-  row[1] = z;
-  row[2] = o->F;
-  row[3] = o->x_lc;
-  row[4] = o->x_rc;
-  row[5] = o->w;
-  row[6] = o->E_el;
-  row[7] = o->E_int;
-  row[8] = (PetscReal)st->newton;
-  PetscCall(SnapCSVRow(csv, row));
+  if (mon && mon->fn) PetscCall(mon->fn(mon->ctx, z, z0, o, st->newton));
   PetscFunctionReturn(0);
 }
 
@@ -805,7 +796,7 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv, SnapStaticResult *res)
+PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapStaticMonitor *monitor, SnapStaticResult *res)
 {
   SnapModel       m = st->m;
   SnapObservables o;
@@ -829,7 +820,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
   PetscCall(VecDuplicate(u, &ux));
   PetscCall(VecDuplicate(u, &du));
   z = z0;
-  PetscCall(Row(st, csv, z, z0, u, &o));
+  PetscCall(Row(st, monitor, z, z0, u, &o));
   F            = o.F;
   Fprev        = F;
   zprev        = z;
@@ -853,7 +844,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, SnapCSV csv
     PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g (d = %g) during the pull-off", (double)z,
                (double)(z - z0));
     if (st->ptc_steps > ptc) res->snaps++;
-    PetscCall(Row(st, csv, z, z0, u, &o));
+    PetscCall(Row(st, monitor, z, z0, u, &o));
     F = o.F;
     W += 0.5 * (F + Fprev) * dz;
     /* a sampled local maximum at zprev: bracket (zprev2, zprev, z) */

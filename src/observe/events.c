@@ -1,0 +1,278 @@
+/* Events of a pull-off: three observers.
+ *
+ * "fmax": the force maximum F_p. Candidates are the step ends; where dF/dt
+ *   changes sign inside a step (and the step reaches within 2 % of the best
+ *   maximum so far), a golden-section search on the interpolated F(t) of that
+ *   step. Summary: Fp, t_max, d_max, the tips, width and crack speed there,
+ *   sigma_c w (sphere: the contact radius and area there too).
+ * "rupture": final rupture, the most negative dF/dd at the step ends and the
+ *   Gauss nodes, dF/dt = dx sum V''(g) (vp - du/dt) (exact, no differencing).
+ *   Column dF_dd. Summary: t_rup, d_rup, dFdd_rup, F_rup.
+ * "separation": complete separation (every g >= gc, F = 0 exactly), found by
+ *   the driver (it ends the run) by bisection on gmin(t) >= gc inside the
+ *   step. Column gmin. Summary: t_sep, d_sep.
+ * With -pull_snapshots, fmax and rupture copy the state of each new
+ * candidate into ctx->Ymax, ctx->Yrup (for the "snapshots" observer). The
+ * static continuation reports its maximum itself (src/static/solver.c:
+ * golden section on the branch and the saw-tooth envelope), so these are
+ * pull only. */
+#include <snapoff/observer.h>
+#include <snapoff/checkpoint.h>
+
+/* ------------------------------------------------------------------ fmax */
+typedef struct {
+  SnapObsPoint max;
+  PetscReal    dFdt_prev, F_prev;
+} FMaxData;
+
+static PetscErrorCode SetUp_Pull(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)o;
+  *active = ctx->mode == SNAP_OBS_PULL ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MaxCandidate(SnapObsCtx ctx, FMaxData *d, SnapObsPoint *p, PetscBool init)
+{
+  PetscFunctionBegin;
+  if (!init && !(p->F > d->max.F)) PetscFunctionReturn(0);
+  PetscCall(SnapObsTips(ctx, p));
+  d->max    = *p;
+  ctx->Fmax = p->F;
+  if (ctx->Ymax) {
+    PetscCall(SnapObsLoad(ctx, p));
+    PetscCall(VecCopy(ctx->Y, ctx->Ymax));
+    ctx->t_Ymax = p->t;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p)
+{
+  FMaxData *d = (FMaxData *)o->data;
+
+  PetscFunctionBegin;
+  if (p->kind == SNAP_POINT_INIT) {
+    PetscCall(MaxCandidate(ctx, d, p, PETSC_TRUE));
+    d->dFdt_prev = p->dFdt;
+    d->F_prev    = p->F;
+  } else if (p->kind == SNAP_POINT_END) PetscCall(MaxCandidate(ctx, d, p, PETSC_FALSE));
+  PetscFunctionReturn(0);
+}
+
+/* Golden-section search for the maximum of F(t) on [a, b] (dense output). */
+static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsPoint *best)
+{
+  const PetscReal gr = 0.6180339887498949;
+  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), tol = 1e-7 * (b - a);
+  SnapObsPoint    r1, r2;
+
+  PetscFunctionBegin;
+  PetscCall(SnapObsEval(c, x1, SNAP_POINT_OTHER, &r1));
+  PetscCall(SnapObsEval(c, x2, SNAP_POINT_OTHER, &r2));
+  while (b - a > tol) {
+    if (r1.F >= r2.F) {
+      b  = x2;
+      x2 = x1;
+      r2 = r1;
+      x1 = b - gr * (b - a);
+      PetscCall(SnapObsEval(c, x1, SNAP_POINT_OTHER, &r1));
+    } else {
+      a  = x1;
+      x1 = x2;
+      r1 = r2;
+      x2 = a + gr * (b - a);
+      PetscCall(SnapObsEval(c, x2, SNAP_POINT_OTHER, &r2));
+    }
+  }
+  PetscCall(SnapObsEval(c, 0.5 * (a + b), SNAP_POINT_OTHER, best));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Step_FMax(SnapObserver o, SnapObsCtx ctx)
+{
+  FMaxData     *d = (FMaxData *)o->data;
+  SnapObsPoint *e = &ctx->end;
+
+  PetscFunctionBegin;
+  if (d->dFdt_prev > 0 && e->dFdt <= 0 && PetscMax(d->F_prev, e->F) >= 0.98 * d->max.F) {
+    SnapObsPoint best;
+    PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, &best));
+    PetscCall(MaxCandidate(ctx, d, &best, PETSC_FALSE));
+  }
+  d->dFdt_prev = e->dFdt;
+  d->F_prev    = e->F;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Finish_FMax(SnapObserver o, SnapObsCtx ctx, SnapSummary s)
+{
+  FMaxData          *d  = (FMaxData *)o->data;
+  const SnapObsPoint m  = d->max;
+  const PetscReal    sc = ctx->m->czm->sigma_c;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSummaryReal(s, "Fp", m.F));
+  PetscCall(SnapSummaryReal(s, "t_max", m.t));
+  PetscCall(SnapSummaryReal(s, "d_max", m.d));
+  PetscCall(SnapSummaryReal(s, "w_at_max", m.w));
+  PetscCall(SnapSummaryReal(s, "v_at_max", m.v));
+  PetscCall(SnapSummaryReal(s, "x_lc_at_max", m.xl));
+  PetscCall(SnapSummaryReal(s, "x_rc_at_max", m.xr));
+  PetscCall(SnapSummaryReal(s, "sigma_c_w_at_max", sc * m.w));
+  if (ctx->m->dim == 2) {
+    /* sphere: contact radius along x (w/2) and from the contact area, and
+     * the cohesive bound sigma_c * area */
+    PetscCall(SnapSummaryReal(s, "a_at_max", 0.5 * m.w));
+    PetscCall(SnapSummaryReal(s, "area_at_max", m.area));
+    PetscCall(SnapSummaryReal(s, "a_area_at_max", PetscSqrtReal(m.area / PETSC_PI)));
+    PetscCall(SnapSummaryReal(s, "sigma_c_area_at_max", sc * m.area));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Checkpoint_FMax(SnapObserver o, SnapObsCtx ctx, SnapCheckpoint ck)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapCheckpointBytes(ck, "observer.fmax", sizeof(FMaxData), o->data));
+  ctx->Fmax = ((FMaxData *)o->data)->max.F;
+  if (ctx->Ymax) {
+    PetscCall(SnapCheckpointVec(ck, "observer.fmax.Y", ctx->Ymax));
+    PetscCall(SnapCheckpointBytes(ck, "observer.fmax.t", sizeof(PetscReal), &ctx->t_Ymax));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapObserverCreate_FMax(SnapObserver o)
+{
+  FMaxData *d;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&d));
+  o->data           = d;
+  o->ops.setup      = SetUp_Pull;
+  o->ops.point      = Point_FMax;
+  o->ops.step       = Step_FMax;
+  o->ops.finish     = Finish_FMax;
+  o->ops.checkpoint = Checkpoint_FMax;
+  PetscFunctionReturn(0);
+}
+
+/* --------------------------------------------------------------- rupture */
+typedef struct {
+  SnapObsPoint rup;
+  PetscReal    dFdd;
+} RuptureData;
+
+static PetscErrorCode SetUp_Rupture(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
+{
+  PetscFunctionBegin;
+  PetscCall(SetUp_Pull(o, ctx, active));
+  o->ncol    = 1;
+  o->cols[0] = "dF_dd";
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Point_Rupture(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p)
+{
+  RuptureData *d    = (RuptureData *)o->data;
+  PetscBool    init = p->kind == SNAP_POINT_INIT ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBegin;
+  if (!init && p->kind != SNAP_POINT_END && p->kind != SNAP_POINT_GAUSS) PetscFunctionReturn(0);
+  if (!init && !(p->dFdt / ctx->vp < d->dFdd)) PetscFunctionReturn(0);
+  d->dFdd = p->dFdt / ctx->vp;
+  d->rup  = *p;
+  if (ctx->Yrup) {
+    PetscCall(SnapObsLoad(ctx, p));
+    PetscCall(VecCopy(ctx->Y, ctx->Yrup));
+    ctx->t_Yrup = p->t;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Fill_Rupture(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p, PetscReal *v)
+{
+  PetscFunctionBegin;
+  (void)o;
+  v[0] = p->dFdt / ctx->vp;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Finish_Rupture(SnapObserver o, SnapObsCtx ctx, SnapSummary s)
+{
+  RuptureData *d = (RuptureData *)o->data;
+
+  PetscFunctionBegin;
+  (void)ctx;
+  PetscCall(SnapSummaryReal(s, "t_rup", d->rup.t));
+  PetscCall(SnapSummaryReal(s, "d_rup", d->rup.d));
+  PetscCall(SnapSummaryReal(s, "dFdd_rup", d->dFdd));
+  PetscCall(SnapSummaryReal(s, "F_rup", d->rup.F));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Checkpoint_Rupture(SnapObserver o, SnapObsCtx ctx, SnapCheckpoint ck)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapCheckpointBytes(ck, "observer.rupture", sizeof(RuptureData), o->data));
+  if (ctx->Yrup) {
+    PetscCall(SnapCheckpointVec(ck, "observer.rupture.Y", ctx->Yrup));
+    PetscCall(SnapCheckpointBytes(ck, "observer.rupture.t", sizeof(PetscReal), &ctx->t_Yrup));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapObserverCreate_Rupture(SnapObserver o)
+{
+  RuptureData *d;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&d));
+  o->data           = d;
+  o->ops.setup      = SetUp_Rupture;
+  o->ops.point      = Point_Rupture;
+  o->ops.fill       = Fill_Rupture;
+  o->ops.finish     = Finish_Rupture;
+  o->ops.checkpoint = Checkpoint_Rupture;
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------ separation */
+static PetscErrorCode SetUp_Separation(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
+{
+  PetscFunctionBegin;
+  PetscCall(SetUp_Pull(o, ctx, active));
+  o->ncol    = 1;
+  o->cols[0] = "gmin";
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Fill_Separation(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p, PetscReal *v)
+{
+  PetscFunctionBegin;
+  (void)o;
+  (void)ctx;
+  v[0] = p->gmin;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Finish_Separation(SnapObserver o, SnapObsCtx ctx, SnapSummary s)
+{
+  PetscFunctionBegin;
+  (void)o;
+  if (!ctx->separated) PetscFunctionReturn(0);
+  PetscCall(SnapSummaryReal(s, "t_sep", ctx->t_sep));
+  PetscCall(SnapSummaryReal(s, "d_sep", ctx->vp * ctx->t_sep));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapObserverCreate_Separation(SnapObserver o)
+{
+  PetscFunctionBegin;
+  o->ops.setup  = SetUp_Separation;
+  o->ops.fill   = Fill_Separation;
+  o->ops.finish = Finish_Separation;
+  PetscFunctionReturn(0);
+}
