@@ -10,6 +10,12 @@ int SnapStartupEnvironment(void)
       {"OMPI_MCA_ess_singleton_isolated", "1"},
       {"OMPI_MCA_pml", "ob1"},
       {"HWLOC_COMPONENTS", "-gl"},
+      /* no session directory: isolated singletons can share one job family
+       * and then race in creating and removing /tmp/ompi.HOST.UID/jf.0/1
+       * (seen once in session 6: a benchmark run died in MPI_Init_thread
+       * with "mkdir ... No such file or directory" while other runs ended);
+       * a lone process needs no shared-memory backing files */
+      {"OMPI_MCA_orte_create_session_dirs", "0"},
   };
   int n = 0;
 

@@ -55,7 +55,7 @@ function(snapoff_unit_test name)
     add_test(NAME ${tname} COMMAND ${name})
     # an MPI singleton, started without mpiexec: the start-up environment
     # snapoff's main() sets for itself (src/startup.c, docs/performance.md)
-    set(env ${SNAPOFF_TEST_ENV} "OMPI_MCA_ess_singleton_isolated=1" "OMPI_MCA_pml=ob1" "HWLOC_COMPONENTS=-gl")
+    set(env ${SNAPOFF_TEST_ENV} "OMPI_MCA_ess_singleton_isolated=1" "OMPI_MCA_pml=ob1" "HWLOC_COMPONENTS=-gl" "OMPI_MCA_orte_create_session_dirs=0")
   endif()
   list(APPEND T_LABELS unit)
   set_tests_properties(${tname} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
