@@ -79,9 +79,29 @@ static void DieBySignal(int sig, const char *msg, size_t len)
   raise(sig);
 }
 
+/* Deferred: a run that can end cleanly (the pull, between steps) asks for
+ * SIGTERM and SIGINT to be recorded instead; it polls SnapOutputPendingSignal,
+ * writes its outputs and ends by SnapOutputEndBySignal. A second signal ends
+ * the process at once, as without deferral. */
+static volatile sig_atomic_t SnapDefer = 0, SnapPendingSig = 0;
+
 static void SnapSignalHandler(int sig)
 {
   static const char msg[] = "snapoff: error: stopped by a signal; unfinished output files removed, earlier files left unchanged\n";
+  if (SnapDefer && !SnapPendingSig && (sig == SIGTERM || sig == SIGINT)) {
+    SnapPendingSig = sig;
+    return;
+  }
+  DieBySignal(sig, msg, sizeof(msg) - 1);
+}
+
+void SnapOutputDeferSignals(PetscBool defer) { SnapDefer = defer ? 1 : 0; }
+int  SnapOutputPendingSignal(void) { return (int)SnapPendingSig; }
+
+void SnapOutputEndBySignal(int sig)
+{
+  static const char msg[] = "snapoff: stopped by a signal: the summary says \"status\": \"interrupted\"\n";
+  SnapDefer               = 0;
   DieBySignal(sig, msg, sizeof(msg) - 1);
 }
 

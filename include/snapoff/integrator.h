@@ -13,6 +13,7 @@
 #include <snapoff/dae.h>
 
 typedef struct _p_SnapIntegrator *SnapIntegrator;
+struct _p_SnapCheckpoint; /* include/snapoff/checkpoint.h */
 
 /* Result of one call of SnapIntegratorStep. */
 typedef struct {
@@ -41,15 +42,20 @@ typedef struct {
   /* out = d^k Y/dt^k at t in the last accepted step (k = 0, 1) */
   PetscErrorCode (*interpolate)(SnapIntegrator, PetscReal t, PetscInt k, Vec out);
   PetscErrorCode (*getstats)(SnapIntegrator, SnapIntegratorStats *);
+  /* saves or restores (SnapCheckpointLoading) the state reached after the
+   * last accepted step, after a set-up with the initial state; NULL: the
+   * integrator cannot be checkpointed */
+  PetscErrorCode (*checkpoint)(SnapIntegrator, struct _p_SnapCheckpoint *);
   PetscErrorCode (*destroy)(SnapIntegrator);
 } SnapIntegratorOps;
 
 struct _p_SnapIntegrator {
-  char              type[64];
-  SnapIntegratorOps ops;
-  SnapDAE           dae;
-  PetscReal         rtol; /* relative tolerance in use (for the summary) */
-  void             *data;
+  char                type[64];
+  SnapIntegratorOps   ops;
+  SnapDAE             dae;
+  PetscReal           rtol;   /* relative tolerance in use (for the summary) */
+  SnapIntegratorStats stats0; /* counts of the run before a restart (added by SnapIntegratorGetStats) */
+  void               *data;
 };
 
 PetscErrorCode SnapIntegratorRegisterAll(void);
@@ -62,6 +68,11 @@ PetscErrorCode SnapIntegratorStep(SnapIntegrator intg, SnapStepInfo *info);
 PetscErrorCode SnapIntegratorInterpolate(SnapIntegrator intg, PetscReal t, PetscInt k, Vec out);
 PetscErrorCode SnapIntegratorGetStats(SnapIntegrator intg, SnapIntegratorStats *stats);
 PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *intg);
+/* Checkpoint of the integrator after an accepted step (its counters too):
+ * saved, or restored after SnapIntegratorSetUp with the run's initial state.
+ * SnapIntegratorCanCheckpoint: whether the type supports it. */
+PetscErrorCode SnapIntegratorCheckpoint(SnapIntegrator intg, struct _p_SnapCheckpoint *ck);
+PetscBool      SnapIntegratorCanCheckpoint(SnapIntegrator intg);
 /* Reads the option blocks of every registered integrator (for -help). */
 PetscErrorCode SnapIntegratorOptionsHelp(void);
 

@@ -60,6 +60,14 @@ PetscErrorCode SnapOutputRegisterTmp(const char tmp[]);
 void           SnapOutputUnregisterTmp(const char tmp[]);
 void           SnapOutputAbandonAll(void);
 void           SnapOutputInstallSignalHandlers(void);
+/* With defer, SIGTERM and SIGINT are only recorded (a second one ends the
+ * process at once); SnapOutputPendingSignal returns the recorded signal (0:
+ * none). SnapOutputEndBySignal removes the temporary files left and ends the
+ * process by the signal (exit status 128 + signal) after the caller wrote
+ * what it could. */
+void SnapOutputDeferSignals(PetscBool defer);
+int  SnapOutputPendingSignal(void);
+void SnapOutputEndBySignal(int sig);
 /* SIGSEGV, SIGBUS, SIGFPE, SIGILL: one line, temporary files removed, then
  * the default action (main() installs it unless -snapoff_traceback). */
 void SnapOutputInstallCrashHandlers(void);

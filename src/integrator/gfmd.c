@@ -34,6 +34,7 @@
  * spectral object (one per step for paper and for exponential with eta = 0,
  * two for exponential with eta > 0). */
 #include <snapoff/integrator.h>
+#include <snapoff/checkpoint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -240,6 +241,45 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
   PetscFunctionReturn(0);
 }
 
+/* Checkpoint: the whole state of the explicit scheme (the two states, the
+ * lagged and filtered stresses, the last increment, the oscillation monitor):
+ * a restarted run takes the same steps and gives the same numbers. */
+static PetscErrorCode Checkpoint_GFMD(SnapIntegrator in, SnapCheckpoint ck)
+{
+  GFMDData *d = (GFMDData *)in->data;
+  struct {
+    PetscReal t, tprev, dumax_prev, oscgrowth;
+    PetscInt  nosc;
+    PetscBool started;
+  } sc;
+
+  PetscFunctionBegin;
+  sc.t          = d->t;
+  sc.tprev      = d->tprev;
+  sc.dumax_prev = d->dumax_prev;
+  sc.oscgrowth  = d->oscgrowth;
+  sc.nosc       = d->nosc;
+  sc.started    = d->started;
+  PetscCall(SnapCheckpointBytes(ck, "integrator.gfmd", sizeof(sc), &sc));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.Y", d->Y));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.Yprev", d->Yprev));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.sig", d->sig));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.sigprev", d->sigprev));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.xbar", d->xbar));
+  PetscCall(SnapCheckpointVec(ck, "integrator.gfmd.duprev", d->duprev));
+  if (SnapCheckpointLoading(ck)) {
+    d->t          = sc.t;
+    d->tprev      = sc.tprev;
+    d->dumax_prev = sc.dumax_prev;
+    d->oscgrowth  = sc.oscgrowth;
+    d->nosc       = sc.nosc;
+    d->started    = sc.started;
+    d->steps      = 0; /* counted on from the checkpoint's (SnapIntegratorCheckpoint) */
+    d->res_evals  = 0;
+  }
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Step_GFMD(SnapIntegrator in, SnapStepInfo *info)
 {
   GFMDData    *d  = (GFMDData *)in->data;
@@ -438,6 +478,7 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
   in->ops.step        = Step_GFMD;
   in->ops.interpolate = Interpolate_GFMD;
   in->ops.getstats    = GetStats_GFMD;
+  in->ops.checkpoint  = Checkpoint_GFMD;
   in->ops.destroy     = Destroy_GFMD;
   PetscFunctionReturn(0);
 }

@@ -19,6 +19,7 @@
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunlinsol/sunlinsol_spfgmr.h>
 #include <snapoff/integrator.h>
+#include <snapoff/checkpoint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -224,6 +225,31 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
   PetscFunctionReturn(0);
 }
 
+/* Checkpoint: t_n, y_n, y'_n and the step size IDA would try next. IDA's
+ * history (its divided differences and order) is not reachable through the
+ * public API, so a restart re-initialises IDA there (IDAReInit, order 1) with
+ * that step as its first: the steps that follow differ from the uninterrupted
+ * run's, by about the local error tolerance (docs/robustness.md). */
+static PetscErrorCode Checkpoint_IDA(SnapIntegrator in, SnapCheckpoint ck)
+{
+  IDAData *d = (IDAData *)in->data;
+  realtype th[2];
+
+  PetscFunctionBegin;
+  if (!SnapCheckpointLoading(ck)) {
+    SnapIDACall(IDAGetCurrentTime(d->mem, &th[0]));
+    SnapIDACall(IDAGetCurrentStep(d->mem, &th[1]));
+  }
+  PetscCall(SnapCheckpointBytes(ck, "integrator.ida.t_h", sizeof(th), th));
+  PetscCall(SnapCheckpointVec(ck, "integrator.ida.y", d->Yv));
+  PetscCall(SnapCheckpointVec(ck, "integrator.ida.yp", d->Ypv));
+  if (SnapCheckpointLoading(ck)) {
+    SnapIDACall(IDAReInit(d->mem, th[0], d->y, d->yp));
+    SnapIDACall(IDASetInitStep(d->mem, th[1]));
+  }
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Destroy_IDA(SnapIntegrator in)
 {
   IDAData *d = (IDAData *)in->data;
@@ -320,6 +346,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   in->ops.step        = Step_IDA;
   in->ops.interpolate = Interpolate_IDA;
   in->ops.getstats    = GetStats_IDA;
+  in->ops.checkpoint  = Checkpoint_IDA;
   in->ops.destroy     = Destroy_IDA;
   PetscFunctionReturn(0);
 }

@@ -1,6 +1,7 @@
 /* Registry of time integrators (-integrator NAME); see include/snapoff/integrator.h. */
 #include <snapoff/integrator.h>
 #include <snapoff/registry.h>
+#include <snapoff/checkpoint.h>
 
 static PetscFunctionList SnapIntegratorList       = NULL;
 static PetscBool         SnapIntegratorRegistered = PETSC_FALSE;
@@ -74,6 +75,38 @@ PetscErrorCode SnapIntegratorGetStats(SnapIntegrator in, SnapIntegratorStats *s)
   PetscFunctionBegin;
   PetscCall(PetscMemzero(s, sizeof(*s)));
   PetscCall(in->ops.getstats(in, s));
+  s->steps += in->stats0.steps;
+  s->err_test_fails += in->stats0.err_test_fails;
+  s->conv_fails += in->stats0.conv_fails;
+  s->newton_iters += in->stats0.newton_iters;
+  s->krylov_iters += in->stats0.krylov_iters;
+  s->lin_conv_fails += in->stats0.lin_conv_fails;
+  s->res_evals += in->stats0.res_evals;
+  s->jac_vecs += in->stats0.jac_vecs;
+  s->pc_setups += in->stats0.pc_setups;
+  s->pc_solves += in->stats0.pc_solves;
+  PetscFunctionReturn(0);
+}
+
+PetscBool SnapIntegratorCanCheckpoint(SnapIntegrator in) { return in->ops.checkpoint ? PETSC_TRUE : PETSC_FALSE; }
+
+PetscErrorCode SnapIntegratorCheckpoint(SnapIntegrator in, SnapCheckpoint ck)
+{
+  SnapIntegratorStats s;
+
+  PetscFunctionBegin;
+  PetscCheck(in->ops.checkpoint, PETSC_COMM_WORLD, PETSC_ERR_USER, "-integrator %s cannot be checkpointed (-pull_checkpoint, -pull_restart)",
+             in->type);
+  if (SnapCheckpointLoading(ck)) {
+    /* the integrator's own counters restart from 0 (IDAReInit), the run's continue */
+    PetscCall(SnapCheckpointBytes(ck, "integrator.stats", sizeof(s), &s));
+    PetscCall(in->ops.checkpoint(in, ck));
+    in->stats0 = s;
+  } else {
+    PetscCall(SnapIntegratorGetStats(in, &s));
+    PetscCall(SnapCheckpointBytes(ck, "integrator.stats", sizeof(s), &s));
+    PetscCall(in->ops.checkpoint(in, ck));
+  }
   PetscFunctionReturn(0);
 }
 

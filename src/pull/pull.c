@@ -23,6 +23,8 @@
 #include <snapoff/static.h>
 #include <snapoff/integrator.h>
 #include <snapoff/observer.h>
+#include <snapoff/checkpoint.h>
+#include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
 #include <stdio.h>
@@ -69,6 +71,14 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                                "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
                                "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
+  PetscCall(PetscOptionsString("-pull_checkpoint",
+                               "Checkpoint FILE: the state after an accepted step and every observer's accumulators, written atomically every "
+                               "-pull_checkpoint_interval seconds and on SIGTERM/SIGINT (continue with -pull_restart FILE)",
+                               NULL, p->checkpoint, p->checkpoint, sizeof(p->checkpoint), NULL));
+  PetscCall(PetscOptionsReal("-pull_checkpoint_interval", "Wall-clock seconds between checkpoints (0: after every accepted step) [s]", NULL,
+                             p->checkpoint_interval, &p->checkpoint_interval, NULL));
+  PetscCall(PetscOptionsString("-pull_restart", "Continue the pull from the checkpoint FILE written by -pull_checkpoint for the same scene", NULL,
+                               p->restart, p->restart, sizeof(p->restart), NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -81,6 +91,9 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -pull_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->max_steps > 0, comm, PETSC_ERR_USER, "option -pull_max_steps: value %" PetscInt_FMT " is not allowed; must be > 0", p->max_steps);
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
+  PetscCheck(p->checkpoint_interval >= 0, comm, PETSC_ERR_USER, "option -pull_checkpoint_interval: value %g is not allowed; must be >= 0 [s]",
+             (double)p->checkpoint_interval);
+  if (p->checkpoint[0]) PetscCall(SnapCheckWritable("-pull_checkpoint", p->checkpoint));
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
     for (PetscInt k = 0; k < 3; k++) {
@@ -143,13 +156,17 @@ static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParam
   {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
     char               snap[3][PETSC_MAX_PATH_LEN + 16];
-    const char        *opts[6]  = {"-summary", "-output", "-static_state", "-pull_snapshots", "-pull_snapshots", "-pull_snapshots"};
-    const char        *paths[6] = {scene->summary, scene->output, sp->state, "", "", ""};
+    const char *opts[7]  = {"-summary", "-output", "-static_state", "-pull_checkpoint", "-pull_snapshots", "-pull_snapshots", "-pull_snapshots"};
+    const char *paths[7] = {scene->summary, scene->output, sp->state, pp->checkpoint, "", "", ""};
     for (PetscInt k = 0; k < 3 && pp->snapshots[0]; k++) {
       snprintf(snap[k], sizeof(snap[k]), "%s%s", pp->snapshots, suffix[k]);
-      paths[3 + k] = snap[k];
+      paths[4 + k] = snap[k];
     }
-    PetscCall(SnapCheckDistinctOutputs(6, opts, paths));
+    PetscCall(SnapCheckDistinctOutputs(7, opts, paths));
+    if (pp->restart[0]) { /* the restart file may be the checkpoint file (continued), not another output */
+      const char *ro[4] = {"-summary", "-output", "-static_state", "-pull_restart"}, *rp[4] = {scene->summary, scene->output, sp->state, pp->restart};
+      PetscCall(SnapCheckDistinctOutputs(4, ro, rp));
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -167,6 +184,15 @@ typedef struct {
   PetscReal       pairs_done, pairs_base;
   SnapDAECounters dc_done;
 } PullRun;
+
+/* What the driver itself carries across a restart. */
+typedef struct {
+  PullRun      run;
+  PetscInt     n;
+  PetscReal    t_prev;
+  SnapObsPoint end;
+  SnapStepInfo si;
+} DriverState;
 
 /* The DAE counters and spectral pairs of the whole pull (a restarted run adds those before the checkpoint). */
 static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECounters *dc, PetscReal *pairs)
@@ -315,6 +341,65 @@ static PetscErrorCode ObserveStep(SnapObsCtx c)
   PetscFunctionReturn(0);
 }
 
+/* The scene's fingerprint in a checkpoint: every parameter the pull's
+ * numbers depend on, one "name = value" line each (the first differing line
+ * names the refusal of a restart file). Integrator options other than the
+ * type and the tolerance are not in it. */
+static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *pp, SnapModel m, SnapIntegrator in, PetscReal eta, PetscReal dmax,
+                                  char *fp, size_t len)
+{
+  PetscMPIInt size;
+  size_t      o = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+#define FP(...) o += (size_t)snprintf(fp + o, o < len ? len - o : 0, __VA_ARGS__)
+  FP("geometry = %s\nczm = %s\nrheology = %s\nintegrator = %s\n", scene->geometry, scene->czm, scene->rheology, in->type);
+  FP("N = %" PetscInt_FMT "\ndim = %" PetscInt_FMT "\nL = %.17g\ndx = %.17g\nR0 = %.17g\n", m->N, m->dim, (double)scene->L, (double)scene->dx,
+     (double)scene->R0);
+  FP("E_relaxed = %.17g\nE_instant = %.17g\ninternal variables = %" PetscInt_FMT "\n", (double)m->rheo->E_relaxed, (double)m->rheo->E_instant,
+     m->rheo->m);
+  for (PetscInt i = 0; i < m->rheo->m; i++)
+    FP("arm %" PetscInt_FMT " = %.17g %.17g %.17g %.17g %.17g\n", i + 1, (double)m->rheo->tau[i], (double)m->rheo->b[i], (double)m->rheo->c[i],
+       (double)m->rheo->d[i], (double)m->rheo->a);
+  FP("dgamma = %.17g\ngc = %.17g\nvp = %.17g\nreg_eta = %.17g\nrtol = %.17g\n", (double)scene->dgamma, (double)m->czm->gc, (double)scene->vp,
+     (double)eta, (double)in->rtol);
+  FP("pull_dmax = %.17g\npull_output_dd = %.17g\npull_energy = %d\noutput = %s\nsnapshots = %s\nranks = %d\n", (double)dmax, (double)pp->output_dd,
+     (int)pp->energy, scene->output[0] ? "yes" : "no", pp->snapshots[0] ? "yes" : "no", (int)size);
+#undef FP
+  PetscCheck(o < len, PETSC_COMM_SELF, PETSC_ERR_PLIB, "checkpoint fingerprint too long");
+  PetscFunctionReturn(0);
+}
+
+/* Writes the checkpoint: the driver's state, the initial state, the
+ * integrator's and every observer's. */
+static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[])
+{
+  SnapCheckpoint ck;
+  DriverState    ds;
+  PetscReal      pairs;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&ds, sizeof(ds)));
+  ds.run = *run;
+  PetscCall(RunCounters(c, run, &ds.run.dc_done, &pairs));
+  ds.run.pairs_done = pairs;
+  ds.run.pairs_base = 0;
+  ds.n              = c->n;
+  ds.t_prev         = c->t_prev;
+  ds.end            = c->end;
+  ds.si             = c->si;
+  PetscCall(SnapCheckpointCreate(PETSC_COMM_WORLD, &ck));
+  PetscCall(SnapCheckpointBytes(ck, "pull.driver", sizeof(ds), &ds));
+  PetscCall(SnapCheckpointVec(ck, "pull.Y0", c->Y0));
+  PetscCall(SnapCheckpointVec(ck, "pull.Yd0", c->Yd0));
+  PetscCall(SnapIntegratorCheckpoint(c->in, ck));
+  PetscCall(SnapObserversCheckpoint(c, ck));
+  PetscCall(SnapCheckpointWrite(ck, "-pull_checkpoint", c->pp->checkpoint, fp));
+  PetscCall(SnapCheckpointDestroy(&ck));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 {
   SnapPullParams       pp;
@@ -326,23 +411,30 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   struct _p_SnapObsCtx cx;
   SnapObsCtx           c = &cx;
   PullRun              run;
+  DriverState          ds;
+  SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
   PetscReal            eta, dmax, Fth, bth;
-  PetscLogDouble       t0, t1;
+  PetscLogDouble       t0, t1, tck;
   PetscBool            failed        = PETSC_FALSE;
-  char                 failure[2600] = "";
+  char                 failure[2600] = "", *fp = NULL;
   const char          *cols[SNAP_OBS_MAX * SNAP_OBS_MAXCOL];
   PetscInt             ncol;
   PetscLogStage        stage;
+  int                  sig   = 0;
+  const size_t         fplen = 8192;
 
   PetscFunctionBegin;
   PetscCall(PetscTime(&t0));
   PetscCall(PetscMemzero(&run, sizeof(run)));
+  PetscCall(PetscMemzero(&ds, sizeof(ds)));
   /* every option first */
   PetscCall(SnapSceneCheckRoom(PETSC_COMM_WORLD, scene));
   PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &pp));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
+  PetscCheck(!(pp.checkpoint[0] || pp.restart[0]) || SnapIntegratorCanCheckpoint(in), PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option %s: not supported with -integrator %s (use ida or gfmd)", pp.restart[0] ? "-pull_restart" : "-pull_checkpoint", in->type);
   PetscCall(SnapModelCreate(scene, &m));
   PetscCall(CheckPullSetUp(scene, &pp, &sp, m)); /* before SnapStaticCreate reads -static_state */
   PetscCall(SnapStaticCreate(m, &sp, &st));
@@ -350,22 +442,38 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
   dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  if (pp.checkpoint[0] || pp.restart[0]) {
+    PetscCall(PetscMalloc1(fplen, &fp));
+    PetscCall(Fingerprint(scene, &pp, m, in, eta, dmax, fp, fplen));
+  }
+  if (pp.restart[0]) {
+    /* a checkpoint of another scene is refused here, before anything is computed or written */
+    PetscCall(SnapCheckpointRead(PETSC_COMM_WORLD, "-pull_restart", pp.restart, fp, &ckin));
+    PetscCall(SnapCheckpointBytes(ckin, "pull.driver", sizeof(ds), &ds));
+    run = ds.run;
+  }
 
-  /* 1. relaxed force-free state */
+  /* 1. relaxed force-free state (a restart has it in the checkpoint) */
   PetscCall(SnapModelCreateVec(m, &u0));
-  PetscCall(SnapStaticForceFree(st, u0, &run.z0));
+  if (!ckin) PetscCall(SnapStaticForceFree(st, u0, &run.z0));
   PetscCall(PetscTime(&t1));
-  PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &run.ff_cpu));
+  if (!ckin) PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &run.ff_cpu));
 
   /* 2. DAE, consistent initial values, integrator */
   PetscCall(SnapDAECreate(m, run.z0, scene->vp, eta, &dae));
   PetscCall(SnapDAECreateState(dae, &Y0));
   PetscCall(VecDuplicate(Y0, &Yd0));
-  PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &run.ic_rms));
-  PetscCheck(run.ic_rms <= 10.0 * sp.rtol * m->czm->sigma_c, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
-             "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)run.ic_rms,
-             (double)(10.0 * sp.rtol * m->czm->sigma_c));
+  if (!ckin) {
+    PetscCall(SnapDAEInitialState(dae, u0, Y0, Yd0, &run.ic_rms));
+    PetscCheck(run.ic_rms <= 10.0 * sp.rtol * m->czm->sigma_c, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+               "initial values not consistent: RMS of F_u(0, Y0, Ydot0) = %g > 10 * static_rtol * sigma_c = %g", (double)run.ic_rms,
+               (double)(10.0 * sp.rtol * m->czm->sigma_c));
+  } else {
+    PetscCall(SnapCheckpointVec(ckin, "pull.Y0", Y0));
+    PetscCall(SnapCheckpointVec(ckin, "pull.Yd0", Yd0));
+  }
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
+  if (ckin) PetscCall(SnapIntegratorCheckpoint(in, ckin)); /* the state at the checkpoint */
 
   /* 3. the observers */
   PetscCall(PetscMemzero(c, sizeof(*c)));
@@ -389,10 +497,12 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(PetscMalloc2(m->N, &c->gfull, m->N, &c->gdfull));
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObserversColumns(c, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));
-  run.pairs_static = SnapSpectralPairs(m->sp);
-  run.ff_wall      = (PetscReal)(t1 - t0);
-  PetscCall(SnapStaticCounters(st, &run.ff_newton, &run.ff_krylov));
-  run.state_loaded = SnapStaticForceFreeLoaded(st);
+  if (!ckin) {
+    run.pairs_static = SnapSpectralPairs(m->sp);
+    run.ff_wall      = (PetscReal)(t1 - t0);
+    PetscCall(SnapStaticCounters(st, &run.ff_newton, &run.ff_krylov));
+    run.state_loaded = SnapStaticForceFreeLoaded(st);
+  }
 
   /* Every component is set up now (the integrator read its options, e.g. the
    * TS ones in TSSetFromOptions, and checked its stability condition; the
@@ -403,21 +513,44 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapOptionsCheckUnused(PETSC_COMM_WORLD, scene));
   if (scene->output[0]) PetscCall(SnapCSVOpen(PETSC_COMM_WORLD, scene->output, cols, ncol, &c->csv));
   /* after the checks: a refusal is the only line on stderr */
-  if (!scene->quiet)
-    PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)run.z0,
-                           (double)(t1 - t0), (double)eta, in->type));
+  if (!scene->quiet) {
+    if (ckin)
+      PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr,
+                             "pull: restarting from %s at step %" PetscInt_FMT ", t = %.10g, d = %.10g; integrating with %s\n", pp.restart, ds.n,
+                             (double)ds.t_prev, (double)(scene->vp * ds.t_prev), in->type));
+    else
+      PetscCall(PetscFPrintf(PETSC_COMM_WORLD, stderr, "pull: force-free state z0 = %.10g in %.1f s; eta = %g; integrating with %s\n", (double)run.z0,
+                             (double)(t1 - t0), (double)eta, in->type));
+  }
 
   /* 4. the pull. Before the first step the dense output is not available:
-   * the initial state is observed directly. */
+   * the initial state is observed directly. A restart continues the
+   * observers' accumulators (and the CSV rows) from the checkpoint. */
   PetscCall(PetscLogStageRegister("Pull", &stage));
   PetscCall(PetscLogStagePush(stage));
-  {
+  if (ckin) {
+    PetscCall(SnapObserversCheckpoint(c, ckin));
+    PetscCall(SnapCheckpointDestroy(&ckin));
+    c->n           = ds.n;
+    c->t_prev      = ds.t_prev;
+    c->end         = ds.end;
+    c->end.id      = -1; /* not a loaded state */
+    c->si          = ds.si;
+    run.pairs_base = SnapSpectralPairs(m->sp);
+  } else {
     SnapObsPoint p0;
     PetscCall(SnapObsEvalInitial(c, &p0));
     c->end = p0;
     PetscCall(SnapObserversPoint(c, &p0));
   }
-  for (c->n = 0;;) {
+  /* With -pull_checkpoint, SIGTERM and SIGINT from here on let the step
+   * finish, then the checkpoint, the summary ("status": "interrupted") and the
+   * rows so far are written, and the process ends by the signal. Without it
+   * a signal ends the run at once and leaves every earlier output file as it
+   * was (docs/robustness.md section 5). */
+  if (pp.checkpoint[0]) SnapOutputDeferSignals(PETSC_TRUE);
+  PetscCall(PetscTime(&tck));
+  for (;;) {
     if (c->n >= pp.max_steps) {
       snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n,
                (double)c->end.t, (double)c->end.d, (double)c->end.F);
@@ -441,18 +574,42 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       failed = PETSC_TRUE;
       break;
     }
+    {
+      /* a signal on any rank stops every rank after this step */
+      int mine = SnapOutputPendingSignal();
+      PetscCallMPI(MPI_Allreduce(&mine, &sig, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+    }
+    if (pp.checkpoint[0]) {
+      PetscLogDouble now;
+      PetscCall(PetscTime(&now));
+      if (sig || now - tck >= pp.checkpoint_interval) {
+        PetscCall(WriteCheckpoint(c, &run, fp));
+        tck = now;
+      }
+    }
+    if (sig) break;
   }
   PetscCall(PetscLogStagePop());
+  c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
-    PetscCall(Summary(scene, c, &run, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, 0));
+    PetscCall(Summary(scene, c, &run, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
   }
   /* the series last: the summary, written in one piece at the end, is the
    * output a full disk is most likely to stop; if it fails, the earlier CSV
    * stays too (main() removes the unfinished one) */
   PetscCall(SnapCSVClose(&c->csv));
+  /* exit status 128 + signal; a signal that came after the last step ends
+   * the process the same way, its outputs complete */
+  if (!sig) {
+    int mine = SnapOutputPendingSignal();
+    PetscCallMPI(MPI_Allreduce(&mine, &sig, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+  }
+  if (sig) SnapOutputEndBySignal(sig);
+  SnapOutputDeferSignals(PETSC_FALSE);
   PetscCall(SnapObserversDestroy(c));
+  PetscCall(PetscFree(fp));
   PetscCall(PetscFree2(c->gfull, c->gdfull));
   PetscCall(VecDestroy(&c->Y));
   PetscCall(VecDestroy(&c->Yd));

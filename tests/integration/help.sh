@@ -50,6 +50,9 @@ done <<'LIST'
 -contact_pc_type
 -contact_spd_pc_type
 -contact_nystrom_eps dimensionless
+-pull_checkpoint
+-pull_checkpoint_interval s
+-pull_restart
 LIST
 # the component lists name what is registered
 for want in "-geometry:cylinder" "-czm:wang" "-rheology:elastic" "-rheology:sls_maxwell" "-rheology:sls_kelvin" "-rheology:prony" "-mode:static"; do
