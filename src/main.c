@@ -142,6 +142,33 @@ static int CheckOptionsFiles(int argc, char **argv)
   return 0;
 }
 
+/* PETSc's parsers of an integer or a logical value say "Input string X has
+ * no integer value" or "Unknown logical value: X" without the option's name:
+ * the option is the one whose value is X in the database (the first, if
+ * several have it). Returns 1 and its name in opt if found. */
+static int OptionOfBadValue(const char *msg, char *opt, size_t len)
+{
+  char        val[256] = "", *all = NULL, *save = NULL, *prev = NULL;
+  const char *p;
+  int         found = 0;
+
+  if (!strncmp(msg, "Input string ", 13)) p = msg + 13;
+  else if (!strncmp(msg, "Unknown logical value: ", 23)) p = msg + 23;
+  else return 0;
+  snprintf(val, sizeof(val), "%.*s", (int)strcspn(p, " "), p);
+  if (!val[0] || PetscOptionsGetAll(NULL, &all) || !all) return 0;
+  for (char *t = strtok_r(all, " ", &save); t; t = strtok_r(NULL, " ", &save)) {
+    if (prev && t[0] && !strcmp(t, val)) {
+      snprintf(opt, len, "%s", prev);
+      found = 1;
+      break;
+    }
+    prev = (t[0] == '-' && isalpha((unsigned char)t[1])) ? t : NULL;
+  }
+  (void)PetscFree(all);
+  return found;
+}
+
 static PetscErrorCode Run(void)
 {
   SnapScene  scene;
@@ -184,7 +211,12 @@ int main(int argc, char **argv)
     SnapOutputAbandonAll(); /* unfinished outputs: earlier files stay as they were */
     PetscErrorMessage(ierr, &text, &specific);
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (!rank) fprintf(stderr, "snapoff: error: %s\n", (specific && specific[0]) ? specific : (text ? text : "unknown error"));
+    if (!rank) {
+      const char *msg = (specific && specific[0]) ? specific : (text ? text : "unknown error");
+      char        opt[256];
+      if (OptionOfBadValue(msg, opt, sizeof(opt))) fprintf(stderr, "snapoff: error: option %s: %s\n", opt, msg);
+      else fprintf(stderr, "snapoff: error: %s\n", msg);
+    }
     if (!traceback) PetscPopErrorHandler();
     PetscFinalize();
     return 1;
