@@ -51,9 +51,11 @@ import glob
 import json
 import os
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -122,7 +124,10 @@ def execute(cmd, errf, outf=None, timeout=None, env=None, pass_fds=()):
     group kills its runs too); returns a record: rc, cpu_s = user +
     system (wait4), user_s, sys_s, wall_s, timeout, signalled, stderr_last."""
     t0 = time.time()
-    e = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    # a TMPDIR of its own: MPI singletons started at once can race on Open
+    # MPI's session folder in a shared /tmp (a failed start, about 1 in 500)
+    mt = tempfile.mkdtemp(prefix="gridrun-")
+    e = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", TMPDIR=mt)
     if env:
         e.update(env)
     with open(errf, "w") as ef, (open(outf, "w") if outf else open(os.devnull, "w")) as of:
@@ -140,6 +145,7 @@ def execute(cmd, errf, outf=None, timeout=None, env=None, pass_fds=()):
                 timer.cancel()
             _running.discard(p)
         rc = os.waitstatus_to_exitcode(status)
+    shutil.rmtree(mt, ignore_errors=True)
     err = open(errf, errors="replace").read().strip().splitlines()
     return {"cmd": cmd, "rc": rc if rc >= 0 else 128 - rc, "cpu_s": ru.ru_utime + ru.ru_stime, "user_s": ru.ru_utime,
             "sys_s": ru.ru_stime, "wall_s": time.time() - t0, "timeout": bool(killed),

@@ -10,6 +10,12 @@ int SnapStartupEnvironment(void)
       {"OMPI_MCA_ess_singleton_isolated", "1"},
       {"OMPI_MCA_pml", "ob1"},
       {"HWLOC_COMPONENTS", "-gl"},
+      /* no session folder: isolated singletons all use /tmp/ompi.HOST.UID/jf.0,
+       * and one ending removes it while another starts ("A call to mkdir was
+       * unable to create the desired directory", a failed start about once in
+       * 500 with other snapoff processes running; docs/robustness.md
+       * section 7); a single rank needs no shared-memory backing files */
+      {"OMPI_MCA_orte_create_session_dirs", "0"},
   };
   int n = 0;
 

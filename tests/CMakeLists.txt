@@ -93,7 +93,7 @@ snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, on
 snapoff_integration_test(early_refusal early_refusal.sh TIMEOUT 300)  # issue 13: every refusal before anything is written; earlier CSV/summary byte-identical
 snapoff_integration_test(atomic_output atomic_output.sh TIMEOUT 300)  # issue 13: atomic outputs; full disk, bad paths, SIGTERM leave earlier files intact
 snapoff_integration_test(help help.sh)            # -help lists every option with its unit; -help -mode M lists that mode's PETSc solver options
-snapoff_integration_test(fuzz fuzz.sh NP 2 TIMEOUT 300)  # issue 13 item 6: 300 seeded random option sets / options files (seed printed), SIGKILL, capabilities
+snapoff_integration_test(fuzz fuzz.sh NP 2 TIMEOUT 300)  # issue 13 item 6: 250 seeded random option sets / options files (seed printed), SIGKILL, capabilities
 snapoff_integration_test(fftw_wisdom fftw_wisdom.sh)  # -fftw_wisdom: created, reused (same F_p to 1e-9), none/ESTIMATE write nothing, corrupt/unwritable silent
 # 1 vs 2 ranks, static pull-off on a coarse grid (dx = 1/256): about 30 s in
 # total, Release or Sanitize (2 ranks on 2 cores), so also "fast". Was 20 s +

@@ -13,6 +13,8 @@
  *   OMPI_MCA_ess_singleton_isolated=1   (no orted, no name look-up)
  *   OMPI_MCA_pml=ob1                    (no UCX initialisation)
  *   HWLOC_COMPONENTS=-gl                (no X display probing)
+ *   OMPI_MCA_orte_create_session_dirs=0 (no session folder in /tmp: isolated
+ *                                        singletons share one and race on it)
  * Runs started by mpiexec (OMPI_COMM_WORLD_SIZE, PMIX_RANK, PMI_RANK or
  * PMI_SIZE in the environment) are left alone. Uses only libc: it runs
  * before MPI and PETSc exist. Returns the number of variables set. */

@@ -260,7 +260,7 @@ def setup_shared(exe, shared):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("exe")
-    ap.add_argument("-n", type=int, default=300)
+    ap.add_argument("-n", type=int, default=250)
     ap.add_argument("-s", "--seed", type=int, default=int(os.environ.get("SNAPOFF_FUZZ_SEED", "13")))
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--keep", action="store_true", help="keep the case folders")

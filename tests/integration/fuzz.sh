@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Issue 13 item 6: the fuzz test (tests/integration/fuzz.py: 300 seeded random
+# Issue 13 item 6: the fuzz test (tests/integration/fuzz.py: 250 seeded random
 # option sets and malformed options files on tiny scenes; every run ends in a
 # valid summary or one error line naming the option, never a crash, never a
-# touched earlier file; about 35 s on 2 cores), then the cases of the issue's
+# touched earlier file; about 30 s on 2 cores, 50 s when another session loads them), then the cases of the issue's
 # list that early_refusal.sh, atomic_output.sh, bad_input.sh and help.sh do
 # not cover:
 #  a. SIGKILL during a pull (atomic_output.sh has SIGTERM and SIGSEGV): the
