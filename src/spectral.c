@@ -10,6 +10,7 @@
 #include <complex.h> /* before fftw3.h: fftw_complex is then C99 double _Complex */
 #include <fftw3.h>
 #include <snapoff/spectral.h>
+#include <snapoff/reduce.h>
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -244,7 +245,14 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
     sp->bwd = PlanBwd(sp, flags);
   }
   PetscCheck(sp->fwd && sp->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not plan a transform of size %" PetscInt_FMT, N);
-  PetscCall(VecCreateMPI(comm, PETSC_DECIDE, N, &sp->layout));
+  /* chunk-aligned layout with rank-independent reductions (src/reduce.c):
+   * every Vec duplicated from it sums in the same order on any number of ranks */
+  {
+    PetscInt nlocal;
+    PetscCall(SnapReduceLocalSize(comm, N, &nlocal));
+    PetscCall(VecCreateMPI(comm, nlocal, N, &sp->layout));
+    PetscCall(SnapReduceRegister(sp->layout));
+  }
   PetscCall(VecGetOwnershipRange(sp->layout, &sp->rstart, NULL));
   PetscCall(VecGetLocalSize(sp->layout, &sp->nlocal));
   if (sp->size > 1) PetscCall(VecScatterCreateToAll(sp->layout, &sp->toall, &sp->full));
@@ -267,6 +275,7 @@ PetscErrorCode SnapSpectralDestroy(SnapSpectral *sp)
   fftw_free((*sp)->cbuf);
   fftw_free((*sp)->cbuf2);
   PetscCall(PetscFree((*sp)->qabs));
+  PetscCall(SnapReduceUnregister((*sp)->layout));
   PetscCall(VecDestroy(&(*sp)->layout));
   PetscCall(VecDestroy(&(*sp)->full));
   PetscCall(VecScatterDestroy(&(*sp)->toall));

@@ -4,6 +4,7 @@
 #include <petscksp.h>
 #include <snapoff/dae.h>
 #include <snapoff/contact.h>
+#include <snapoff/reduce.h>
 
 /* A set of views of the 1+m blocks of one state Vec. */
 typedef struct {
@@ -32,7 +33,10 @@ static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
 {
   PetscFunctionBegin;
   PetscCall(PetscMemzero(bl, sizeof(*bl)));
-  for (PetscInt j = 0; j < d->nb; j++) PetscCall(VecCreateMPIWithArray(PETSC_COMM_WORLD, 1, d->nl, d->N, NULL, &bl->b[j]));
+  for (PetscInt j = 0; j < d->nb; j++) {
+    PetscCall(VecCreateMPIWithArray(PETSC_COMM_WORLD, 1, d->nl, d->N, NULL, &bl->b[j]));
+    PetscCall(SnapReduceAttach(bl->b[j])); /* rank-independent sums (src/reduce.c) */
+  }
   PetscFunctionReturn(0);
 }
 
@@ -137,6 +141,7 @@ PetscErrorCode SnapDAECreateState(SnapDAE d, Vec *Y)
 {
   PetscFunctionBegin;
   PetscCall(VecCreateMPI(PETSC_COMM_WORLD, d->nb * d->nl, d->nb * d->N, Y));
+  PetscCall(SnapReduceAttach(*Y)); /* rank-independent reductions over all blocks (src/reduce.c) */
   PetscCall(VecSet(*Y, 0.0));
   PetscFunctionReturn(0);
 }

@@ -33,6 +33,7 @@
  * stress evaluations (one per step); FFT pairs are counted by the model's
  * spectral object (one per step for paper and for exponential with eta = 0,
  * two for exponential with eta > 0). */
+#include <snapoff/reduce.h>
 #include <snapoff/integrator.h>
 #include <snapoff/checkpoint.h>
 #include <stdio.h>
@@ -183,7 +184,11 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
   PetscCall(VecCopy(Y0, d->Y));
   PetscCall(VecCopy(Y0, d->Yprev));
   PetscCall(VecCreateMPIWithArray(comm, 1, d->nl, d->N, NULL, &d->bu));
-  for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecCreateMPIWithArray(comm, 1, d->nl, d->N, NULL, &d->bw[i]));
+  PetscCall(SnapReduceAttach(d->bu)); /* rank-independent sums (src/reduce.c) */
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscCall(VecCreateMPIWithArray(comm, 1, d->nl, d->N, NULL, &d->bw[i]));
+    PetscCall(SnapReduceAttach(d->bw[i]));
+  }
   PetscCall(SnapModelCreateVec(m, &d->sig));
   PetscCall(VecDuplicate(d->sig, &d->sigprev));
   PetscCall(VecDuplicate(d->sig, &d->xbar));

@@ -20,6 +20,7 @@
 #include <sunlinsol/sunlinsol_spfgmr.h>
 #include <snapoff/integrator.h>
 #include <snapoff/checkpoint.h>
+#include <snapoff/reduce.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -124,6 +125,8 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   d->id  = N_VMake_Petsc(d->idv, d->ctx);
   d->dky = N_VMake_Petsc(d->dkyv, d->ctx);
   PetscCheck(d->y && d->yp && d->id && d->dky, comm, PETSC_ERR_LIB, "SUNDIALS call N_VMake_Petsc failed");
+  /* rank-independent WRMS norms (src/reduce.c); IDA's clones copy the ops */
+  for (N_Vector *v = &d->y; v <= &d->dky; v++) PetscCall(SnapReduceNVector(*v));
   d->mem = IDACreate(d->ctx);
   PetscCheck(d->mem, comm, PETSC_ERR_LIB, "SUNDIALS call IDACreate failed");
   SnapIDACall(IDASetErrHandlerFn(d->mem, ErrHandler, d));

@@ -1,0 +1,488 @@
+/* Rank-independent reductions over grid fields (include/snapoff/reduce.h). */
+#include <petsc/private/vecimpl.h>
+#include <nvector/nvector_petsc.h>
+#include <snapoff/reduce.h>
+
+/* One registered grid: N points in nchunks chunks of B (the last one may be
+ * shorter); this rank owns chunks c0 .. c0+nc-1, i.e. nlocal points. */
+typedef struct {
+  PetscInt     N, B, nchunks, c0, nc, nlocal, refs;
+  MPI_Comm     comm;
+  PetscMPIInt  size;
+  PetscMPIInt *cnt, *dsp, *rcnt, *rdsp; /* chunks per rank and offsets; scaled by nv */
+  PetscReal   *part, *all;              /* nv*nc and nv*nchunks */
+  PetscInt     cap;                     /* nv the workspaces hold */
+} Grid;
+
+#define SNAP_REDUCE_MAX_GRIDS 16
+static Grid           grids[SNAP_REDUCE_MAX_GRIDS];
+static struct _VecOps orig; /* VECMPI's own operations, for the infinity norm */
+static PetscBool      have_orig = PETSC_FALSE;
+
+/* Chunk size: a multiple of 8, at least 64, at most ~N/512 chunks. */
+static PetscInt ChunkSize(PetscInt N)
+{
+  PetscInt B = (N + 511) / 512;
+  return PetscMax(64, ((B + 7) / 8) * 8);
+}
+
+static void ChunkRange(PetscInt nchunks, PetscMPIInt size, PetscMPIInt r, PetscInt *c0, PetscInt *nc)
+{
+  const PetscInt q = nchunks / size, rem = nchunks % size;
+  *nc = q + (r < rem ? 1 : 0);
+  *c0 = r * q + PetscMin((PetscInt)r, rem);
+}
+
+PetscErrorCode SnapReduceLocalSize(MPI_Comm comm, PetscInt N, PetscInt *nlocal)
+{
+  PetscMPIInt size, rank;
+  PetscInt    B = ChunkSize(N), c0, nc;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  ChunkRange((N + B - 1) / B, size, rank, &c0, &nc);
+  *nlocal = PetscMin(N, (c0 + nc) * B) - PetscMin(N, c0 * B);
+  PetscFunctionReturn(0);
+}
+
+/* The grid of v (and its number of blocks), or NULL: the same answer on
+ * every rank for an attached Vec (checked by SnapReduceAttach). */
+static Grid *FindGrid(Vec v, PetscInt *nb)
+{
+  PetscInt n = v->map->n, G = v->map->N;
+  for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
+    Grid *g = &grids[i];
+    if (g->refs > 0 && G % g->N == 0 && n == (G / g->N) * g->nlocal) {
+      *nb = G / g->N;
+      return g;
+    }
+  }
+  *nb = 1;
+  return NULL;
+}
+
+static PetscErrorCode GridWork(Grid *g, PetscInt nv)
+{
+  PetscFunctionBegin;
+  if (nv <= g->cap) PetscFunctionReturn(0);
+  PetscCall(PetscFree2(g->part, g->all));
+  g->cap = PetscMax(nv, 2 * g->cap);
+  PetscCall(PetscMalloc2(g->cap * PetscMax(g->nc, 1), &g->part, g->cap * g->nchunks, &g->all));
+  PetscFunctionReturn(0);
+}
+
+typedef enum {
+  K_SUM,     /* a */
+  K_ABS,     /* |a| */
+  K_SQR,     /* a^2 */
+  K_DOT,     /* a b[v] */
+  K_WSQR,    /* (a b)^2 */
+  K_WSQRMASK /* (a b)^2 where c > 0 */
+} Kernel;
+
+/* Sum of the chunk c (points i0..i1-1 of each of the nb blocks of length nl)
+ * of TERM(q), q the local index: 8 interleaved partial sums, fixed order. */
+#define CHUNK_SUM(TERM, RESULT)                                                                                                                      \
+  do {                                                                                                                                               \
+    PetscReal s_[8] = {0, 0, 0, 0, 0, 0, 0, 0};                                                                                                      \
+    for (PetscInt j_ = 0; j_ < nb; j_++) {                                                                                                           \
+      const PetscInt o_ = j_ * nl;                                                                                                                   \
+      PetscInt       i_ = i0;                                                                                                                        \
+      for (; i_ + 8 <= i1; i_ += 8)                                                                                                                  \
+        for (int k_ = 0; k_ < 8; k_++) {                                                                                                             \
+          const PetscInt q = o_ + i_ + k_;                                                                                                           \
+          s_[k_] += (TERM);                                                                                                                          \
+        }                                                                                                                                            \
+      for (; i_ < i1; i_++) {                                                                                                                        \
+        const PetscInt q = o_ + i_;                                                                                                                  \
+        s_[(i_ - i0) & 7] += (TERM);                                                                                                                 \
+      }                                                                                                                                              \
+    }                                                                                                                                                \
+    RESULT = ((s_[0] + s_[1]) + (s_[2] + s_[3])) + ((s_[4] + s_[5]) + (s_[6] + s_[7]));                                                              \
+  } while (0)
+
+/* out[v] = sum over the whole Vec of the kernel (v < nv; nv > 1 only for
+ * K_DOT). With a grid: chunk sums, gathered, added in chunk order, on every
+ * rank. Without (a Vec of no registered grid): the rank's sum, and with
+ * global the MPI sum of those, as PETSc does. */
+static PetscErrorCode Reduce(Vec x, Kernel k, PetscInt nv, const PetscScalar *a, const PetscScalar *const *b, const PetscScalar *c, PetscBool global,
+                             PetscReal out[])
+{
+  PetscInt nb;
+  Grid    *g = FindGrid(x, &nb);
+
+  PetscFunctionBegin;
+  if (!g) {
+    const PetscInt n = x->map->n, i0 = 0, i1 = n, nl = n;
+    nb = 1;
+    for (PetscInt v = 0; v < nv; v++) {
+      switch (k) {
+      case K_SUM:
+        CHUNK_SUM(PetscRealPart(a[q]), out[v]);
+        break;
+      case K_ABS:
+        CHUNK_SUM(PetscAbsScalar(a[q]), out[v]);
+        break;
+      case K_SQR:
+        CHUNK_SUM(PetscRealPart(a[q] * a[q]), out[v]);
+        break;
+      case K_DOT:
+        CHUNK_SUM(PetscRealPart(a[q] * b[v][q]), out[v]);
+        break;
+      case K_WSQR:
+        CHUNK_SUM(PetscSqr(PetscAbsScalar(a[q] * b[0][q])), out[v]);
+        break;
+      case K_WSQRMASK:
+        CHUNK_SUM(PetscRealPart(c[q]) > 0 ? PetscSqr(PetscAbsScalar(a[q] * b[0][q])) : 0.0, out[v]);
+        break;
+      }
+    }
+    if (global) PetscCall(MPIU_Allreduce(MPI_IN_PLACE, out, (PetscMPIInt)nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)x)));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(GridWork(g, nv));
+  {
+    const PetscInt nl = g->nlocal;
+    for (PetscInt v = 0; v < nv; v++) {
+      for (PetscInt cc = 0; cc < g->nc; cc++) {
+        const PetscInt i0 = cc * g->B, i1 = PetscMin(i0 + g->B, nl);
+        PetscReal     *r = &g->part[cc * nv + v];
+        switch (k) {
+        case K_SUM:
+          CHUNK_SUM(PetscRealPart(a[q]), *r);
+          break;
+        case K_ABS:
+          CHUNK_SUM(PetscAbsScalar(a[q]), *r);
+          break;
+        case K_SQR:
+          CHUNK_SUM(PetscRealPart(a[q] * a[q]), *r);
+          break;
+        case K_DOT:
+          CHUNK_SUM(PetscRealPart(a[q] * b[v][q]), *r);
+          break;
+        case K_WSQR:
+          CHUNK_SUM(PetscSqr(PetscAbsScalar(a[q] * b[0][q])), *r);
+          break;
+        case K_WSQRMASK:
+          CHUNK_SUM(PetscRealPart(c[q]) > 0 ? PetscSqr(PetscAbsScalar(a[q] * b[0][q])) : 0.0, *r);
+          break;
+        }
+      }
+    }
+  }
+  if (g->size > 1) {
+    for (PetscMPIInt r = 0; r < g->size; r++) {
+      g->rcnt[r] = g->cnt[r] * (PetscMPIInt)nv;
+      g->rdsp[r] = g->dsp[r] * (PetscMPIInt)nv;
+    }
+    PetscCallMPI(MPI_Allgatherv(g->part, (PetscMPIInt)(g->nc * nv), MPIU_REAL, g->all, g->rcnt, g->rdsp, MPIU_REAL, g->comm));
+  } else PetscCall(PetscArraycpy(g->all, g->part, g->nchunks * nv));
+  for (PetscInt v = 0; v < nv; v++) {
+    PetscReal s = 0;
+    for (PetscInt cc = 0; cc < g->nchunks; cc++) s += g->all[cc * nv + v];
+    out[v] = s;
+  }
+  (void)global; /* with a grid the result is always the global one */
+  PetscFunctionReturn(0);
+}
+
+/* On a grid Vec the "local" forms (split-phase VecDotBegin/VecNormBegin, which
+ * add the ranks' values with MPI) return the whole deterministic value on
+ * rank 0 and 0 on the others: adding zeros is exact. */
+static PetscErrorCode LocalShare(Vec x, PetscInt n, PetscReal z[])
+{
+  PetscInt    nb;
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  if (!FindGrid(x, &nb)) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)x), &rank));
+  if (rank)
+    for (PetscInt i = 0; i < n; i++) z[i] = 0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode DotAny(Vec x, Vec y, PetscScalar *z, PetscBool global)
+{
+  const PetscScalar *a, *b;
+  PetscReal          r;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(x, &a));
+  PetscCall(VecGetArrayRead(y, &b));
+  PetscCall(Reduce(x, K_DOT, 1, a, &b, NULL, global, &r));
+  PetscCall(VecRestoreArrayRead(y, &b));
+  PetscCall(VecRestoreArrayRead(x, &a));
+  PetscCall(PetscLogFlops(2.0 * x->map->n));
+  *z = r;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Dot(Vec x, Vec y, PetscScalar *z)
+{
+  PetscFunctionBegin;
+  PetscCall(DotAny(x, y, z, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode DotLocal(Vec x, Vec y, PetscScalar *z)
+{
+  PetscReal r;
+
+  PetscFunctionBegin;
+  PetscCall(DotAny(x, y, z, PETSC_FALSE));
+  r = PetscRealPart(*z);
+  PetscCall(LocalShare(x, 1, &r));
+  *z = r;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MDotAny(Vec x, PetscInt nv, const Vec y[], PetscScalar *z, PetscBool global)
+{
+  const PetscScalar *a, **b;
+  PetscReal         *r;
+
+  PetscFunctionBegin;
+  if (nv <= 0) PetscFunctionReturn(0);
+  PetscCall(PetscMalloc2(nv, &b, nv, &r));
+  PetscCall(VecGetArrayRead(x, &a));
+  for (PetscInt v = 0; v < nv; v++) PetscCall(VecGetArrayRead(y[v], &b[v]));
+  PetscCall(Reduce(x, K_DOT, nv, a, b, NULL, global, r));
+  for (PetscInt v = 0; v < nv; v++) PetscCall(VecRestoreArrayRead(y[v], &b[v]));
+  PetscCall(VecRestoreArrayRead(x, &a));
+  for (PetscInt v = 0; v < nv; v++) z[v] = r[v];
+  PetscCall(PetscFree2(b, r));
+  PetscCall(PetscLogFlops(2.0 * nv * x->map->n));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MDot(Vec x, PetscInt nv, const Vec y[], PetscScalar *z)
+{
+  PetscFunctionBegin;
+  PetscCall(MDotAny(x, nv, y, z, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MDotLocal(Vec x, PetscInt nv, const Vec y[], PetscScalar *z)
+{
+  PetscInt    nb;
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  PetscCall(MDotAny(x, nv, y, z, PETSC_FALSE));
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)x), &rank));
+  if (FindGrid(x, &nb) && rank)
+    for (PetscInt v = 0; v < nv; v++) z[v] = 0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode NormAny(Vec x, NormType t, PetscReal *z, PetscBool global)
+{
+  const PetscScalar *a;
+  PetscReal          r;
+
+  PetscFunctionBegin;
+  if (t == NORM_INFINITY) { /* a maximum: the same in any order */
+    if (global) PetscCall(orig.norm(x, t, z));
+    else PetscCall(orig.norm_local(x, t, z));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecGetArrayRead(x, &a));
+  if (t == NORM_1 || t == NORM_1_AND_2) {
+    PetscCall(Reduce(x, K_ABS, 1, a, NULL, NULL, global, &r));
+    z[0] = r;
+  }
+  if (t == NORM_2 || t == NORM_FROBENIUS || t == NORM_1_AND_2) {
+    PetscCall(Reduce(x, K_SQR, 1, a, NULL, NULL, global, &r));
+    z[t == NORM_1_AND_2 ? 1 : 0] = PetscSqrtReal(r);
+  }
+  PetscCall(VecRestoreArrayRead(x, &a));
+  PetscCall(PetscLogFlops(2.0 * x->map->n));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Norm(Vec x, NormType t, PetscReal *z)
+{
+  PetscFunctionBegin;
+  PetscCall(NormAny(x, t, z, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode NormLocal(Vec x, NormType t, PetscReal *z)
+{
+  PetscFunctionBegin;
+  PetscCall(NormAny(x, t, z, PETSC_FALSE));
+  if (t != NORM_INFINITY) PetscCall(LocalShare(x, t == NORM_1_AND_2 ? 2 : 1, z));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode DotNorm2(Vec s, Vec t, PetscScalar *dp, PetscScalar *nm)
+{
+  PetscFunctionBegin;
+  PetscCall(Dot(s, t, dp));
+  PetscCall(Dot(t, t, nm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapReduceSum(Vec v, PetscScalar *sum)
+{
+  const PetscScalar *a;
+  PetscReal          r;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(v, &a));
+  PetscCall(Reduce(v, K_SUM, 1, a, NULL, NULL, PETSC_TRUE, &r));
+  PetscCall(VecRestoreArrayRead(v, &a));
+  *sum = r;
+  PetscFunctionReturn(0);
+}
+
+/* VecSum adds the ranks' values of ops->sum with MPI: the local form */
+static PetscErrorCode SumLocal(Vec v, PetscScalar *sum)
+{
+  PetscReal r;
+
+  PetscFunctionBegin;
+  PetscCall(SnapReduceSum(v, sum));
+  r = PetscRealPart(*sum);
+  PetscCall(LocalShare(v, 1, &r));
+  *sum = r;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapReduceAttach(Vec v)
+{
+  PetscBool mpi;
+  PetscInt  nb, id[2], idmax[2];
+  Grid     *g;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)v, VECMPI, &mpi));
+  PetscCheck(mpi, PetscObjectComm((PetscObject)v), PETSC_ERR_SUP, "deterministic reductions: Vec of type %s, not %s", ((PetscObject)v)->type_name,
+             VECMPI);
+  g     = FindGrid(v, &nb);
+  id[0] = g ? (PetscInt)(g - grids) : -1;
+  id[1] = nb;
+  PetscCall(MPIU_Allreduce(id, idmax, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)v)));
+  id[0] = -id[0];
+  id[1] = -id[1];
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, id, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)v)));
+  PetscCheck(g && idmax[0] == -id[0] && idmax[1] == -id[1], PetscObjectComm((PetscObject)v), PETSC_ERR_PLIB,
+             "deterministic reductions: Vec of size %" PetscInt_FMT " is not made of blocks of a registered grid on every rank", v->map->N);
+  if (!have_orig) {
+    orig      = *v->ops;
+    have_orig = PETSC_TRUE;
+  }
+  v->ops->dot         = Dot;
+  v->ops->tdot        = Dot;
+  v->ops->mdot        = MDot;
+  v->ops->mtdot       = MDot;
+  v->ops->norm        = Norm;
+  v->ops->dot_local   = DotLocal;
+  v->ops->tdot_local  = DotLocal;
+  v->ops->mdot_local  = MDotLocal;
+  v->ops->mtdot_local = MDotLocal;
+  v->ops->norm_local  = NormLocal;
+  v->ops->dotnorm2    = DotNorm2;
+  v->ops->sum         = SumLocal;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapReduceRegister(Vec layout)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)layout);
+  PetscInt    N    = layout->map->N, nlocal;
+  PetscMPIInt rank;
+  Grid       *g = NULL;
+
+  PetscFunctionBegin;
+  for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
+    if (grids[i].refs > 0 && grids[i].N == N) {
+      PetscCheck(grids[i].nlocal == layout->map->n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "deterministic reductions: two layouts of one grid size");
+      g = &grids[i];
+      g->refs++;
+    }
+  if (!g) {
+    for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
+      if (grids[i].refs <= 0) g = &grids[i];
+    PetscCheck(g, comm, PETSC_ERR_SUP, "deterministic reductions: more than %d grid sizes at once", SNAP_REDUCE_MAX_GRIDS);
+    PetscCall(SnapReduceLocalSize(comm, N, &nlocal));
+    PetscCheck(nlocal == layout->map->n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "deterministic reductions: layout not made with SnapReduceLocalSize");
+    PetscCall(PetscMemzero(g, sizeof(*g)));
+    g->comm    = comm;
+    g->N       = N;
+    g->B       = ChunkSize(N);
+    g->nchunks = (N + g->B - 1) / g->B;
+    g->nlocal  = nlocal;
+    PetscCallMPI(MPI_Comm_size(comm, &g->size));
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    ChunkRange(g->nchunks, g->size, rank, &g->c0, &g->nc);
+    PetscCall(PetscMalloc4(g->size, &g->cnt, g->size, &g->dsp, g->size, &g->rcnt, g->size, &g->rdsp));
+    for (PetscMPIInt r = 0; r < g->size; r++) {
+      PetscInt c0, nc;
+      ChunkRange(g->nchunks, g->size, r, &c0, &nc);
+      g->cnt[r] = (PetscMPIInt)nc;
+      g->dsp[r] = (PetscMPIInt)c0;
+    }
+    g->refs = 1;
+    PetscCall(GridWork(g, 4));
+  }
+  PetscCall(SnapReduceAttach(layout));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapReduceUnregister(Vec layout)
+{
+  PetscFunctionBegin;
+  for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
+    Grid *g = &grids[i];
+    if (g->refs > 0 && g->N == layout->map->N && g->nlocal == layout->map->n && --g->refs == 0) {
+      PetscCall(PetscFree4(g->cnt, g->dsp, g->rcnt, g->rdsp));
+      PetscCall(PetscFree2(g->part, g->all));
+      g->cap = 0;
+      break;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------ nvecpetsc's own reductions */
+static PetscReal WSqr(N_Vector x, N_Vector w, N_Vector id)
+{
+  Vec                xv = N_VGetVector_Petsc(x), wv = N_VGetVector_Petsc(w), iv = id ? N_VGetVector_Petsc(id) : NULL;
+  const PetscScalar *a, *b, *c                                                  = NULL;
+  PetscReal          r;
+  MPI_Comm           comm = PetscObjectComm((PetscObject)xv);
+
+  PetscCallAbort(comm, VecGetArrayRead(xv, &a));
+  PetscCallAbort(comm, VecGetArrayRead(wv, &b));
+  if (iv) PetscCallAbort(comm, VecGetArrayRead(iv, &c));
+  PetscCallAbort(comm, Reduce(xv, iv ? K_WSQRMASK : K_WSQR, 1, a, &b, c, PETSC_TRUE, &r));
+  if (iv) PetscCallAbort(comm, VecRestoreArrayRead(iv, &c));
+  PetscCallAbort(comm, VecRestoreArrayRead(wv, &b));
+  PetscCallAbort(comm, VecRestoreArrayRead(xv, &a));
+  return r;
+}
+
+static realtype NWrmsNorm(N_Vector x, N_Vector w) { return PetscSqrtReal(WSqr(x, w, NULL) / (PetscReal)N_VGetVector_Petsc(x)->map->N); }
+
+static realtype NWrmsNormMask(N_Vector x, N_Vector w, N_Vector id)
+{
+  return PetscSqrtReal(WSqr(x, w, id) / (PetscReal)N_VGetVector_Petsc(x)->map->N);
+}
+
+static realtype NWL2Norm(N_Vector x, N_Vector w) { return PetscSqrtReal(WSqr(x, w, NULL)); }
+
+PetscErrorCode SnapReduceNVector(void *nvector)
+{
+  N_Vector v = (N_Vector)nvector;
+
+  PetscFunctionBegin;
+  PetscCheck(v && N_VGetVectorID(v) == SUNDIALS_NVEC_PETSC, PETSC_COMM_WORLD, PETSC_ERR_SUP, "deterministic reductions: not an nvecpetsc N_Vector");
+  PetscCall(SnapReduceAttach(N_VGetVector_Petsc(v)));
+  v->ops->nvwrmsnorm     = NWrmsNorm;
+  v->ops->nvwrmsnormmask = NWrmsNormMask;
+  v->ops->nvwl2norm      = NWL2Norm;
+  PetscFunctionReturn(0);
+}
