@@ -560,14 +560,18 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       break;
     }
     {
-      /* a signal on any rank stops every rank after this step */
-      int mine = SnapOutputPendingSignal();
-      PetscCallMPI(MPI_Allreduce(&mine, &sig, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
-    }
-    if (pp.checkpoint[0]) {
-      PetscLogDouble now;
-      PetscCall(PetscTime(&now));
-      if (sig || now - tck >= pp.checkpoint_interval) {
+      /* a signal on any rank stops every rank after this step; the
+       * checkpoint is due when any rank's clock says so: every rank takes
+       * the same decision (the writing is collective), and writing one
+       * changes nothing in the computation (docs/robustness.md section 10) */
+      PetscLogDouble now = 0;
+      int            mine[2], all[2];
+      if (pp.checkpoint[0]) PetscCall(PetscTime(&now));
+      mine[0] = SnapOutputPendingSignal();
+      mine[1] = pp.checkpoint[0] && now - tck >= pp.checkpoint_interval;
+      PetscCallMPI(MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+      sig = all[0];
+      if (pp.checkpoint[0] && (sig || all[1])) {
         PetscCall(WriteCheckpoint(c, &run, fp));
         tck = now;
       }
