@@ -47,17 +47,22 @@ PetscErrorCode SnapReduceLocalSize(MPI_Comm comm, PetscInt N, PetscInt *nlocal)
 }
 
 /* The grid of v (and its number of blocks), or NULL: the same answer on
- * every rank for an attached Vec (checked by SnapReduceAttach). */
+ * every rank for an attached Vec (checked by SnapReduceAttach). A grid of
+ * the Vec's own size first, then one the Vec holds whole blocks of (with
+ * several grid sizes at once, as in the unit tests, a Vec of blocks can be
+ * mistaken for one of a larger grid: its sums stay correct, their order may
+ * then depend on the ranks; snapoff itself has one grid). */
 static Grid *FindGrid(Vec v, PetscInt *nb)
 {
   PetscInt n = v->map->n, G = v->map->N;
-  for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
-    Grid *g = &grids[i];
-    if (g->refs > 0 && G % g->N == 0 && n == (G / g->N) * g->nlocal) {
-      *nb = G / g->N;
-      return g;
+  for (int pass = 0; pass < 2; pass++)
+    for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
+      Grid *g = &grids[i];
+      if (g->refs > 0 && (pass ? G % g->N == 0 : G == g->N) && n == (G / g->N) * g->nlocal) {
+        *nb = G / g->N;
+        return g;
+      }
     }
-  }
   *nb = 1;
   return NULL;
 }
