@@ -4,7 +4,9 @@
 #include <snapoff/reduce.h>
 
 /* One registered grid: N points in nchunks chunks of B (the last one may be
- * shorter); this rank owns chunks c0 .. c0+nc-1, i.e. nlocal points. */
+ * shorter); this rank owns chunks c0 .. c0+nc-1, i.e. nlocal points. A grid
+ * belongs to one communicator (PETSc's inner one, shared by every object
+ * made on the same user communicator). */
 typedef struct {
   PetscInt     N, B, nchunks, c0, nc, nlocal, refs;
   MPI_Comm     comm;
@@ -58,7 +60,7 @@ static Grid *FindGrid(Vec v, PetscInt *nb)
   for (int pass = 0; pass < 2; pass++)
     for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
       Grid *g = &grids[i];
-      if (g->refs > 0 && (pass ? G % g->N == 0 : G == g->N) && n == (G / g->N) * g->nlocal) {
+      if (g->refs > 0 && g->comm == PetscObjectComm((PetscObject)v) && (pass ? G % g->N == 0 : G == g->N) && n == (G / g->N) * g->nlocal) {
         *nb = G / g->N;
         return g;
       }
@@ -403,7 +405,7 @@ PetscErrorCode SnapReduceRegister(Vec layout)
 
   PetscFunctionBegin;
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
-    if (grids[i].refs > 0 && grids[i].N == N) {
+    if (grids[i].refs > 0 && grids[i].N == N && grids[i].comm == comm) {
       PetscCheck(grids[i].nlocal == layout->map->n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "deterministic reductions: two layouts of one grid size");
       g = &grids[i];
       g->refs++;
@@ -442,7 +444,7 @@ PetscErrorCode SnapReduceUnregister(Vec layout)
   PetscFunctionBegin;
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
     Grid *g = &grids[i];
-    if (g->refs > 0 && g->N == layout->map->N && g->nlocal == layout->map->n && --g->refs == 0) {
+    if (g->refs > 0 && g->comm == PetscObjectComm((PetscObject)layout) && g->N == layout->map->N && g->nlocal == layout->map->n && --g->refs == 0) {
       PetscCall(PetscFree4(g->cnt, g->dsp, g->rcnt, g->rdsp));
       PetscCall(PetscFree2(g->part, g->all));
       g->cap = 0;

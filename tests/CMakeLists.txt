@@ -85,6 +85,9 @@ snapoff_unit_test(test_spectral)   # spectral operator on single modes, linearit
 snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, gathered transform)
 snapoff_unit_test(test_spectral2d)        # 2-D operator (sphere) on single modes cos/sin(q.r): sigma = |q| E/2 u; sphere grid, h, total force
 snapoff_unit_test(test_spectral2d NP 2)   # the same on 2 ranks
+snapoff_unit_test(test_reduce)             # rank-independent reductions (src/reduce.c): dot, mdot, norms, sum, split phase, 2 blocks, WRMS vs one-rank copy, bit for bit
+snapoff_unit_test(test_reduce NP 2)        # the same on 2 ranks
+snapoff_unit_test(test_reduce NP 3)        # and on 3 (oversubscribed)
 snapoff_unit_test(test_rheology)   # complex/effective moduli against the spec's closed form
 snapoff_unit_test(test_contract)   # issue 13 item 5: every registered czm, rheology, geometry, integrator keeps its header's contract
 
