@@ -20,6 +20,7 @@
 #include <sunlinsol/sunlinsol_spfgmr.h>
 #include <snapoff/integrator.h>
 #include <snapoff/checkpoint.h>
+#include "nvec_lean.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -27,7 +28,7 @@ typedef struct {
   /* options */
   PetscReal rtol, atol, init_step, max_step, eplifac;
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
-  PetscBool suppress_alg;
+  PetscBool suppress_alg, lean_vec;
   char      linsol[16];
   /* objects */
   SUNContext      ctx;
@@ -124,6 +125,12 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   d->id  = N_VMake_Petsc(d->idv, d->ctx);
   d->dky = N_VMake_Petsc(d->dkyv, d->ctx);
   PetscCheck(d->y && d->yp && d->id && d->dky, comm, PETSC_ERR_LIB, "SUNDIALS call N_VMake_Petsc failed");
+  if (d->lean_vec) { /* before IDAInit and the linear solver: their vectors are clones of y and inherit the ops */
+    PetscCall(SnapNVecLean(d->y));
+    PetscCall(SnapNVecLean(d->yp));
+    PetscCall(SnapNVecLean(d->id));
+    PetscCall(SnapNVecLean(d->dky));
+  }
   d->mem = IDACreate(d->ctx);
   PetscCheck(d->mem, comm, PETSC_ERR_LIB, "SUNDIALS call IDACreate failed");
   SnapIDACall(IDASetErrHandlerFn(d->mem, ErrHandler, d));
@@ -185,11 +192,22 @@ static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
 static PetscErrorCode Interpolate_IDA(SnapIntegrator in, PetscReal t, PetscInt k, Vec out)
 {
   IDAData *d = (IDAData *)in->data;
+  PetscInt nout, nown;
+  int      dkyflag;
 
   PetscFunctionBegin;
   d->errmsg[0] = 0;
-  SnapIDACall(IDAGetDky(d->mem, t, (int)k, d->dky));
-  PetscCall(VecCopy(d->dkyv, out));
+  PetscCall(VecGetLocalSize(out, &nout));
+  PetscCall(VecGetLocalSize(d->dkyv, &nown));
+  if (nout == nown) { /* straight into out: the wrapper points at it for this call (no copy) */
+    N_VSetVector_Petsc(d->dky, out);
+    dkyflag = IDAGetDky(d->mem, t, (int)k, d->dky);
+    N_VSetVector_Petsc(d->dky, d->dkyv);
+    SnapIDACall(dkyflag); /* IDAGetDky */
+  } else {
+    SnapIDACall(IDAGetDky(d->mem, t, (int)k, d->dky));
+    PetscCall(VecCopy(d->dkyv, out));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -295,6 +313,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->max_err_test_fails = 20;
   d->max_conv_fails     = 20;
   d->suppress_alg       = PETSC_FALSE;
+  d->lean_vec           = PETSC_TRUE;
   PetscCall(PetscStrncpy(d->linsol, "spgmr", sizeof(d->linsol)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
   PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
@@ -318,6 +337,10 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                                sizeof(d->linsol), &flg));
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
+  PetscCall(PetscOptionsBool("-ida_lean_vec",
+                             "Lean vector operations (one pass each, fused linear combinations and reductions; src/integrator/nvec_lean.c) "
+                             "instead of nvecpetsc's Vec calls; same arithmetic up to the order of the sums",
+                             "N_VEnableFusedOps", d->lean_vec, &d->lean_vec, NULL));
   PetscOptionsEnd();
   PetscCheck(d->rtol > 0 && d->rtol < 0.1, comm, PETSC_ERR_USER, "option -ida_rtol: value %g is not allowed; must be in (0, 0.1)", (double)d->rtol);
   PetscCheck(d->atol >= 0, comm, PETSC_ERR_USER, "option -ida_atol: value %g is not allowed; must be >= 0 (0 = rtol * gc)", (double)d->atol);

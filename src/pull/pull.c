@@ -30,6 +30,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <signal.h>
+#include <time.h>
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
 {
@@ -170,6 +171,22 @@ typedef struct {
   SnapDAECounters dc_done;
 } PullRun;
 
+/* CPU time of the stepping loop of this process (not checkpointed): all of it
+ * and the part spent observing (ObserveStep), with the steps it took. */
+typedef struct {
+  PetscReal loop_cpu, obs_cpu;
+  PetscInt  steps;
+} PullTimes;
+
+/* CPU seconds of this process (both user and system), cheap enough to read
+ * twice per step (~0.3 us) */
+static PetscReal ProcessCPU(void)
+{
+  struct timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
+  return (PetscReal)ts.tv_sec + 1e-9 * (PetscReal)ts.tv_nsec;
+}
+
 /* What the driver itself carries across a restart. */
 typedef struct {
   PullRun      run;
@@ -193,8 +210,8 @@ static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECount
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, PetscReal wall_static, PetscReal wall, const char *failure,
-                              int signal)
+static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, PetscReal wall_static, PetscReal wall,
+                              const char *failure, int signal)
 {
   SnapSummary         s;
   SnapIntegratorStats is;
@@ -271,6 +288,15 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - run->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
+  {
+    /* the stepping loop's CPU summed over the ranks, as cpu_s; per step of this process's part of the pull */
+    PetscReal loc[2] = {pt->loop_cpu, pt->obs_cpu}, all[2];
+    PetscCall(MPIU_Allreduce(loc, all, 2, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
+    PetscCall(SnapSummaryReal(s, "steps_cpu_s", all[0]));
+    PetscCall(SnapSummaryReal(s, "observe_cpu_s", all[1]));
+    PetscCall(SnapSummaryReal(s, "cpu_us_per_step", pt->steps > 0 ? 1e6 * all[0] / (PetscReal)pt->steps : 0.0));
+    PetscCall(SnapSummaryReal(s, "observe_share", all[0] > 0 ? all[1] / all[0] : 0.0));
+  }
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
   PetscCall(SnapSummaryReal(s, "wall_s", wall));
   PetscCall(SnapSummaryCPU(s, PETSC_COMM_WORLD));
@@ -396,6 +422,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   struct _p_SnapObsCtx cx;
   SnapObsCtx           c = &cx;
   PullRun              run;
+  PullTimes            pt = {0, 0, 0};
   DriverState          ds;
   SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
@@ -535,6 +562,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
    * was (docs/robustness.md section 5). */
   if (pp.checkpoint[0]) SnapOutputDeferSignals(PETSC_TRUE);
   PetscCall(PetscTime(&tck));
+  pt.steps    = -c->n;
+  pt.loop_cpu = -ProcessCPU();
   for (;;) {
     if (c->n >= pp.max_steps) {
       snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n,
@@ -550,7 +579,11 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       break;
     }
     c->n++;
-    PetscCall(ObserveStep(c));
+    {
+      const PetscReal o0 = ProcessCPU();
+      PetscCall(ObserveStep(c));
+      pt.obs_cpu += ProcessCPU() - o0;
+    }
     c->t_prev = c->si.t;
     if (c->separated) break;
     if (c->end.d >= dmax * (1 - 1e-12)) {
@@ -574,12 +607,14 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
     if (sig) break;
   }
+  pt.loop_cpu += ProcessCPU();
+  pt.steps += c->n;
   PetscCall(PetscLogStagePop());
   c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
-    PetscCall(Summary(scene, c, &run, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
+    PetscCall(Summary(scene, c, &run, &pt, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
   }
   /* the series last: the summary, written in one piece at the end, is the
    * output a full disk is most likely to stop; if it fails, the earlier CSV
