@@ -201,22 +201,46 @@ static int LinearCombination(int nvec, realtype *c, N_Vector *X, N_Vector z)
   zd = Wr(z);
   for (int k = 0; k < nvec; k++) xd[k] = X[k] == z ? zd : Rd(X[k]);
   if (X[0] == z && c[0] == 1.0) i0 = 1; /* z += sum_{i>0} c_i X_i */
-  switch (nvec - i0) {
-  case 0:  /* z = 1 z */
-    break; /* the common lengths unrolled: one pass, no temporaries */
-  case 1:
-    if (i0)
-      for (sunindextype j = 0; j < n; j++) zd[j] += c[1] * xd[1][j];
-    else
-      for (sunindextype j = 0; j < n; j++) zd[j] = c[0] * xd[0][j];
-    break;
-  default:
-    for (sunindextype j = 0; j < n; j++) {
-      realtype s = i0 ? zd[j] + c[1] * xd[1][j] : c[0] * xd[0][j];
-      for (int k = i0 ? 2 : 1; k < nvec; k++) s += c[k] * xd[k][j];
-      zd[j] = s;
+  {
+    /* s = c_0 x_0 + c_1 x_1 + ... left to right (i0 = 1: s = z + c_1 x_1 + ...),
+     * the common lengths written out so that the loop over j vectorises */
+    const PetscScalar *const *x = xd;
+    const realtype           *a = c;
+#define LEAN_T(k) a[k] * x[k][j]
+#define LEAN_FIRST (i0 ? zd[j] : LEAN_T(0))
+    switch (nvec) {
+    case 1:
+      if (!i0)
+        for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_T(0);
+      break;
+    case 2:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1);
+      break;
+    case 3:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1) + LEAN_T(2);
+      break;
+    case 4:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1) + LEAN_T(2) + LEAN_T(3);
+      break;
+    case 5:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1) + LEAN_T(2) + LEAN_T(3) + LEAN_T(4);
+      break;
+    case 6:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1) + LEAN_T(2) + LEAN_T(3) + LEAN_T(4) + LEAN_T(5);
+      break;
+    case 7:
+      for (sunindextype j = 0; j < n; j++) zd[j] = LEAN_FIRST + LEAN_T(1) + LEAN_T(2) + LEAN_T(3) + LEAN_T(4) + LEAN_T(5) + LEAN_T(6);
+      break;
+    default:
+      for (sunindextype j = 0; j < n; j++) {
+        realtype s = LEAN_FIRST;
+        for (int k = 1; k < nvec; k++) s += LEAN_T(k);
+        zd[j] = s;
+      }
+      break;
     }
-    break;
+#undef LEAN_T
+#undef LEAN_FIRST
   }
   for (int k = 0; k < nvec; k++)
     if (X[k] != z) RdEnd(X[k], &xd[k]);

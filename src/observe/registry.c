@@ -155,41 +155,65 @@ PetscErrorCode SnapObserversDestroy(SnapObsCtx ctx)
 
 /* ------------------------------------------------------------ points */
 
-/* The base observables of the loaded state (ctx->Y, ctx->Yd) at time t. */
+/* The base observables of the loaded state (ctx->Y, ctx->Yd) at time t: the
+ * model's g, s = V'(g), c = V''(g), dg/dt = vp - du/dt, and F = dA sum s,
+ * dF/dt = dA sum c dg/dt, gmin, all in one pass over the grid in chunks (the
+ * sums in index order, as VecSum and VecDot add them: the same numbers as
+ * SnapModelInterface followed by VecSum, VecDot and VecMin). */
+#define OBS_CHUNK 512
 static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
 {
-  SnapModel   m = c->m;
-  Vec         v;
-  PetscScalar s, cd;
+  SnapModel          m = c->m;
+  Vec                u;
+  const PetscScalar *ua, *uda, *ha;
+  PetscScalar       *ga, *sa, *ca, *gda;
+  const PetscReal    z = SnapDAEHeight(c->dae, t), vp = c->vp;
+  PetscReal          loc[2] = {0, 0}, all[2], gmin = PETSC_MAX_REAL, gmin_all;
+  PetscInt           n;
 
   PetscFunctionBegin;
-  /* the blocks of Y, Yd in place (no copies) */
-  PetscCall(SnapDAEGetU(c->dae, c->Y, &v));
-  PetscCall(SnapModelInterface(m, SnapDAEHeight(c->dae, t), v));
-  PetscCall(SnapDAERestoreU(c->dae, c->Y, &v));
-  /* dg/dt = vp - du/dt, in one pass */
-  PetscCall(SnapDAEGetU(c->dae, c->Yd, &v));
-  {
-    const PetscScalar *ud;
-    PetscScalar       *gd;
-    PetscInt           n;
-    PetscCall(VecGetLocalSize(v, &n));
-    PetscCall(VecGetArrayRead(v, &ud));
-    PetscCall(VecGetArrayWrite(c->gd, &gd));
-    for (PetscInt i = 0; i < n; i++) gd[i] = c->vp - ud[i];
-    PetscCall(VecRestoreArrayWrite(c->gd, &gd));
-    PetscCall(VecRestoreArrayRead(v, &ud));
+  /* the u blocks of Y, Yd in place (no copies) */
+  PetscCall(SnapDAEGetU(c->dae, c->Y, &u));
+  PetscCall(VecGetLocalSize(u, &n));
+  PetscCall(VecGetArrayRead(u, &ua));
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  PetscCall(VecGetArrayWrite(m->g, &ga));
+  PetscCall(VecGetArrayWrite(m->s, &sa));
+  PetscCall(VecGetArrayWrite(m->c, &ca));
+  PetscCall(VecGetArrayWrite(c->gd, &gda));
+  /* Yd's u block: the DAE's view of Y is in use, so the block is found by offset (the local block layout [u | w_1 .. w_m]) */
+  PetscCall(VecGetArrayRead(c->Yd, &uda));
+  for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
+    const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
+    for (PetscInt i = i0; i < i0 + nc; i++) {
+      ga[i]  = (ha[i] - ua[i]) + z;
+      gda[i] = vp - uda[i];
+    }
+    SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
+    if (!r) continue;
+    for (PetscInt i = i0; i < i0 + nc; i++) {
+      loc[0] += sa[i];
+      loc[1] += ca[i] * gda[i];
+      gmin = PetscMin(gmin, ga[i]);
+    }
   }
-  PetscCall(SnapDAERestoreU(c->dae, c->Yd, &v));
+  PetscCall(VecRestoreArrayRead(c->Yd, &uda));
+  PetscCall(VecRestoreArrayWrite(c->gd, &gda));
+  PetscCall(VecRestoreArrayWrite(m->c, &ca));
+  PetscCall(VecRestoreArrayWrite(m->s, &sa));
+  PetscCall(VecRestoreArrayWrite(m->g, &ga));
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecRestoreArrayRead(u, &ua));
+  PetscCall(SnapDAERestoreU(c->dae, c->Y, &u));
   if (!r) PetscFunctionReturn(0);
-  PetscCall(VecSum(m->s, &s));
-  PetscCall(VecDot(m->c, c->gd, &cd));
-  PetscCall(VecMin(m->g, NULL, &r->gmin));
+  PetscCall(MPIU_Allreduce(loc, all, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)m->g)));
+  PetscCall(MPIU_Allreduce(&gmin, &gmin_all, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)m->g)));
+  r->gmin      = gmin_all;
   r->t         = t;
   r->d         = c->vp * t;
   r->z         = c->z0 + r->d;
-  r->F         = m->dA * PetscRealPart(s);
-  r->dFdt      = m->dA * PetscRealPart(cd);
+  r->F         = m->dA * all[0];
+  r->dFdt      = m->dA * all[1];
   r->separated = r->gmin >= m->czm->gc ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
