@@ -2,6 +2,7 @@
  * preconditioner and consistent initial values (equations in
  * include/snapoff/dae.h and docs/numerics.md). */
 #include <petscksp.h>
+#include <petsc/private/petscimpl.h> /* PetscObjectStateGet (documented, declared only here in 3.18) */
 #include <snapoff/dae.h>
 #include <snapoff/contact.h>
 
@@ -26,6 +27,11 @@ struct _p_SnapDAE {
   SnapContact     ct; /* interface residual, curvature, preconditioner (include/snapoff/contact.h) */
   SnapDAECounters cnt;
   PetscInt64      jv_mark, ps_mark; /* jac_vecs, pc_solves at the last set-up */
+  /* the state the contact operator is linearised at (Curvature): J v at the
+   * same (t, Y) -- every Krylov iteration of one Newton iteration -- reuses it */
+  Vec              lin_Y;
+  PetscObjectState lin_state;
+  PetscReal        lin_t;
 };
 
 static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
@@ -163,23 +169,39 @@ PetscErrorCode SnapDAEGetCounters(SnapDAE d, SnapDAECounters *c)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Mean(Vec v, PetscReal N, PetscReal *mean)
+/* S = a x_u + sum_i b_i x_wi over the blocks of bl, in one pass, and the
+ * grid mean of x_u (VecCopy, VecScale, VecAXPY and VecSum fused: the same
+ * expressions and the same order of the sum, so the same numbers) */
+static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S, PetscReal *umean)
 {
-  PetscScalar s;
+  const PetscScalar *x = bl->ra ? bl->ra : bl->wa;
+  PetscScalar       *sa;
+  const PetscInt     nl = d->nl, m = d->nb - 1;
+  const PetscReal    a   = d->rh->a;
+  PetscReal          sum = 0, all;
 
   PetscFunctionBegin;
-  PetscCall(VecSum(v, &s));
-  *mean = PetscRealPart(s) / N;
-  PetscFunctionReturn(0);
-}
-
-/* S = a x_u + sum_i b_i x_wi over the blocks of bl */
-static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S)
-{
-  PetscFunctionBegin;
-  PetscCall(VecCopy(bl->b[0], S));
-  PetscCall(VecScale(S, d->rh->a));
-  for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(S, d->rh->b[i], bl->b[1 + i]));
+  PetscCall(VecGetArrayWrite(S, &sa));
+  if (m == 1) {
+    const PetscReal    b0 = d->rh->b[0];
+    const PetscScalar *w  = x + nl;
+    for (PetscInt i = 0; i < nl; i++) {
+      sa[i] = a * x[i] + b0 * w[i];
+      sum += x[i];
+    }
+  } else {
+    for (PetscInt i = 0; i < nl; i++) {
+      PetscReal v = a * x[i];
+      for (PetscInt k = 0; k < m; k++) v += d->rh->b[k] * x[(1 + k) * nl + i];
+      sa[i] = v;
+      sum += x[i];
+    }
+  }
+  PetscCall(VecRestoreArrayWrite(S, &sa));
+  if (umean) {
+    PetscCall(MPIU_Allreduce(&sum, &all, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)S)));
+    *umean = all / (PetscReal)d->N;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -194,19 +216,30 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
   PetscCall(BlocksGetRead(d, Ydot, &d->B));
   PetscCall(BlocksGetWrite(d, F, &d->C));
   /* F_u */
-  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(StressArgument(d, &d->A, d->S, &umean));
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
-  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &umean));
   PetscCall(SnapContactInterfaceResidual(d->ct, SnapDAEHeight(d, t), d->A.b[0], PETSC_TRUE, d->C.b[0])); /* - P V'(g) */
-  PetscCall(VecShift(d->C.b[0], m->k0 * umean));
-  if (d->eta > 0) PetscCall(VecAXPY(d->C.b[0], d->eta, d->B.b[0]));
-  /* F_wi = tau_i dw_i/dt - c_i u - d_i w_i */
-  for (PetscInt i = 0; i < d->nb - 1; i++) {
-    Vec Fw = d->C.b[1 + i];
-    PetscCall(VecCopy(d->B.b[1 + i], Fw));
-    PetscCall(VecScale(Fw, rh->tau[i]));
-    PetscCall(VecAXPBYPCZ(Fw, -rh->c[i], -rh->d[i], 1.0, d->A.b[0], d->A.b[1 + i]));
+  {
+    /* + k0 <u> + eta du/dt (VecShift, VecAXPY), F_wi = tau_i dw_i/dt - c_i u - d_i w_i (VecCopy, VecScale,
+     * VecAXPBYPCZ): one pass each, the same expressions in the same order */
+    const PetscInt     nl = d->nl;
+    const PetscScalar *y = d->A.ra, *yd = d->B.ra;
+    PetscScalar       *f;
+    const PetscReal    shift = m->k0 * umean, eta = d->eta;
+    PetscCall(VecGetArray(d->C.b[0], &f));
+    if (eta > 0)
+      for (PetscInt i = 0; i < nl; i++) f[i] = (f[i] + shift) + eta * yd[i];
+    else
+      for (PetscInt i = 0; i < nl; i++) f[i] += shift;
+    PetscCall(VecRestoreArray(d->C.b[0], &f));
+    for (PetscInt k = 0; k < d->nb - 1; k++) {
+      const PetscReal    ck = -rh->c[k], dk = -rh->d[k], tk = rh->tau[k];
+      const PetscScalar *w = y + (1 + k) * nl, *wd = yd + (1 + k) * nl;
+      PetscCall(VecGetArrayWrite(d->C.b[1 + k], &f));
+      for (PetscInt i = 0; i < nl; i++) f[i] = ck * y[i] + dk * w[i] + tk * wd[i];
+      PetscCall(VecRestoreArrayWrite(d->C.b[1 + k], &f));
+    }
   }
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(BlocksRestore(d, &d->B));
@@ -215,13 +248,23 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
   PetscFunctionReturn(0);
 }
 
-/* linearisation of the contact operator at Y, time t: V''(g(Y)) */
-static PetscErrorCode Curvature(SnapDAE d, PetscReal t, Vec Y)
+/* linearisation of the contact operator at Y, time t: V''(g(Y)); with reuse,
+ * kept if it is already at (t, Y) and Y has not changed since (its object
+ * state): then the same numbers without the gap, V'' and the copy */
+static PetscErrorCode Curvature(SnapDAE d, PetscReal t, Vec Y, PetscBool reuse)
 {
+  PetscObjectState st;
+
   PetscFunctionBegin;
+  PetscCall(PetscObjectStateGet((PetscObject)Y, &st));
+  if (reuse && d->lin_Y == Y && d->lin_state == st && d->lin_t == t) PetscFunctionReturn(0);
   PetscCall(BlocksGetRead(d, Y, &d->A));
   PetscCall(SnapContactLinearise(d->ct, SnapDAEHeight(d, t), d->A.b[0]));
   PetscCall(BlocksRestore(d, &d->A));
+  PetscCall(PetscObjectStateGet((PetscObject)Y, &st));
+  d->lin_Y     = Y;
+  d->lin_state = st;
+  d->lin_t     = t;
   PetscFunctionReturn(0);
 }
 
@@ -232,22 +275,34 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
   PetscReal    vmean = 0;
 
   PetscFunctionBegin;
-  PetscCall(Curvature(d, t, Y));
+  PetscCall(Curvature(d, t, Y, PETSC_TRUE));
   PetscCall(BlocksGetRead(d, v, &d->A));
   PetscCall(BlocksGetWrite(d, Jv, &d->C));
-  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(StressArgument(d, &d->A, d->S, &vmean));
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
-  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &vmean));
-  if (d->eta > 0) PetscCall(VecAXPY(d->C.b[0], alpha * d->eta, d->A.b[0]));
-  PetscCall(VecShift(d->C.b[0], m->k0 * vmean));
-  PetscCall(SnapContactCurvatureAdd(d->ct, d->A.b[0], d->C.b[0])); /* + P V'' v */
-  for (PetscInt i = 0; i < d->nb - 1; i++) {
-    Vec Jw = d->C.b[1 + i];
-    PetscCall(VecCopy(d->A.b[1 + i], Jw));
-    PetscCall(VecScale(Jw, alpha * rh->tau[i] - rh->d[i]));
-    PetscCall(VecAXPY(Jw, -rh->c[i], d->A.b[0]));
+  {
+    /* + alpha eta v + k0 <v> (VecAXPY, VecShift), then J_wi = (alpha tau_i - d_i) dw_i - c_i du (VecCopy,
+     * VecScale, VecAXPY): one pass each, the same expressions in the same order */
+    const PetscInt     nl = d->nl;
+    const PetscScalar *x  = d->A.ra;
+    PetscScalar       *f;
+    const PetscReal    shift = m->k0 * vmean, ae = alpha * d->eta;
+    PetscCall(VecGetArray(d->C.b[0], &f));
+    if (d->eta > 0)
+      for (PetscInt i = 0; i < nl; i++) f[i] = (f[i] + ae * x[i]) + shift;
+    else
+      for (PetscInt i = 0; i < nl; i++) f[i] += shift;
+    PetscCall(VecRestoreArray(d->C.b[0], &f));
+    for (PetscInt k = 0; k < d->nb - 1; k++) {
+      const PetscReal    sk = alpha * rh->tau[k] - rh->d[k], ck = -rh->c[k];
+      const PetscScalar *w = x + (1 + k) * nl;
+      PetscCall(VecGetArrayWrite(d->C.b[1 + k], &f));
+      for (PetscInt i = 0; i < nl; i++) f[i] = sk * w[i] + ck * x[i];
+      PetscCall(VecRestoreArrayWrite(d->C.b[1 + k], &f));
+    }
   }
+  PetscCall(SnapContactCurvatureAdd(d->ct, d->A.b[0], d->C.b[0])); /* + P V'' v */
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(BlocksRestore(d, &d->A));
   d->cnt.jac_vecs++;
@@ -281,7 +336,7 @@ PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
     d->jv_mark = d->cnt.jac_vecs;
     d->ps_mark = d->cnt.pc_solves;
   }
-  PetscCall(Curvature(d, t, Y));
+  PetscCall(Curvature(d, t, Y, PETSC_FALSE));
   SchurMultiplier(d, alpha);
   PetscCall(SnapContactPCSetUp(d->ct, d->amult));
   d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
@@ -305,15 +360,31 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
   if (d->nb > 1) {
     /* Schur right-hand side r_u - K sum_i b_i r_i/(alpha tau_i - d_i), the
      * K product fused into the preconditioner's first Fourier stage */
-    PetscCall(VecSet(d->T, 0.0));
-    for (PetscInt i = 0; i < d->nb - 1; i++) PetscCall(VecAXPY(d->T, rh->b[i] / (alpha * rh->tau[i] - rh->d[i]), d->A.b[1 + i]));
+    PetscScalar *ta;
+    PetscReal    coef[SNAP_MAX_ARMS];
+    for (PetscInt k = 0; k < d->nb - 1; k++) coef[k] = rh->b[k] / (alpha * rh->tau[k] - rh->d[k]);
+    PetscCall(VecGetArrayWrite(d->T, &ta)); /* VecSet and one VecAXPY per arm, in one pass */
+    for (PetscInt i = 0; i < d->nl; i++) {
+      PetscReal v = 0.0;
+      for (PetscInt k = 0; k < d->nb - 1; k++) v += coef[k] * d->A.ra[(1 + k) * d->nl + i];
+      ta[i] = v;
+    }
+    PetscCall(VecRestoreArrayWrite(d->T, &ta));
     PetscCall(SnapContactPCApply2(d->ct, d->A.b[0], d->kmult, d->T, d->C.b[0]));
   } else PetscCall(SnapContactPCApply(d->ct, d->A.b[0], d->C.b[0]));
-  /* dw_i = (r_i + c_i du)/(alpha tau_i - d_i) */
-  for (PetscInt i = 0; i < d->nb - 1; i++) {
-    Vec zw = d->C.b[1 + i];
-    PetscCall(VecWAXPY(zw, rh->c[i], d->C.b[0], d->A.b[1 + i]));
-    PetscCall(VecScale(zw, 1.0 / (alpha * rh->tau[i] - rh->d[i])));
+  /* dw_i = (r_i + c_i du)/(alpha tau_i - d_i) (VecWAXPY, VecScale: one pass) */
+  if (d->nb > 1) {
+    const PetscScalar *zu;
+    PetscScalar       *zw;
+    PetscCall(VecGetArrayRead(d->C.b[0], &zu));
+    for (PetscInt k = 0; k < d->nb - 1; k++) {
+      const PetscReal    ck = rh->c[k], inv = 1.0 / (alpha * rh->tau[k] - rh->d[k]);
+      const PetscScalar *rw = d->A.ra + (1 + k) * d->nl;
+      PetscCall(VecGetArrayWrite(d->C.b[1 + k], &zw));
+      for (PetscInt i = 0; i < d->nl; i++) zw[i] = inv * (ck * zu[i] + rw[i]);
+      PetscCall(VecRestoreArrayWrite(d->C.b[1 + k], &zw));
+    }
+    PetscCall(VecRestoreArrayRead(d->C.b[0], &zu));
   }
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(BlocksRestore(d, &d->A));
@@ -395,7 +466,7 @@ static PetscErrorCode InitialRateAlgebraic(SnapDAE d, Vec Y, Vec Ydot)
   ic.d = d;
   PetscCall(PetscMalloc1(nm, &ic.amult));
   PetscCall(SnapModelStiffnessMultiplier(m, d->rh->a, 0.0, ic.amult));
-  PetscCall(Curvature(d, 0.0, Y));
+  PetscCall(Curvature(d, 0.0, Y, PETSC_FALSE));
   PetscCall(SnapContactPCSetUp(d->ct, ic.amult));
   /* rhs = vp (V'' - <V''>) - K sum_i b_i dw_i/dt */
   PetscCall(SnapModelCreateVec(m, &rhs));
@@ -544,7 +615,7 @@ PetscErrorCode SnapDAEStress(SnapDAE d, Vec Y, Vec sigma)
 {
   PetscFunctionBegin;
   PetscCall(BlocksGetRead(d, Y, &d->A));
-  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(StressArgument(d, &d->A, d->S, NULL));
   PetscCall(SnapSpectralApply(d->m->sp, d->kmult, d->S, sigma));
   PetscCall(BlocksRestore(d, &d->A));
   PetscFunctionReturn(0);
