@@ -178,7 +178,7 @@ static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S, PetscReal *um
   PetscScalar       *sa;
   const PetscInt     nl = d->nl, m = d->nb - 1;
   const PetscReal    a   = d->rh->a;
-  PetscReal          sum = 0, all;
+  PetscReal          sum = 0, all, acc = 0; /* acc in a register: sum is address-taken by the reduction */
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayWrite(S, &sa));
@@ -187,16 +187,17 @@ static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S, PetscReal *um
     const PetscScalar *w  = x + nl;
     for (PetscInt i = 0; i < nl; i++) {
       sa[i] = a * x[i] + b0 * w[i];
-      sum += x[i];
+      acc += x[i];
     }
   } else {
     for (PetscInt i = 0; i < nl; i++) {
       PetscReal v = a * x[i];
       for (PetscInt k = 0; k < m; k++) v += d->rh->b[k] * x[(1 + k) * nl + i];
       sa[i] = v;
-      sum += x[i];
+      acc += x[i];
     }
   }
+  sum = acc;
   PetscCall(VecRestoreArrayWrite(S, &sa));
   if (umean) {
     PetscCall(MPIU_Allreduce(&sum, &all, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)S)));

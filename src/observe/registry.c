@@ -191,10 +191,16 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
     }
     SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
     if (!r) continue;
-    for (PetscInt i = i0; i < i0 + nc; i++) {
-      loc[0] += sa[i];
-      loc[1] += ca[i] * gda[i];
-      gmin = PetscMin(gmin, ga[i]);
+    { /* in registers (loc and gmin are address-taken by the reductions below) */
+      PetscReal f = loc[0], df = loc[1], gm = gmin;
+      for (PetscInt i = i0; i < i0 + nc; i++) {
+        f += sa[i];
+        df += ca[i] * gda[i];
+        gm = PetscMin(gm, ga[i]);
+      }
+      loc[0] = f;
+      loc[1] = df;
+      gmin   = gm;
     }
   }
   PetscCall(VecRestoreArrayRead(c->Yd, &uda));

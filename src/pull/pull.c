@@ -175,6 +175,7 @@ typedef struct {
  * and the part spent observing (ObserveStep), with the steps it took. */
 typedef struct {
   PetscReal loop_cpu, obs_cpu;
+  PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
   PetscInt  steps;
 } PullTimes;
 
@@ -295,6 +296,11 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
     PetscCall(SnapSummaryReal(s, "steps_cpu_s", all[0]));
     PetscCall(SnapSummaryReal(s, "observe_cpu_s", all[1]));
     PetscCall(SnapSummaryReal(s, "cpu_us_per_step", pt->steps > 0 ? 1e6 * all[0] / (PetscReal)pt->steps : 0.0));
+    {
+      PetscReal f = 0;
+      PetscCall(MPIU_Allreduce(&pt->first_cpu, &f, 1, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
+      PetscCall(SnapSummaryReal(s, "cpu_us_per_later_step", pt->steps > 1 ? 1e6 * (all[0] - f) / (PetscReal)(pt->steps - 1) : 0.0));
+    }
     PetscCall(SnapSummaryReal(s, "observe_share", all[0] > 0 ? all[1] / all[0] : 0.0));
   }
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
@@ -422,7 +428,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   struct _p_SnapObsCtx cx;
   SnapObsCtx           c = &cx;
   PullRun              run;
-  PullTimes            pt = {0, 0, 0};
+  PullTimes            pt = {0, 0, 0, 0};
   DriverState          ds;
   SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
@@ -583,6 +589,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       const PetscReal o0 = ProcessCPU();
       PetscCall(ObserveStep(c));
       pt.obs_cpu += ProcessCPU() - o0;
+      if (pt.steps + c->n == 1) pt.first_cpu = ProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
     }
     c->t_prev = c->si.t;
     if (c->separated) break;
