@@ -169,40 +169,40 @@ PetscErrorCode SnapDAEGetCounters(SnapDAE d, SnapDAECounters *c)
   PetscFunctionReturn(0);
 }
 
-/* S = a x_u + sum_i b_i x_wi over the blocks of bl, in one pass, and the
- * grid mean of x_u (VecCopy, VecScale, VecAXPY and VecSum fused: the same
- * expressions and the same order of the sum, so the same numbers) */
-static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S, PetscReal *umean)
+static PetscErrorCode Mean(Vec v, PetscReal N, PetscReal *mean)
+{
+  PetscScalar s;
+
+  PetscFunctionBegin;
+  PetscCall(VecSum(v, &s));
+  *mean = PetscRealPart(s) / N;
+  PetscFunctionReturn(0);
+}
+
+/* S = a x_u + sum_i b_i x_wi over the blocks of bl, in one pass (VecCopy,
+ * VecScale and VecAXPY fused: the same expressions in the same order, so the
+ * same numbers) */
+static PetscErrorCode StressArgument(SnapDAE d, Blocks *bl, Vec S)
 {
   const PetscScalar *x = bl->ra ? bl->ra : bl->wa;
   PetscScalar       *sa;
   const PetscInt     nl = d->nl, m = d->nb - 1;
-  const PetscReal    a   = d->rh->a;
-  PetscReal          sum = 0, all, acc = 0; /* acc in a register: sum is address-taken by the reduction */
+  const PetscReal    a = d->rh->a;
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayWrite(S, &sa));
   if (m == 1) {
     const PetscReal    b0 = d->rh->b[0];
     const PetscScalar *w  = x + nl;
-    for (PetscInt i = 0; i < nl; i++) {
-      sa[i] = a * x[i] + b0 * w[i];
-      acc += x[i];
-    }
+    for (PetscInt i = 0; i < nl; i++) sa[i] = a * x[i] + b0 * w[i];
   } else {
     for (PetscInt i = 0; i < nl; i++) {
       PetscReal v = a * x[i];
       for (PetscInt k = 0; k < m; k++) v += d->rh->b[k] * x[(1 + k) * nl + i];
       sa[i] = v;
-      acc += x[i];
     }
   }
-  sum = acc;
   PetscCall(VecRestoreArrayWrite(S, &sa));
-  if (umean) {
-    PetscCall(MPIU_Allreduce(&sum, &all, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)S)));
-    *umean = all / (PetscReal)d->N;
-  }
   PetscFunctionReturn(0);
 }
 
@@ -217,7 +217,8 @@ PetscErrorCode SnapDAEResidual(SnapDAE d, PetscReal t, Vec Y, Vec Ydot, Vec F)
   PetscCall(BlocksGetRead(d, Ydot, &d->B));
   PetscCall(BlocksGetWrite(d, F, &d->C));
   /* F_u */
-  PetscCall(StressArgument(d, &d->A, d->S, &umean));
+  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &umean));
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
   PetscCall(SnapContactInterfaceResidual(d->ct, SnapDAEHeight(d, t), d->A.b[0], PETSC_TRUE, d->C.b[0])); /* - P V'(g) */
@@ -279,7 +280,8 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE d, PetscReal t, Vec Y, PetscReal alp
   PetscCall(Curvature(d, t, Y, PETSC_TRUE));
   PetscCall(BlocksGetRead(d, v, &d->A));
   PetscCall(BlocksGetWrite(d, Jv, &d->C));
-  PetscCall(StressArgument(d, &d->A, d->S, &vmean));
+  PetscCall(StressArgument(d, &d->A, d->S));
+  PetscCall(Mean(d->A.b[0], (PetscReal)d->N, &vmean));
   PetscCall(SnapSpectralApply(m->sp, d->kmult, d->S, d->C.b[0]));
   d->cnt.fft_pairs++;
   {
@@ -616,7 +618,7 @@ PetscErrorCode SnapDAEStress(SnapDAE d, Vec Y, Vec sigma)
 {
   PetscFunctionBegin;
   PetscCall(BlocksGetRead(d, Y, &d->A));
-  PetscCall(StressArgument(d, &d->A, d->S, NULL));
+  PetscCall(StressArgument(d, &d->A, d->S));
   PetscCall(SnapSpectralApply(d->m->sp, d->kmult, d->S, sigma));
   PetscCall(BlocksRestore(d, &d->A));
   PetscFunctionReturn(0);

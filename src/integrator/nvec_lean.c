@@ -2,36 +2,34 @@
  * docs/performance.md "Lean steps").
  *
  * nvecpetsc maps each N_Vector operation to one or more PETSc Vec calls (each
- * with its checks, logging and a BLAS call of the reference library) and has
- * none of the fused operations enabled, so that IDA's linear combinations
- * (predictor, dense output, history update) become a chain of VecScale and
- * VecAXPY calls; its weighted RMS norm, called ~15 times per step, is a
- * single sum through two Vec array accesses. This overlay keeps nvecpetsc's N_Vector (content,
- * clone, destroy: the PETSc Vec stays the state the callbacks see) and
- * replaces the hot operations in its ops table by loops over the local arrays:
- * one pass per operation, the fused operations (linear combination, scale-add
- * of several vectors, several dot products with one reduction, the vector
- * array operations) enabled. Clones
- * copy the ops table (N_VCloneEmpty), so every vector IDA and SPGMR make from
- * a lean vector is lean too.
+ * with its checks, logging and a call of the reference BLAS) and has none of
+ * the fused operations enabled, so that IDA's linear combinations (predictor,
+ * dense output, history update) become a chain of VecScale and VecAXPY
+ * calls. This overlay keeps nvecpetsc's N_Vector (content, clone, destroy:
+ * the PETSc Vec stays the state the callbacks see) and replaces its
+ * element-wise operations by one loop over the local arrays each, and enables
+ * the fused ones: a linear combination of n vectors, the scale-add of several
+ * vectors and the vector-array operations in one pass. Clones copy the ops
+ * table (N_VCloneEmpty), so every vector IDA and SPGMR make from a lean
+ * vector is lean too.
  *
- * Arithmetic: bit-identical to nvecpetsc with the reference BLAS. The
- * element-wise operations compute the same expressions (a x + b y, c x, ...);
- * a linear combination of n vectors is summed in one pass, left to right, as
- * the unfused chain (scale, then one axpy per vector) does; the reductions add
- * the local terms in index order, as ddot and nvecpetsc's loops do, then one
- * MPI_Allreduce on the vector's communicator. (Four partial sums would make
- * the norms ~4x faster but change the last bits, and IDA's step sequence
- * amplifies those to the size of the local error: measured at R0 = 1,
- * v_p = 0.1, 641 steps became 544 and F_p moved by 1.8e-5, about the
- * run-to-run scatter of FFTW_MEASURE plans; docs/performance.md.) */
+ * The reductions (dot products, norms) are left alone: they stay nvecpetsc's,
+ * i.e. VecDot and its own WRMS loop, or what src/reduce.c puts there for
+ * rank-independent sums; an overlay summing in another order would change the
+ * last bits, and IDA's step sequence amplifies those to the size of the local
+ * error (measured at R0 = 1, v_p = 0.1 with four partial sums in the dot
+ * products and norms: 641 steps became 544, F_p moved by 1.8e-5).
+ *
+ * Arithmetic: bit-identical to nvecpetsc. The element-wise operations compute
+ * the same expressions (a x + b y, c x, ...); a linear combination of n
+ * vectors is summed left to right, as the unfused chain (scale, then one
+ * axpy per vector) does. */
 #include <nvector/nvector_petsc.h>
 #include <petscsys.h>
 #include "nvec_lean.h"
 
 #define LEAN_N(v) (((N_VectorContent_Petsc)((v)->content))->local_length)
 #define LEAN_VEC(v) (((N_VectorContent_Petsc)((v)->content))->pvec)
-#define LEAN_COMM(v) (((N_VectorContent_Petsc)((v)->content))->comm)
 
 /* Array access in void callbacks: a PETSc error here is a bug (these Vecs are
  * plain MPI Vecs owned by IDA and the integrator), so it aborts. */
@@ -49,13 +47,6 @@ static inline const PetscScalar *Rd(N_Vector v)
   return a;
 }
 static inline void RdEnd(N_Vector v, const PetscScalar **a) { PetscCallAbort(PETSC_COMM_SELF, VecRestoreArrayRead(LEAN_VEC(v), a)); }
-
-static realtype AllSum(N_Vector v, realtype s)
-{
-  realtype r = s;
-  PetscCallAbort(PETSC_COMM_SELF, MPI_Allreduce(&s, &r, 1, MPI_DOUBLE, MPI_SUM, LEAN_COMM(v)));
-  return r;
-}
 
 /* ---------------------------------------------------------------- element-wise */
 static void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
@@ -125,51 +116,6 @@ LEAN_UNARY(Scale, (realtype c, N_Vector x, N_Vector z), c *xd[i])
 LEAN_UNARY(Abs, (N_Vector x, N_Vector z), PetscAbsScalar(xd[i]))
 LEAN_UNARY(Inv, (N_Vector x, N_Vector z), 1.0 / xd[i])
 LEAN_UNARY(AddConst, (N_Vector x, realtype b, N_Vector z), xd[i] + b)
-
-/* ---------------------------------------------------------------- reductions */
-static realtype DotLocal(N_Vector x, N_Vector y)
-{
-  const sunindextype n  = LEAN_N(x);
-  const PetscScalar *xd = Rd(x), *yd = y == x ? xd : Rd(y);
-  realtype           s = 0;
-  for (sunindextype i = 0; i < n; i++) s += xd[i] * yd[i];
-  if (y != x) RdEnd(y, &yd);
-  RdEnd(x, &xd);
-  return s;
-}
-static realtype Dot(N_Vector x, N_Vector y) { return AllSum(x, DotLocal(x, y)); }
-
-static realtype WSqrSumLocal(N_Vector x, N_Vector w)
-{
-  const sunindextype n  = LEAN_N(x);
-  const PetscScalar *xd = Rd(x), *wd = Rd(w);
-  realtype           s = 0;
-  for (sunindextype i = 0; i < n; i++) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-  RdEnd(w, &wd);
-  RdEnd(x, &xd);
-  return s;
-}
-static realtype WrmsNorm(N_Vector x, N_Vector w)
-{
-  return PetscSqrtReal(AllSum(x, WSqrSumLocal(x, w)) / (realtype)((N_VectorContent_Petsc)x->content)->global_length);
-}
-
-static realtype WSqrSumMaskLocal(N_Vector x, N_Vector w, N_Vector id)
-{
-  const sunindextype n  = LEAN_N(x);
-  const PetscScalar *xd = Rd(x), *wd = Rd(w), *md = Rd(id);
-  realtype           s = 0;
-  for (sunindextype i = 0; i < n; i++)
-    if (md[i] > 0) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-  RdEnd(id, &md);
-  RdEnd(w, &wd);
-  RdEnd(x, &xd);
-  return s;
-}
-static realtype WrmsNormMask(N_Vector x, N_Vector w, N_Vector id)
-{
-  return PetscSqrtReal(AllSum(x, WSqrSumMaskLocal(x, w, id)) / (realtype)((N_VectorContent_Petsc)x->content)->global_length);
-}
 
 /* ---------------------------------------------------------------- fused */
 /* z = sum_i c_i X_i in one pass (z may be X_0) */
@@ -255,18 +201,6 @@ static int ScaleAddMulti(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vecto
   return 0;
 }
 
-/* d_i = <x, Y_i>, one reduction */
-static int DotProdMulti(int nvec, N_Vector x, N_Vector *Y, realtype *d)
-{
-  realtype loc[LEAN_MAXVEC];
-  for (int k0 = 0; k0 < nvec; k0 += LEAN_MAXVEC) {
-    const int m = PetscMin(LEAN_MAXVEC, nvec - k0);
-    for (int k = 0; k < m; k++) loc[k] = DotLocal(x, Y[k0 + k]);
-    PetscCallAbort(PETSC_COMM_SELF, MPI_Allreduce(loc, d + k0, m, MPI_DOUBLE, MPI_SUM, LEAN_COMM(x)));
-  }
-  return 0;
-}
-
 static int LinearSumVectorArray(int nvec, realtype a, N_Vector *X, realtype b, N_Vector *Y, N_Vector *Z)
 {
   for (int k = 0; k < nvec; k++) LinearSum(a, X[k], b, Y[k], Z[k]);
@@ -285,46 +219,25 @@ static int ConstVectorArray(int nvec, realtype c, N_Vector *Z)
   return 0;
 }
 
-static int WrmsNormVectorArray(int nvec, N_Vector *X, N_Vector *W, realtype *nrm)
-{
-  realtype loc[LEAN_MAXVEC];
-  for (int k0 = 0; k0 < nvec; k0 += LEAN_MAXVEC) {
-    const int m = PetscMin(LEAN_MAXVEC, nvec - k0);
-    for (int k = 0; k < m; k++) loc[k] = WSqrSumLocal(X[k0 + k], W[k0 + k]);
-    PetscCallAbort(PETSC_COMM_SELF, MPI_Allreduce(loc, nrm + k0, m, MPI_DOUBLE, MPI_SUM, LEAN_COMM(X[0])));
-  }
-  for (int k = 0; k < nvec; k++) nrm[k] = PetscSqrtReal(nrm[k] / (realtype)((N_VectorContent_Petsc)X[0]->content)->global_length);
-  return 0;
-}
-
 PetscErrorCode SnapNVecLean(N_Vector v)
 {
   N_Vector_Ops o = v->ops;
 
   PetscFunctionBegin;
   PetscCheck(N_VGetVectorID(v) == SUNDIALS_NVEC_PETSC, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "SnapNVecLean: not an nvecpetsc vector");
-  o->nvlinearsum    = LinearSum;
-  o->nvconst        = Const;
-  o->nvprod         = Prod;
-  o->nvdiv          = Div;
-  o->nvscale        = Scale;
-  o->nvabs          = Abs;
-  o->nvinv          = Inv;
-  o->nvaddconst     = AddConst;
-  o->nvdotprod      = Dot;
-  o->nvdotprodlocal = DotLocal;
-  o->nvwrmsnorm     = WrmsNorm;
-  o->nvwrmsnormmask = WrmsNormMask;
-  o->nvwsqrsumlocal = WSqrSumLocal;
+  o->nvlinearsum = LinearSum;
+  o->nvconst     = Const;
+  o->nvprod      = Prod;
+  o->nvdiv       = Div;
+  o->nvscale     = Scale;
+  o->nvabs       = Abs;
+  o->nvinv       = Inv;
+  o->nvaddconst  = AddConst;
   /* fused and vector-array operations */
-  o->nvlinearcombination       = LinearCombination;
-  o->nvscaleaddmulti           = ScaleAddMulti;
-  o->nvdotprodmulti            = DotProdMulti;
-  o->nvlinearsumvectorarray    = LinearSumVectorArray;
-  o->nvscalevectorarray        = ScaleVectorArray;
-  o->nvconstvectorarray        = ConstVectorArray;
-  o->nvwrmsnormvectorarray     = WrmsNormVectorArray;
-  o->nvwsqrsummasklocal        = WSqrSumMaskLocal;
-  o->nvwrmsnormmaskvectorarray = NULL; /* generic fallback through nvwrmsnormmask */
+  o->nvlinearcombination    = LinearCombination;
+  o->nvscaleaddmulti        = ScaleAddMulti;
+  o->nvlinearsumvectorarray = LinearSumVectorArray;
+  o->nvscalevectorarray     = ScaleVectorArray;
+  o->nvconstvectorarray     = ConstVectorArray;
   PetscFunctionReturn(0);
 }

@@ -156,19 +156,20 @@ PetscErrorCode SnapObserversDestroy(SnapObsCtx ctx)
 /* ------------------------------------------------------------ points */
 
 /* The base observables of the loaded state (ctx->Y, ctx->Yd) at time t: the
- * model's g, s = V'(g), c = V''(g), dg/dt = vp - du/dt, and F = dA sum s,
- * dF/dt = dA sum c dg/dt, gmin, all in one pass over the grid in chunks (the
- * sums in index order, as VecSum and VecDot add them: the same numbers as
- * SnapModelInterface followed by VecSum, VecDot and VecMin). */
+ * model's g, s = V'(g), c = V''(g) and dg/dt = vp - du/dt in one pass over
+ * the grid (in chunks for the cohesive law), with gmin; then F = dA sum s and
+ * dF/dt = dA sum c dg/dt by VecSum and VecDot (whatever reductions the
+ * model's Vecs carry). The same numbers as SnapModelInterface, the dg/dt loop
+ * and VecMin. */
 #define OBS_CHUNK 512
 static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
 {
   SnapModel          m = c->m;
   Vec                u;
   const PetscScalar *ua, *uda, *ha;
-  PetscScalar       *ga, *sa, *ca, *gda;
+  PetscScalar       *ga, *sa, *ca, *gda, s, cd;
   const PetscReal    z = SnapDAEHeight(c->dae, t), vp = c->vp;
-  PetscReal          loc[2] = {0, 0}, all[2], gmin = PETSC_MAX_REAL, gmin_all;
+  PetscReal          gmin = PETSC_MAX_REAL, gmin_all;
   PetscInt           n;
 
   PetscFunctionBegin;
@@ -181,27 +182,20 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
   PetscCall(VecGetArrayWrite(m->s, &sa));
   PetscCall(VecGetArrayWrite(m->c, &ca));
   PetscCall(VecGetArrayWrite(c->gd, &gda));
-  /* Yd's u block: the DAE's view of Y is in use, so the block is found by offset (the local block layout [u | w_1 .. w_m]) */
+  /* Yd's u block: the DAE's view is in use for Y, so the block is found by offset (local layout [u | w_1 .. w_m]) */
   PetscCall(VecGetArrayRead(c->Yd, &uda));
-  for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
-    const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
-    for (PetscInt i = i0; i < i0 + nc; i++) {
-      ga[i]  = (ha[i] - ua[i]) + z;
-      gda[i] = vp - uda[i];
-    }
-    SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
-    if (!r) continue;
-    { /* in registers (loc and gmin are address-taken by the reductions below) */
-      PetscReal f = loc[0], df = loc[1], gm = gmin;
+  {
+    PetscReal gm = gmin; /* in a register: gmin is address-taken by the reduction below */
+    for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
+      const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
       for (PetscInt i = i0; i < i0 + nc; i++) {
-        f += sa[i];
-        df += ca[i] * gda[i];
-        gm = PetscMin(gm, ga[i]);
+        ga[i]  = (ha[i] - ua[i]) + z;
+        gda[i] = vp - uda[i];
+        gm     = PetscMin(gm, ga[i]);
       }
-      loc[0] = f;
-      loc[1] = df;
-      gmin   = gm;
+      SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
     }
+    gmin = gm;
   }
   PetscCall(VecRestoreArrayRead(c->Yd, &uda));
   PetscCall(VecRestoreArrayWrite(c->gd, &gda));
@@ -212,14 +206,15 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
   PetscCall(VecRestoreArrayRead(u, &ua));
   PetscCall(SnapDAERestoreU(c->dae, c->Y, &u));
   if (!r) PetscFunctionReturn(0);
-  PetscCall(MPIU_Allreduce(loc, all, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)m->g)));
+  PetscCall(VecSum(m->s, &s));
+  PetscCall(VecDot(m->c, c->gd, &cd));
   PetscCall(MPIU_Allreduce(&gmin, &gmin_all, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)m->g)));
   r->gmin      = gmin_all;
   r->t         = t;
   r->d         = c->vp * t;
   r->z         = c->z0 + r->d;
-  r->F         = m->dA * all[0];
-  r->dFdt      = m->dA * all[1];
+  r->F         = m->dA * PetscRealPart(s);
+  r->dFdt      = m->dA * PetscRealPart(cd);
   r->separated = r->gmin >= m->czm->gc ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
