@@ -358,3 +358,25 @@ PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, 
   PetscCall(InverseToVec(sp, y, 3));
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec x, PetscReal *val)
+{
+  const PetscInt nh = sp->dim == 1 ? sp->nmodes : sp->n / 2 + 1; /* modes per row of the half spectrum */
+  PetscReal      s  = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
+  PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
+  fftw_execute(sp->fwd);
+  /* Parseval over the half spectrum: the modes 0 < i < n/2 of each row stand for their conjugates too */
+  for (PetscInt k = 0; k < sp->nmodes; k++) {
+    const PetscInt  i = k % nh;
+    const PetscReal a = creal(sp->cbuf[k]), b = cimag(sp->cbuf[k]);
+    s += (i == 0 || i == sp->n / 2 ? 1.0 : 2.0) * mult[k] * (a * a + b * b);
+  }
+  *val = s / (PetscReal)sp->N;
+  sp->transforms += 1;
+  PetscCall(PetscLogFlops(2.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 5.0 * sp->nmodes));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}

@@ -108,7 +108,7 @@ PetscErrorCode SnapDAEGetCounters(SnapDAE dae, SnapDAECounters *c);
  * D_reg = eta <du/dt, du/dt>. Along any solution
  *   F vp = d/dt (E_el + E_int) + D_visc + D_reg,  E_int = dx sum V(g),
  * exactly (the force balance dotted with du/dt; <du/dt> = 0). These functions
- * spend FFT pairs of the model's spectral counter (1 + m for the energy, m for
+ * spend FFT pairs of the model's spectral counter (1 + m for the energy, m/2 for
  * the rates), not of the DAE counters above. */
 PetscErrorCode SnapDAEStoredEnergy(SnapDAE dae, Vec Y, PetscReal *E_el);
 /* Dissipation rates [stress*length^2/time] at (Y, Ydot): the rheology's

@@ -23,7 +23,7 @@
  * computes the rest only on request and at most once per point: crack tips
  * (SnapObsTips: two gathers, no transform), stored energies (SnapObsEnergy:
  * 1 + m FFT pairs, m internal variables) and dissipation rates
- * (SnapObsDissipation: m pairs). A request on a point that is no longer the
+ * (SnapObsDissipation: m/2 pairs, forward transforms only). A request on a point that is no longer the
  * loaded state re-evaluates the dense output at its time first.
  *
  * Adding an observable: one file src/observe/NAME.c with a

@@ -46,6 +46,10 @@ PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, 
  * inverse (1.5 pairs) where two SnapSpectralApply calls would cost 2 pairs.
  * y may be x1 or x2. */
 PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, const PetscReal *m2, Vec x2, Vec y);
+/* val = <x, F^-1[mult F x]> = sum_i x_i y_i with y = SnapSpectralApply(mult, x),
+ * from the forward transform alone by Parseval (half a pair; the same value
+ * on every rank, up to rounding the same as SnapSpectralApply and VecDot). */
+PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec x, PetscReal *val);
 /* Copies the whole field x (all N values, in grid order) into full, on every rank. */
 PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full);
 /* Transform pairs (one r2c + one c2r) applied so far: single transforms / 2,

@@ -593,8 +593,7 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *vis
 {
   SnapModel    m  = d->m;
   SnapRheology rh = d->rh;
-  PetscScalar  dot;
-  PetscReal    dv = 0, nrm = 0;
+  PetscReal    dv = 0, nrm = 0, q;
 
   PetscFunctionBegin;
   (void)Y; /* the rates depend on Ydot only; Y kept in the interface for rheologies that may need it */
@@ -603,9 +602,8 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *vis
     PetscReal C, mu;
     ArmEnergyCoefficients(rh, i, &C, &mu);
     if (mu == 0) continue;
-    PetscCall(SnapSpectralApply(m->sp, d->kmult, d->B.b[1 + i], d->T));
-    PetscCall(VecDot(d->T, d->B.b[1 + i], &dot));
-    dv += mu * rh->tau[i] * PetscRealPart(dot);
+    PetscCall(SnapSpectralQuadForm(m->sp, d->kmult, d->B.b[1 + i], &q)); /* <w', K w'>: half a pair */
+    dv += mu * rh->tau[i] * q;
   }
   if (d->eta > 0) PetscCall(VecNorm(d->B.b[0], NORM_2, &nrm));
   PetscCall(BlocksRestore(d, &d->B));

@@ -6,7 +6,8 @@
  * closes up to the integration and quadrature error. -pull_energy false
  * switches it off.
  *
- * Cost per accepted step: m FFT pairs at each of the 3 Gauss nodes (the
+ * Cost per accepted step: m/2 FFT pairs (one forward transform per internal
+ * variable, SnapSpectralQuadForm) at each of the 3 Gauss nodes (the
  * dissipation rates; m internal variables), and 1 + m pairs for E_el only
  * where a CSV row prints it; the final E_el once at the end. (Before the
  * observers, E_el was computed at every step end whether printed or not.)

@@ -159,6 +159,41 @@ static PetscErrorCode TestSpectral(void)
     for (PetscInt j = 0; j < N; j++) SNAP_CHECK(full[j] == PetscSinReal(2.0 * PETSC_PI * (PetscReal)((3 * j) % N) / N), "gathered value %d", (int)j);
     SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "gather changed the pair counter");
   }
+
+  /* ---- quadratic form <x, F^-1[m F x]> by Parseval: on a single mode A cos or
+   * A sin(2 pi n x/L) it is m(n) sum_i x_i^2 = m(n) A^2 N/2 (0 < n < N/2),
+   * m(0) A^2 N (n = 0, cos), m(N/2) A^2 N (n = N/2, cos; sin is 0 on the grid);
+   * on a sum of modes it equals VecDot(x, SnapSpectralApply(m, x)); half a pair */
+  for (PetscInt k = 0; k < (PetscInt)(sizeof(ns) / sizeof(ns[0])); k++) {
+    const PetscInt n = ns[k];
+    for (int sn = 0; sn < 2; sn++) {
+      const PetscReal A = 1.3;
+      PetscReal       q, want;
+      if (sn && (n == 0 || n == N / 2)) continue;
+      PetscCall(FillMode(x, N, n, sn ? PETSC_TRUE : PETSC_FALSE, A));
+      want = mult[n] * A * A * ((n == 0 || n == N / 2) ? (PetscReal)N : 0.5 * (PetscReal)N);
+      PetscCall(SnapSpectralQuadForm(sp, mult, x, &q));
+      pairs += 0.5;
+      SNAP_CHECK_CLOSE(q, want, 1e-12, 1e-12 * mult[n] * N, "SnapSpectralQuadForm on %s(2 pi %d x/L)", sn ? "sin" : "cos", (int)n);
+      SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs (QuadForm counts 0.5)", (double)SnapSpectralPairs(sp),
+                 (double)pairs);
+    }
+  }
+  {
+    PetscScalar dot;
+    PetscReal   q;
+    PetscCall(VecSet(x, 0.0));
+    for (PetscInt k = 0; k < (PetscInt)(sizeof(ns) / sizeof(ns[0])); k++) {
+      PetscCall(FillMode(y, N, ns[k], k % 2 ? PETSC_TRUE : PETSC_FALSE, 1.0 + 0.1 * k));
+      PetscCall(VecAXPY(x, 1.0, y));
+    }
+    PetscCall(SnapSpectralApply(sp, mult, x, y));
+    PetscCall(VecDot(x, y, &dot));
+    PetscCall(SnapSpectralQuadForm(sp, mult, x, &q));
+    pairs += 1.5;
+    SNAP_CHECK_CLOSE(q, PetscRealPart(dot), 1e-12, 0, "SnapSpectralQuadForm on a sum of modes against VecDot(x, SnapSpectralApply(x))");
+    SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs", (double)SnapSpectralPairs(sp), (double)pairs);
+  }
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&y));
   PetscCall(VecDestroy(&acc));

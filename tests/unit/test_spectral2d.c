@@ -115,6 +115,30 @@ static PetscErrorCode TestSpectral2D(void)
     SNAP_CHECK(d <= 1e-12 * nw, "Apply2 2-D: max |y - m1 x1 - m2 x2| = %.3g", (double)d);
     SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter after Apply2");
   }
+  {
+    /* quadratic form <x, F^-1[m F x]> by Parseval over the half spectrum (the
+     * rows' modes 0 < i < n/2 stand for their conjugates): against VecDot of x
+     * and SnapSpectralApply on a field with components on every kind of mode
+     * (edges i = 0, n/2 and j = 0, n/2, interior) */
+    PetscScalar  dot;
+    PetscReal    q;
+    PetscScalar *a;
+    PetscInt     lo, hi;
+    PetscCall(VecGetOwnershipRange(x, &lo, &hi));
+    PetscCall(VecGetArray(x, &a));
+    for (PetscInt p = lo; p < hi; p++) {
+      const PetscInt ix = p % n, iy = p / n;
+      a[p - lo] = 0.3 + PetscCosReal(PETSC_PI * ix) + 0.5 * PetscSinReal(2 * PETSC_PI * (3 * ix + 5 * iy) / n) + 0.25 * PetscCosReal(PETSC_PI * iy) +
+                  0.1 * PetscCosReal(2 * PETSC_PI * (7 * ix - 2 * iy) / n) + 0.01 * (PetscReal)((p * 7919) % 101);
+    }
+    PetscCall(VecRestoreArray(x, &a));
+    PetscCall(SnapSpectralApply(sp, mult, x, y));
+    PetscCall(VecDot(x, y, &dot));
+    PetscCall(SnapSpectralQuadForm(sp, mult, x, &q));
+    pairs += 1.5;
+    SNAP_CHECK_CLOSE(q, PetscRealPart(dot), 1e-12, 0, "SnapSpectralQuadForm 2-D against VecDot(x, SnapSpectralApply(x))");
+    SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter after QuadForm");
+  }
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&y));
   PetscCall(VecDestroy(&x2));
