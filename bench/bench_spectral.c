@@ -136,8 +136,12 @@ static PetscErrorCode BenchOne(PetscInt N, double t[3])
 int main(int argc, char **argv)
 {
   PetscMPIInt size;
+  PetscInt    nonly = 0;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "bench_spectral", NULL);
+  PetscCall(PetscOptionsInt("-bench_n", "Time only this grid size N (a power of 2 from 4096 to 262144) [points]; 0: all", NULL, nonly, &nonly, NULL));
+  PetscOptionsEnd();
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   if (size > 1) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "bench_spectral: runs on one rank; ignoring the other %d\n", size - 1));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD,
@@ -147,6 +151,7 @@ int main(int argc, char **argv)
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8s %12s %20s %19s %7s\n", "N", "t_apply_us", "t_bare_estimate_us", "t_bare_measure_us", "ratio"));
   for (PetscInt N = 4096; N <= 262144; N *= 2) {
     double t[3];
+    if (nonly && N != nonly) continue;
     PetscCall(BenchOne(N, t));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8" PetscInt_FMT " %12.2f %20.2f %19.2f %7.3f\n", N, 1e6 * t[0], 1e6 * t[1], 1e6 * t[2], t[0] / t[2]));
   }

@@ -338,8 +338,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
   PetscCall(PetscOptionsBool("-ida_lean_vec",
-                             "Lean vector operations (one pass each, fused linear combinations and reductions; src/integrator/nvec_lean.c) "
-                             "instead of nvecpetsc's Vec calls; same arithmetic up to the order of the sums",
+                             "Lean vector operations for IDA (one pass each, fused linear combinations; src/integrator/nvec_lean.c) instead of "
+                             "nvecpetsc's Vec calls; bit-identical results",
                              "N_VEnableFusedOps", d->lean_vec, &d->lean_vec, NULL));
   PetscOptionsEnd();
   PetscCheck(d->rtol > 0 && d->rtol < 0.1, comm, PETSC_ERR_USER, "option -ida_rtol: value %g is not allowed; must be in (0, 0.1)", (double)d->rtol);

@@ -47,6 +47,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->checkpoint[0]       = 0;
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
+  p->step_timing         = PETSC_FALSE;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -64,10 +65,11 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress,
                              &p->progress, NULL));
-  PetscCall(PetscOptionsBool("-pull_energy",
-                             "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 3m FFT pairs "
-                             "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
-                             NULL, p->energy, &p->energy, NULL));
+  PetscCall(
+      PetscOptionsBool("-pull_energy",
+                       "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 3m/2 FFT pairs "
+                       "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
+                       NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots",
                                "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
                                "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
@@ -80,6 +82,10 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              p->checkpoint_interval, &p->checkpoint_interval, NULL));
   PetscCall(PetscOptionsString("-pull_restart", "Continue the pull from the checkpoint FILE written by -pull_checkpoint for the same scene", NULL,
                                p->restart, p->restart, sizeof(p->restart), NULL));
+  PetscCall(PetscOptionsBool("-pull_step_timing",
+                             "Add the CPU time of the stepping loop to the summary: steps_cpu_s and observe_cpu_s [s], cpu_us_per_step and "
+                             "cpu_us_per_later_step (without the first step) [us], observe_share (timings: they change from run to run)",
+                             NULL, p->step_timing, &p->step_timing, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -289,7 +295,7 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - run->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
-  {
+  if (c->pp->step_timing) {
     /* the stepping loop's CPU summed over the ranks, as cpu_s; per step of this process's part of the pull */
     PetscReal loc[2] = {pt->loop_cpu, pt->obs_cpu}, all[2];
     PetscCall(MPIU_Allreduce(loc, all, 2, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
