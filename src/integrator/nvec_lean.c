@@ -13,12 +13,12 @@
  * table (N_VCloneEmpty), so every vector IDA and SPGMR make from a lean
  * vector is lean too.
  *
- * The reductions (dot products, norms) are left alone: they stay nvecpetsc's,
- * i.e. VecDot and its own WRMS loop, or what src/reduce.c puts there for
- * rank-independent sums; an overlay summing in another order would change the
- * last bits, and IDA's step sequence amplifies those to the size of the local
- * error (measured at R0 = 1, v_p = 0.1 with four partial sums in the dot
- * products and norms: 641 steps became 544, F_p moved by 1.8e-5).
+ * The reductions keep their order: the dot products stay VecDot (or what
+ * src/reduce.c attaches to the Vecs for rank-independent sums), the WRMS norms
+ * add in index order as nvecpetsc's loop does. Summing in another order would
+ * change the last bits, and IDA's step sequence amplifies those to the size of
+ * the local error (measured at R0 = 1, v_p = 0.1 with four partial sums in the
+ * dot products and norms: 641 steps became 544, F_p moved by 1.8e-5).
  *
  * Arithmetic: bit-identical to nvecpetsc. The element-wise operations compute
  * the same expressions (a x + b y, c x, ...); a linear combination of n
@@ -116,6 +116,35 @@ LEAN_UNARY(Scale, (realtype c, N_Vector x, N_Vector z), c *xd[i])
 LEAN_UNARY(Abs, (N_Vector x, N_Vector z), PetscAbsScalar(xd[i]))
 LEAN_UNARY(Inv, (N_Vector x, N_Vector z), 1.0 / xd[i])
 LEAN_UNARY(AddConst, (N_Vector x, realtype b, N_Vector z), xd[i] + b)
+
+/* ---------------------------------------------------------------- WRMS norms
+ * sqrt(sum_i (x_i w_i)^2 / N) as nvecpetsc's loop computes it (the local
+ * terms added in index order, then one MPI_Allreduce): the same numbers, about
+ * twice as fast (nvecpetsc's loop costs 13 % of a step at R0 = 1). */
+static realtype WSqrSum(N_Vector x, N_Vector w, N_Vector id)
+{
+  const sunindextype n  = LEAN_N(x);
+  const PetscScalar *xd = Rd(x), *wd = Rd(w), *md = id ? Rd(id) : NULL;
+  realtype           s = 0, all = 0;
+  if (md) {
+    for (sunindextype i = 0; i < n; i++)
+      if (md[i] > 0) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+    RdEnd(id, &md);
+  } else
+    for (sunindextype i = 0; i < n; i++) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+  RdEnd(w, &wd);
+  RdEnd(x, &xd);
+  PetscCallAbort(PETSC_COMM_SELF, MPI_Allreduce(&s, &all, 1, MPI_DOUBLE, MPI_SUM, ((N_VectorContent_Petsc)x->content)->comm));
+  return all;
+}
+static realtype WrmsNorm(N_Vector x, N_Vector w)
+{
+  return PetscSqrtReal(WSqrSum(x, w, NULL) / (realtype)((N_VectorContent_Petsc)x->content)->global_length);
+}
+static realtype WrmsNormMask(N_Vector x, N_Vector w, N_Vector id)
+{
+  return PetscSqrtReal(WSqrSum(x, w, id) / (realtype)((N_VectorContent_Petsc)x->content)->global_length);
+}
 
 /* ---------------------------------------------------------------- fused */
 /* z = sum_i c_i X_i in one pass (z may be X_0) */
@@ -233,6 +262,11 @@ PetscErrorCode SnapNVecLean(N_Vector v)
   o->nvabs       = Abs;
   o->nvinv       = Inv;
   o->nvaddconst  = AddConst;
+  /* the WRMS norms only where they are still nvecpetsc's: a replacement made
+   * before (src/reduce.c's rank-independent sums, if present) is kept, and
+   * one made after replaces these; so the order of the two calls does not matter */
+  if (o->nvwrmsnorm == N_VWrmsNorm_Petsc) o->nvwrmsnorm = WrmsNorm;
+  if (o->nvwrmsnormmask == N_VWrmsNormMask_Petsc) o->nvwrmsnormmask = WrmsNormMask;
   /* fused and vector-array operations */
   o->nvlinearcombination    = LinearCombination;
   o->nvscaleaddmulti        = ScaleAddMulti;
