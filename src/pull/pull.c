@@ -30,6 +30,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <signal.h>
+#include <time.h>
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
 {
@@ -46,6 +47,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->checkpoint[0]       = 0;
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
+  p->step_timing         = PETSC_FALSE;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -63,10 +65,11 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress,
                              &p->progress, NULL));
-  PetscCall(PetscOptionsBool("-pull_energy",
-                             "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 3m FFT pairs "
-                             "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
-                             NULL, p->energy, &p->energy, NULL));
+  PetscCall(
+      PetscOptionsBool("-pull_energy",
+                       "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 3m/2 FFT pairs "
+                       "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
+                       NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots",
                                "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
                                "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
@@ -79,6 +82,10 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              p->checkpoint_interval, &p->checkpoint_interval, NULL));
   PetscCall(PetscOptionsString("-pull_restart", "Continue the pull from the checkpoint FILE written by -pull_checkpoint for the same scene", NULL,
                                p->restart, p->restart, sizeof(p->restart), NULL));
+  PetscCall(PetscOptionsBool("-pull_step_timing",
+                             "Add the CPU time of the stepping loop to the summary: steps_cpu_s and observe_cpu_s [s], cpu_us_per_step and "
+                             "cpu_us_per_later_step (without the first step) [us], observe_share (timings: they change from run to run)",
+                             NULL, p->step_timing, &p->step_timing, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -170,6 +177,23 @@ typedef struct {
   SnapDAECounters dc_done;
 } PullRun;
 
+/* CPU time of the stepping loop of this process (not checkpointed): all of it
+ * and the part spent observing (ObserveStep), with the steps it took. */
+typedef struct {
+  PetscReal loop_cpu, obs_cpu;
+  PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
+  PetscInt  steps;
+} PullTimes;
+
+/* CPU seconds of this process (both user and system), cheap enough to read
+ * twice per step (~0.3 us) */
+static PetscReal ProcessCPU(void)
+{
+  struct timespec ts;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
+  return (PetscReal)ts.tv_sec + 1e-9 * (PetscReal)ts.tv_nsec;
+}
+
 /* What the driver itself carries across a restart. */
 typedef struct {
   PullRun      run;
@@ -193,8 +217,8 @@ static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECount
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, PetscReal wall_static, PetscReal wall, const char *failure,
-                              int signal)
+static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, PetscReal wall_static, PetscReal wall,
+                              const char *failure, int signal)
 {
   SnapSummary         s;
   SnapIntegratorStats is;
@@ -271,6 +295,20 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - run->pairs_static));
   PetscCall(SnapSummaryReal(s, "fft_pairs_dae_per_step", is.steps > 0 ? (PetscReal)dc.fft_pairs / (PetscReal)is.steps : 0.0));
   PetscCall(SnapSummaryReal(s, "residual_evals_per_step", is.steps > 0 ? (PetscReal)dc.residual_evals / (PetscReal)is.steps : 0.0));
+  if (c->pp->step_timing) {
+    /* the stepping loop's CPU summed over the ranks, as cpu_s; per step of this process's part of the pull */
+    PetscReal loc[2] = {pt->loop_cpu, pt->obs_cpu}, all[2];
+    PetscCall(MPIU_Allreduce(loc, all, 2, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
+    PetscCall(SnapSummaryReal(s, "steps_cpu_s", all[0]));
+    PetscCall(SnapSummaryReal(s, "observe_cpu_s", all[1]));
+    PetscCall(SnapSummaryReal(s, "cpu_us_per_step", pt->steps > 0 ? 1e6 * all[0] / (PetscReal)pt->steps : 0.0));
+    {
+      PetscReal f = 0;
+      PetscCall(MPIU_Allreduce(&pt->first_cpu, &f, 1, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
+      PetscCall(SnapSummaryReal(s, "cpu_us_per_later_step", pt->steps > 1 ? 1e6 * (all[0] - f) / (PetscReal)(pt->steps - 1) : 0.0));
+    }
+    PetscCall(SnapSummaryReal(s, "observe_share", all[0] > 0 ? all[1] / all[0] : 0.0));
+  }
   PetscCall(SnapSummaryReal(s, "wall_static_s", wall_static));
   PetscCall(SnapSummaryReal(s, "wall_s", wall));
   PetscCall(SnapSummaryCPU(s, PETSC_COMM_WORLD));
@@ -396,6 +434,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   struct _p_SnapObsCtx cx;
   SnapObsCtx           c = &cx;
   PullRun              run;
+  PullTimes            pt = {0, 0, 0, 0};
   DriverState          ds;
   SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
@@ -535,6 +574,8 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
    * was (docs/robustness.md section 5). */
   if (pp.checkpoint[0]) SnapOutputDeferSignals(PETSC_TRUE);
   PetscCall(PetscTime(&tck));
+  pt.steps    = -c->n;
+  pt.loop_cpu = -ProcessCPU();
   for (;;) {
     if (c->n >= pp.max_steps) {
       snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n,
@@ -550,7 +591,12 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       break;
     }
     c->n++;
-    PetscCall(ObserveStep(c));
+    {
+      const PetscReal o0 = ProcessCPU();
+      PetscCall(ObserveStep(c));
+      pt.obs_cpu += ProcessCPU() - o0;
+      if (pt.steps + c->n == 1) pt.first_cpu = ProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
+    }
     c->t_prev = c->si.t;
     if (c->separated) break;
     if (c->end.d >= dmax * (1 - 1e-12)) {
@@ -574,12 +620,14 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
     if (sig) break;
   }
+  pt.loop_cpu += ProcessCPU();
+  pt.steps += c->n;
   PetscCall(PetscLogStagePop());
   c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
-    PetscCall(Summary(scene, c, &run, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
+    PetscCall(Summary(scene, c, &run, &pt, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
   }
   /* the series last: the summary, written in one piece at the end, is the
    * output a full disk is most likely to stop; if it fails, the earlier CSV
