@@ -2,7 +2,9 @@
 # Reproducible by default (issue 13 item 4, docs/robustness.md section 10):
 # the same command twice gives a bit-identical summary apart from the
 # timing keys (wall_s, cpu_s, wall_static_s, forcefree_wall_s,
-# forcefree_cpu_s) and a byte-identical CSV. Every run goes in its own folder
+# forcefree_cpu_s; with -pull_step_timing also steps_cpu_s, observe_cpu_s,
+# cpu_us_per_step, cpu_us_per_later_step, observe_share) and a
+# byte-identical CSV. Every run goes in its own folder
 # with the same relative output names, so the command lines (the CSV's
 # "# command" line) are the same too. In a private XDG_CACHE_HOME, as a new
 # user's first runs:
@@ -35,7 +37,8 @@ summaries() { # summaries DIR1 DIR2 WHAT: every key but the timing keys, bit for
   if python3 - "$1/s.json" "$2/s.json" <<'PY'; then echo "ok   $3: summaries equal"; else echo "FAIL $3: summaries differ"; fail=1; fi
 import json, sys
 # the timing keys, documented in docs/robustness.md section 10: nothing else may differ
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s"}
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s",
+          "steps_cpu_s", "observe_cpu_s", "cpu_us_per_step", "cpu_us_per_later_step", "observe_share"}  # the last five: -pull_step_timing
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 bad = [k for k in sorted(set(a) | set(b)) if k not in timing and (k not in a or k not in b or repr(a[k]) != repr(b[k]))]
 for k in bad:
@@ -71,6 +74,8 @@ if [[ -s C/ck.bin ]]; then echo "ok   run C wrote checkpoints"; else
 fi
 summaries A C "pull with a checkpoint after every step"
 rows A C "pull with a checkpoint after every step"
+run T "${pull[@]}" -quiet -pull_step_timing
+summaries A T "pull with -pull_step_timing (its keys are timings)"
 run P "${pull[@]}" -pull_progress 0.001
 summaries A P "pull with progress lines every 1 ms"
 rows A P "pull with progress lines every 1 ms"
