@@ -10,12 +10,13 @@
 set -euo pipefail
 
 # (libc6-dev is only a Recommends of gcc, and recommends are not installed.)
-# libopenblas0-serial: Debian's optimised BLAS/LAPACK, which the alternatives
-# system (in its default auto mode) puts in place of the reference BLAS that
-# PETSc loads; the contact preconditioner's dense zone algebra (nystrom,
-# woodbury) runs ~12x faster with it (docs/performance.md, session 6). The
-# serial build, so that it starts no threads beside the run's own.
-PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3 libopenblas0-serial)
+# Not installed: libopenblas0-serial (Debian's optimised BLAS, which the
+# alternatives system would load in place of the reference BLAS). It makes
+# nystrom's dense zone algebra ~12x faster (docs/performance.md, session 6),
+# but its FMA kernels round PETSc's VecAXPY differently from snapoff's own
+# loops, which breaks the bit-for-bit checks of pull_lean_vec (and the
+# reproducibility guarantees rest on the reference BLAS's plain loops).
+PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3)
 for arg in "$@"; do
   case $arg in
     --figures) PACKAGES+=(gnuplot-nox) ;;

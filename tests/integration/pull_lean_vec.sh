@@ -10,9 +10,19 @@
 # is the same. Deterministic planner (-fftw_measure false).
 # Cheap scene: dx = 1/512 (N = 2048), -gc_lattice_rule, E1/E0 = 100, vp = 1,
 # rtol 1e-6 (about 0.5 s per run).
+# The nvecpetsc side calls PETSc's VecAXPY & co., which call the BLAS: the
+# check holds with Debian's reference BLAS (plain loops, what
+# scripts/install-deps.sh leaves in place); an optimised BLAS (OpenBLAS:
+# FMA kernels) rounds those differently, the steps then differ (measured 323
+# against 271) and the test says so.
 # Usage: pull_lean_vec.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1
+blas=$(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3 2>/dev/null || echo unknown)
+case $blas in
+  */blas/libblas.so.3*) ;;
+  *) echo "note: the BLAS in use is $blas, not the reference BLAS: a failure below is the BLAS's rounding of the nvecpetsc side (see the header)" ;;
+esac
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
