@@ -95,7 +95,8 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
                                "Preconditioner of the contact problem: nystrom (Woodbury inverse on the interacting zone g < gc with a low-rank "
                                "zone Green's matrix: scales to large zones), woodbury (the exact zone inverse, dense LAPACK), fourier "
                                "(Fourier-diagonal, cohesive curvature replaced by its grid mean), deflation (coarse hats on the zone, then "
-                               "fourier; 1-D only)",
+                               "fourier; 1-D only). Default nystrom for the pull-off DAE; the static solver (force-free state, -mode static) "
+                               "uses fourier unless this option is given (measured faster there, same answers: docs/numerics.md)",
                                types, p->type, p->type, sizeof(p->type), NULL));
   PetscCall(PetscOptionsString("-contact_spd_pc_type",
                                "Preconditioner of the symmetric surrogate K + P max(V'', 0) P that the static solver's trust-region steps use "
