@@ -81,7 +81,7 @@ PetscErrorCode SnapAllOptionsHelp(const SnapScene *scene)
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   {
     SnapContactParams cp;
-    PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &cp));
+    PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, NULL, &cp));
   }
   PetscCall(SnapGeometryOptionsHelp(PETSC_COMM_WORLD));
   PetscCall(SnapCZMOptionsHelp(PETSC_COMM_WORLD));

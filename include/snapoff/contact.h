@@ -74,9 +74,11 @@ typedef struct {
   PetscInt  coarse_p, wb_max, ny_rmax;
   PetscReal wb_refactor, wb_aratio, ny_eps, ny_maxfrac;
 } SnapContactParams;
-PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p);
+/* deftype: the caller's default -contact_pc_type (NULL: nystrom, the
+ * DAE's); the option, when given, overrides it for every caller. */
+PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[], SnapContactParams *p);
 /* Reads the options (SnapContactParamsFromOptions) and builds the operator. */
-PetscErrorCode SnapContactCreate(SnapModel model, SnapContact *ct);
+PetscErrorCode SnapContactCreate(SnapModel model, const char deftype[], SnapContact *ct);
 PetscErrorCode SnapContactDestroy(SnapContact *ct);
 /* Overrides the preconditioner type of the exact operator, and of the SPD
  * surrogate (unit tests, benchmarks). */

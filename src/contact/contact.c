@@ -75,12 +75,12 @@ PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[])
 
 const char *SnapContactPCType(SnapContact ct) { return ct->pc[0].type; }
 
-PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
+PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[], SnapContactParams *p)
 {
   char types[128];
 
   PetscFunctionBegin;
-  PetscCall(PetscStrncpy(p->type, "nystrom", sizeof(p->type)));
+  PetscCall(PetscStrncpy(p->type, deftype ? deftype : "nystrom", sizeof(p->type)));
   PetscCall(PetscStrncpy(p->spdtype, "fourier", sizeof(p->spdtype)));
   p->coarse_p    = 8;
   p->wb_max      = 4000;
@@ -151,13 +151,13 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, SnapContactParams *p)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapContactCreate(SnapModel m, SnapContact *out)
+PetscErrorCode SnapContactCreate(SnapModel m, const char deftype[], SnapContact *out)
 {
   SnapContact       ct;
   SnapContactParams p;
 
   PetscFunctionBegin;
-  PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, &p));
+  PetscCall(SnapContactParamsFromOptions(PETSC_COMM_WORLD, deftype, &p));
   PetscCall(PetscNew(&ct));
   ct->m       = m;
   ct->nm      = SnapSpectralNumModes(m->sp);

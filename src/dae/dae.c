@@ -119,7 +119,7 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->amult));
   d->kmult[0] = 0.0;
   for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
-  PetscCall(SnapContactCreate(m, &d->ct));
+  PetscCall(SnapContactCreate(m, NULL, &d->ct));
   *out = d;
   PetscFunctionReturn(0);
 }

@@ -360,19 +360,14 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(SnapModelStiffnessMultiplier(m, st->E, 0.0, st->kmult));
   for (PetscInt k = 0; k < nmodes; k++) st->kinv[k] = 1.0 / st->kmult[k];
   for (PetscInt k = 0; k < nmodes; k++) st->kmult_lc[k] = k ? st->kmult[k] : 0.0;
-  PetscCall(SnapContactCreate(m, &st->ct));
-  {
-    /* Default of the static solver: fourier, unless -contact_pc_type is
-     * given. The zone preconditioners do not pay in the relaxed static
-     * problem (measured, session 6): with E0 the Nystrom rank hits its cap
-     * of 200, so every set-up is a dense rank-200 factorisation, and the
-     * folds, not the linear solves, dominate: R0 = 8 force-free state 0.42 s
-     * against 0.92 s, the same state (z0 identical); -mode static 135 s
-     * against 147 s, F_p(0) the same to 1e-10. */
-    PetscBool set;
-    PetscCall(PetscOptionsHasName(NULL, NULL, "-contact_pc_type", &set));
-    if (!set) PetscCall(SnapContactSetPCType(st->ct, "fourier"));
-  }
+  /* Default of the static solver: fourier (-contact_pc_type, when given,
+   * overrides it). The zone preconditioners do not pay in the relaxed static
+   * problem (measured, session 6): with E0 the Nystrom rank hits its cap of
+   * 200, so every set-up is a dense rank-200 factorisation, and the folds,
+   * not the linear solves, dominate: R0 = 8 force-free state 0.42 s against
+   * 0.92 s, the same state (z0 identical); -mode static 135 s against 147 s,
+   * F_p(0) the same to 1e-10. */
+  PetscCall(SnapContactCreate(m, "fourier", &st->ct));
   PetscCall(SnapModelCreateVec(m, &st->r));
   PetscCall(SnapModelCreateVec(m, &st->uprev));
   PetscCall(SnapModelCreateVec(m, &st->tmp));

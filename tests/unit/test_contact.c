@@ -215,7 +215,7 @@ static PetscErrorCode TestDim(PetscInt dim)
    * cap of 200 the 2-D static case is cut short and nystrom is no better
    * than fourier there: 66 against 64 iterations, docs/numerics.md) */
   PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
-  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(SnapContactCreate(m, NULL, &op.ct));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
   PetscCall(PetscMalloc1(nm, &op.a));
   op.spd    = PETSC_FALSE;
@@ -267,7 +267,7 @@ static PetscErrorCode TestDim(PetscInt dim)
       PetscCall(SnapContactDestroy(&op.ct));
       PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
       PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
-      PetscCall(SnapContactCreate(m, &op.ct));
+      PetscCall(SnapContactCreate(m, NULL, &op.ct));
       PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
       PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
       PetscCall(SnapContactLinearise(op.ct, z, u));
@@ -324,7 +324,7 @@ static PetscErrorCode TestDim(PetscInt dim)
   PetscCall(SnapContactDestroy(&op.ct));
   /* zone larger than -contact_woodbury_max: fourier, counted */
   PetscCall(PetscOptionsSetValue(NULL, "-contact_woodbury_max", "3"));
-  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(SnapContactCreate(m, NULL, &op.ct));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_woodbury_max"));
   PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
   PetscCall(SnapContactLinearise(op.ct, z, u));
@@ -376,7 +376,7 @@ static PetscErrorCode TestDim(PetscInt dim)
    * surrogate is then indefinite: CG breaks down, checked by hand) */
   PetscCall(SnapContactDestroy(&op.ct));
   PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "4"));
-  PetscCall(SnapContactCreate(m, &op.ct));
+  PetscCall(SnapContactCreate(m, NULL, &op.ct));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
   PetscCall(ContactState(m, depth, u, &z));
   PetscCall(SnapContactLinearise(op.ct, z, u));
