@@ -38,6 +38,13 @@ pkg_check_modules(FFTW QUIET IMPORTED_TARGET fftw3)
 if(NOT FFTW_FOUND)
   message(FATAL_ERROR "FFTW3 not found: install the Debian package 'libfftw3-dev' (or run scripts/install-deps.sh)")
 endif()
+# FFTW's MPI interface (the distributed 2-D transform, src/spectral.c): no
+# pkg-config file in Debian's libfftw3-mpi-dev, so header and library directly
+find_path(FFTW_MPI_INCLUDE_DIR fftw3-mpi.h HINTS ${FFTW_INCLUDE_DIRS})
+find_library(FFTW_MPI_LIB fftw3_mpi HINTS ${FFTW_LIBRARY_DIRS})
+if(NOT FFTW_MPI_INCLUDE_DIR OR NOT FFTW_MPI_LIB)
+  message(FATAL_ERROR "FFTW3 MPI interface (fftw3-mpi.h, libfftw3_mpi) not found: install the Debian package 'libfftw3-mpi-dev' (or run scripts/install-deps.sh)")
+endif()
 find_package(MPI QUIET COMPONENTS C)
 if(NOT MPI_C_FOUND)
   message(FATAL_ERROR "MPI (C) not found: install the Debian package 'libopenmpi-dev' (pulled in by 'petsc-dev')")
@@ -82,9 +89,9 @@ file(GLOB_RECURSE SNAPOFF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/
 list(REMOVE_ITEM SNAPOFF_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
 add_library(snapoffcore STATIC ${SNAPOFF_LIB_SOURCES})
 target_include_directories(snapoffcore PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
-                           ${SUNDIALS_INCLUDE_DIR})
+                           ${SUNDIALS_INCLUDE_DIR} ${FFTW_MPI_INCLUDE_DIR})
 target_compile_options(snapoffcore PRIVATE ${SNAPOFF_WARN})
-target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
+target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC ${FFTW_MPI_LIB} PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
 
 add_executable(snapoff src/main.c)
 target_compile_options(snapoff PRIVATE ${SNAPOFF_WARN})

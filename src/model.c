@@ -23,7 +23,7 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   rp.E1  = scene->E1;
   rp.tau = scene->tau;
   PetscCall(SnapRheologyCreate(scene->rheology, &rp, &m->rheo));
-  m->k0 = 0.5 * scene->E0 * SnapSpectralAbsQ(m->sp)[1];
+  m->k0 = 0.5 * scene->E0 * SnapSpectralQ1(m->sp);
 
   PetscCall(SnapSpectralCreateVec(m->sp, &m->x));
   PetscCall(VecGetLocalSize(m->x, &m->nlocal));
@@ -53,7 +53,7 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   PetscCall(VecDuplicate(m->x, &m->c));
   PetscCall(VecDuplicate(m->x, &m->w));
   PetscCall(PetscMalloc1(SnapSpectralNumModes(m->sp), &m->mult));
-  PetscCall(PetscMalloc1(m->N, &m->full));
+  PetscCall(PetscMalloc1(m->Nside, &m->full)); /* one row: the cut of the crack tips */
   *out = m;
   PetscFunctionReturn(0);
 }
@@ -90,12 +90,13 @@ PetscErrorCode SnapModelCreateVec(SnapModel model, Vec *v)
 
 PetscErrorCode SnapModelStiffnessMultiplier(SnapModel m, PetscReal E, PetscReal shift, PetscReal *mult)
 {
-  const PetscReal *q = SnapSpectralAbsQ(m->sp);
-  const PetscInt   n = SnapSpectralNumModes(m->sp);
+  const PetscReal *q    = SnapSpectralAbsQ(m->sp);
+  const PetscInt   n    = SnapSpectralNumModes(m->sp);
+  const PetscInt   mean = SnapSpectralMeanMode(m->sp);
 
   PetscFunctionBegin;
-  mult[0] = m->k0 + shift;
-  for (PetscInt k = 1; k < n; k++) mult[k] = 0.5 * E * q[k] + shift;
+  for (PetscInt k = 0; k < n; k++) mult[k] = 0.5 * E * q[k] + shift;
+  if (mean >= 0) mult[mean] = m->k0 + shift;
   PetscFunctionReturn(0);
 }
 
@@ -180,12 +181,21 @@ void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscR
 
 PetscInt SnapModelCutOffset(SnapModel m) { return m->dim == 1 ? 0 : (m->Nside / 2) * m->Nside; }
 
-PetscReal SnapModelContactArea(SnapModel m, const PetscReal *g, PetscReal gp)
+PetscInt SnapModelCutRow(SnapModel m) { return m->dim == 1 ? 0 : m->Nside / 2; }
+
+PetscErrorCode SnapModelContactArea(SnapModel m, Vec g, PetscReal gp, PetscReal *area)
 {
-  PetscInt n = 0;
-  for (PetscInt i = 0; i < m->N; i++)
-    if (g[i] < gp) n++;
-  return m->dA * (PetscReal)n;
+  const PetscScalar *ga;
+  PetscInt           n = 0;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(g, &ga));
+  for (PetscInt i = 0; i < m->nlocal; i++)
+    if (PetscRealPart(ga[i]) < gp) n++;
+  PetscCall(VecRestoreArrayRead(g, &ga));
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &n, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)g))); /* integers: exact in any order */
+  *area = m->dA * (PetscReal)n;
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables *obs)
@@ -208,16 +218,16 @@ PetscErrorCode SnapModelObserve(SnapModel m, PetscReal z, Vec u, SnapObservables
   PetscCall(VecMin(m->g, NULL, &gmin));
   obs->gmin      = gmin;
   obs->separated = (gmin >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(SnapSpectralGather(m->sp, m->g, m->full));
+  PetscCall(SnapSpectralGatherRow(m->sp, m->g, SnapModelCutRow(m), m->full));
   {
     SnapCrackTipInfo tips;
-    SnapCrackTips(m->full + SnapModelCutOffset(m), NULL, m->Nside, m->dx, m->L, m->czm->g_peak, &tips);
+    SnapCrackTips(m->full, NULL, m->Nside, m->dx, m->L, m->czm->g_peak, &tips);
     obs->x_lc    = tips.xl;
     obs->x_rc    = tips.xr;
     obs->contact = tips.contact;
   }
-  obs->w    = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
-  obs->area = SnapModelContactArea(m, m->full, m->czm->g_peak);
+  obs->w = obs->contact ? obs->x_rc - obs->x_lc : 0.0;
+  PetscCall(SnapModelContactArea(m, m->g, m->czm->g_peak, &obs->area));
   PetscCall(SnapModelElasticStress(m, m->scene.E0, u, m->w));
   PetscCall(VecDot(m->w, u, &uKu));
   obs->E_el = 0.5 * m->dA * PetscRealPart(uKu);

@@ -37,14 +37,8 @@ static void ChunkRange(PetscInt nchunks, PetscMPIInt size, PetscMPIInt r, PetscI
 
 PetscErrorCode SnapReduceLocalSize(MPI_Comm comm, PetscInt N, PetscInt *nlocal)
 {
-  PetscMPIInt size, rank;
-  PetscInt    B = ChunkSize(N), c0, nc;
-
   PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  ChunkRange((N + B - 1) / B, size, rank, &c0, &nc);
-  *nlocal = PetscMin(N, (c0 + nc) * B) - PetscMin(N, c0 * B);
+  PetscCall(SnapReduceLocalSizeChunk(comm, N, ChunkSize(N), nlocal));
   PetscFunctionReturn(0);
 }
 
@@ -396,17 +390,53 @@ PetscErrorCode SnapReduceAttach(Vec v)
   PetscFunctionReturn(0);
 }
 
+PetscInt SnapReduceChunkSize(PetscInt N, PetscInt row)
+{
+  const PetscInt B = ChunkSize(N);
+  if (row <= 0 || row % B == 0) return B; /* 1-D, or chunks that never straddle a row (n <= 512 powers of two: the order of before) */
+  return row;                             /* one row per chunk: any split into whole rows is chunk-aligned */
+}
+
+PetscErrorCode SnapReduceLocalSizeChunk(MPI_Comm comm, PetscInt N, PetscInt B, PetscInt *nlocal)
+{
+  PetscMPIInt size, rank;
+  PetscInt    c0, nc;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  ChunkRange((N + B - 1) / B, size, rank, &c0, &nc);
+  *nlocal = PetscMin(N, (c0 + nc) * B) - PetscMin(N, c0 * B);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapReduceRegister(Vec layout)
 {
+  PetscFunctionBegin;
+  PetscCall(SnapReduceRegisterChunk(layout, ChunkSize(layout->map->N)));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapReduceRegisterChunk(Vec layout, PetscInt B)
+{
   MPI_Comm    comm = PetscObjectComm((PetscObject)layout);
-  PetscInt    N    = layout->map->N, nlocal;
+  PetscInt    N = layout->map->N, nlocal = layout->map->n, rstart = layout->map->rstart;
   PetscMPIInt rank;
+  PetscInt    aligned;
   Grid       *g = NULL;
 
   PetscFunctionBegin;
+  PetscCheck(B >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "deterministic reductions: chunk size %" PetscInt_FMT " must be >= 1", B);
+  /* whole chunks on every rank: the first point on a chunk boundary, the last
+   * one too (or the end of the grid) */
+  aligned = (rstart % B == 0 && ((rstart + nlocal) % B == 0 || rstart + nlocal == N)) || nlocal == 0 ? 1 : 0;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &aligned, 1, MPIU_INT, MPI_MIN, comm));
+  PetscCheck(aligned, comm, PETSC_ERR_PLIB, "deterministic reductions: layout of %" PetscInt_FMT " points not aligned with chunks of %" PetscInt_FMT,
+             N, B);
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
-    if (grids[i].refs > 0 && grids[i].N == N && grids[i].comm == comm) {
-      PetscCheck(grids[i].nlocal == layout->map->n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "deterministic reductions: two layouts of one grid size");
+    if (grids[i].refs > 0 && grids[i].N == N && grids[i].comm == comm && grids[i].B == B) {
+      PetscCheck(grids[i].nlocal == nlocal && grids[i].c0 * B == rstart, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+                 "deterministic reductions: two layouts of one grid size");
       g = &grids[i];
       g->refs++;
     }
@@ -414,23 +444,29 @@ PetscErrorCode SnapReduceRegister(Vec layout)
     for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
       if (grids[i].refs <= 0) g = &grids[i];
     PetscCheck(g, comm, PETSC_ERR_SUP, "deterministic reductions: more than %d grid sizes at once", SNAP_REDUCE_MAX_GRIDS);
-    PetscCall(SnapReduceLocalSize(comm, N, &nlocal));
-    PetscCheck(nlocal == layout->map->n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "deterministic reductions: layout not made with SnapReduceLocalSize");
     PetscCall(PetscMemzero(g, sizeof(*g)));
     g->comm    = comm;
     g->N       = N;
-    g->B       = ChunkSize(N);
+    g->B       = B;
     g->nchunks = (N + g->B - 1) / g->B;
     g->nlocal  = nlocal;
+    g->c0      = rstart / B;
+    g->nc      = (nlocal + B - 1) / B;
     PetscCallMPI(MPI_Comm_size(comm, &g->size));
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    ChunkRange(g->nchunks, g->size, rank, &g->c0, &g->nc);
     PetscCall(PetscMalloc4(g->size, &g->cnt, g->size, &g->dsp, g->size, &g->rcnt, g->size, &g->rdsp));
-    for (PetscMPIInt r = 0; r < g->size; r++) {
-      PetscInt c0, nc;
-      ChunkRange(g->nchunks, g->size, r, &c0, &nc);
-      g->cnt[r] = (PetscMPIInt)nc;
-      g->dsp[r] = (PetscMPIInt)c0;
+    { /* the chunk ranges of every rank, from the layout itself (any chunk-aligned split: the spectral operator's FFTW slabs) */
+      PetscMPIInt  mine[2];
+      PetscMPIInt *all;
+      PetscCall(PetscMPIIntCast(g->c0, &mine[0]));
+      PetscCall(PetscMPIIntCast(g->nc, &mine[1]));
+      PetscCall(PetscMalloc1(2 * g->size, &all));
+      PetscCallMPI(MPI_Allgather(mine, 2, MPI_INT, all, 2, MPI_INT, comm));
+      for (PetscMPIInt r = 0; r < g->size; r++) {
+        g->dsp[r] = all[2 * r];
+        g->cnt[r] = all[2 * r + 1];
+      }
+      PetscCall(PetscFree(all));
     }
     g->refs = 1;
     PetscCall(GridWork(g, 4));
@@ -444,7 +480,8 @@ PetscErrorCode SnapReduceUnregister(Vec layout)
   PetscFunctionBegin;
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
     Grid *g = &grids[i];
-    if (g->refs > 0 && g->comm == PetscObjectComm((PetscObject)layout) && g->N == layout->map->N && g->nlocal == layout->map->n && --g->refs == 0) {
+    if (g->refs > 0 && g->comm == PetscObjectComm((PetscObject)layout) && g->N == layout->map->N && g->nlocal == layout->map->n &&
+        g->c0 * g->B == layout->map->rstart && --g->refs == 0) {
       PetscCall(PetscFree4(g->cnt, g->dsp, g->rcnt, g->rdsp));
       PetscCall(PetscFree2(g->part, g->all));
       g->cap = 0;

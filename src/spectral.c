@@ -1,14 +1,38 @@
 /* Spectral operator on a 1-D or 2-D periodic grid (see include/snapoff/spectral.h).
  *
- * The transform is FFTW's r2c/c2r pair on N points (1-D) or on the
- * n x n square grid (2-D, N = n^2, row-major: y slow, x fast), planned once. On several
- * ranks the distributed field is gathered on every rank (VecScatter to all),
- * transformed redundantly, and each rank keeps its own slice of the result:
- * the result is bit-identical to the one-rank result, which is what the MPI
- * test checks. */
+ * Two ways of transforming, chosen at creation:
+ *
+ * Replicated (1-D always; 2-D with -spectral_distributed no): FFTW's serial
+ * r2c/c2r pair on N points (1-D) or on the n x n grid (r2c_2d), planned once.
+ * On several ranks the distributed field is gathered on every rank
+ * (VecScatter to all), transformed redundantly, and each rank keeps its own
+ * slice of the result: bit-identical to the one-rank result.
+ *
+ * Distributed (2-D, -spectral_distributed auto or yes): the field lives in
+ * FFTW-MPI's slabs (rank r owns the rows local_0_start .. +local_n0 of
+ * fftw_mpi_local_size_many_transposed) and is transformed as rows, a global
+ * transpose, columns:
+ *   1. each local row (n reals) by a serial 1-D r2c of length n -> n/2+1 modes;
+ *   2. the n x (n/2+1) complex array transposed by FFTW-MPI's transpose plan
+ *      (fftw_mpi_plan_many_transpose: an all-to-all), so that rank r holds
+ *      the mode columns i = local_1_start .. +local_n1, each with all n
+ *      y-wavenumbers contiguous;
+ *   3. each local column by a serial 1-D complex DFT of length n.
+ * The multiplier is applied there (the "transposed-out" layout: the spectrum
+ * is never transposed back), and the inverse runs the three steps backwards
+ * (2 all-to-alls per pair). The 1-D transforms are the same plans (rank 0's
+ * wisdom) applied to one row or column at a time, so every mode's value is
+ * computed by the same arithmetic on any number of ranks: the result is
+ * bit-identical for 1, 2, 3 ... ranks (the reproducibility rule of
+ * docs/robustness.md section 10), which FFTW-MPI's own 2-D plans do not
+ * promise (they choose their algorithm by the number of processes). The
+ * quadratic form adds the modes column by column (8 interleaved partial
+ * sums), the column sums gathered and added in column order: also
+ * rank-independent. */
 #include <petscvec.h>
 #include <complex.h> /* before fftw3.h: fftw_complex is then C99 double _Complex */
 #include <fftw3.h>
+#include <fftw3-mpi.h>
 #include <snapoff/spectral.h>
 #include <snapoff/reduce.h>
 #include <errno.h>
@@ -21,31 +45,46 @@
 static PetscLogEvent SnapSpectralEvent = 0;
 
 struct _p_SnapSpectral {
-  MPI_Comm      comm;
-  PetscMPIInt   size;
-  PetscInt      dim, n; /* interface dimension (1 or 2) and points per side */
-  PetscInt      N, nmodes, rstart, nlocal;
-  PetscReal     L;
-  PetscReal    *qabs;
+  MPI_Comm    comm;
+  PetscMPIInt size, rank;
+  PetscInt    dim, n; /* interface dimension (1 or 2) and points per side */
+  PetscInt    N, nmodes, rstart, nlocal;
+  PetscInt    mean;   /* local index of the q = 0 mode, -1 when another rank holds it */
+  PetscBool   dist;   /* distributed 2-D transform */
+  PetscInt   *ranges; /* ownership ranges of the field, size + 1 */
+  PetscReal   L;
+  PetscReal  *qabs;
+  /* replicated */
   double       *rbuf;
   fftw_complex *cbuf, *cbuf2; /* cbuf2: second spectrum of SnapSpectralApply2 */
   fftw_plan     fwd, bwd;
-  Vec           layout; /* template distributed Vec */
-  Vec           full;   /* gathered copy (only when size > 1) */
+  Vec           full; /* gathered copy (only when size > 1) */
   VecScatter    toall;
-  PetscInt64    transforms; /* single r2c or c2r transforms */
+  /* distributed: rows [l0s, l0s + ln0) of the field, mode columns [l1s, l1s + ln1) */
+  ptrdiff_t     ln0, l0s, ln1, l1s;
+  fftw_complex *tbuf, *tbuf2;           /* transposed spectra: column i - l1s, then j = 0..n-1 */
+  fftw_plan     rowf, rowb, colf, colb; /* serial 1-D plans: row r2c/c2r (n), column c2c forward/backward (n) */
+  fftw_plan     tfwd, tbwd;             /* FFTW-MPI transposes: rows -> columns and back */
+  PetscMPIInt  *mcnt, *mdsp;            /* mode columns per rank and offsets (quadratic form) */
+  PetscReal    *mcol, *mall;            /* column sums: local, all n/2+1 */
+  Vec           layout;                 /* template distributed Vec */
+  PetscInt64    transforms;             /* single r2c or c2r transforms */
   PetscLogEvent event;
 };
 
-/* -fftw_measure and -fftw_wisdom. The wisdom file's default location is
- * $XDG_CACHE_HOME/snapoff/fftw-wisdom, or ~/.cache/snapoff/fftw-wisdom without
- * XDG_CACHE_HOME; none when neither variable is set. wisdom[0] = 0: no file. */
-static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wisdom[], size_t len)
+static const char *const DistChoices[] = {"auto", "yes", "no"};
+
+/* -fftw_measure, -fftw_wisdom and -spectral_distributed. The wisdom file's
+ * default location is $XDG_CACHE_HOME/snapoff/fftw-wisdom, or
+ * ~/.cache/snapoff/fftw-wisdom without XDG_CACHE_HOME; none when neither
+ * variable is set. wisdom[0] = 0: no file. dist: 0 auto, 1 yes, 2 no. */
+static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wisdom[], size_t len, PetscInt *dist)
 {
   char opt[PETSC_MAX_PATH_LEN] = "default";
 
   PetscFunctionBegin;
   *measure = PETSC_TRUE;
+  *dist    = 0;
   PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
   PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)",
                              NULL, *measure, measure, NULL));
@@ -53,6 +92,11 @@ static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wi
                                "FFTW wisdom file [path] read before and updated after MEASURE planning (not used with -fftw_measure false); "
                                "default: $XDG_CACHE_HOME/snapoff/fftw-wisdom or ~/.cache/snapoff/fftw-wisdom; none: no file",
                                NULL, opt, opt, sizeof(opt), NULL));
+  PetscCall(PetscOptionsEList("-spectral_distributed",
+                              "2-D interfaces: transform the field in FFTW-MPI slabs, rows/all-to-all/columns, no rank holding a whole field "
+                              "(yes), or gather it on every rank and transform it redundantly (no); auto: yes (docs/performance.md: the "
+                              "crossover) [choice]. Line contacts always gather (no distributed 1-D r2c in FFTW-MPI)",
+                              NULL, DistChoices, 3, DistChoices[0], dist, NULL));
   PetscOptionsEnd();
   wisdom[0] = 0;
   if (!strcmp(opt, "none")) PetscFunctionReturn(0);
@@ -70,10 +114,11 @@ static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wi
 
 PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
 {
-  char wisdom[PETSC_MAX_PATH_LEN];
+  char     wisdom[PETSC_MAX_PATH_LEN];
+  PetscInt dist;
 
   PetscFunctionBegin;
-  PetscCall(SpectralOptions(comm, measure, wisdom, sizeof(wisdom)));
+  PetscCall(SpectralOptions(comm, measure, wisdom, sizeof(wisdom), &dist));
   PetscFunctionReturn(0);
 }
 
@@ -141,43 +186,55 @@ PetscErrorCode SnapSpectralCreate(MPI_Comm comm, PetscInt N, PetscReal L, SnapSp
   PetscFunctionReturn(0);
 }
 
-/* Plans of the dimension of sp (rbuf -> cbuf forward, cbuf -> rbuf inverse). */
-static fftw_plan PlanFwd(SnapSpectral sp, unsigned flags)
+/* The serial plans of sp: replicated, p[0] forward and p[1] inverse of the
+ * whole field (rbuf <-> cbuf); distributed, p[0], p[1] the row r2c/c2r
+ * (rbuf row 0 <-> cbuf row 0) and p[2], p[3] the in-place column c2c
+ * forward/backward (tbuf column 0). FFTW_UNALIGNED where a later row or column
+ * would not have the alignment of the first (not the case for even n with
+ * fftw_malloc's 16-byte alignment; checked, not assumed). */
+static void MakePlans(SnapSpectral sp, unsigned flags, fftw_plan p[4])
 {
-  return sp->dim == 1 ? fftw_plan_dft_r2c_1d((int)sp->n, sp->rbuf, sp->cbuf, flags)
-                      : fftw_plan_dft_r2c_2d((int)sp->n, (int)sp->n, sp->rbuf, sp->cbuf, flags);
-}
-static fftw_plan PlanBwd(SnapSpectral sp, unsigned flags)
-{
-  return sp->dim == 1 ? fftw_plan_dft_c2r_1d((int)sp->n, sp->cbuf, sp->rbuf, flags)
-                      : fftw_plan_dft_c2r_2d((int)sp->n, (int)sp->n, sp->cbuf, sp->rbuf, flags);
+  const int n = (int)sp->n, nh = n / 2 + 1;
+
+  p[2] = p[3] = NULL;
+  if (!sp->dist) {
+    p[0] = sp->dim == 1 ? fftw_plan_dft_r2c_1d(n, sp->rbuf, sp->cbuf, flags) : fftw_plan_dft_r2c_2d(n, n, sp->rbuf, sp->cbuf, flags);
+    p[1] = sp->dim == 1 ? fftw_plan_dft_c2r_1d(n, sp->cbuf, sp->rbuf, flags) : fftw_plan_dft_c2r_2d(n, n, sp->cbuf, sp->rbuf, flags);
+    return;
+  }
+  {
+    const unsigned rowal = (fftw_alignment_of(sp->rbuf + n) == fftw_alignment_of(sp->rbuf) &&
+                            fftw_alignment_of((double *)(sp->cbuf + nh)) == fftw_alignment_of((double *)sp->cbuf))
+                               ? 0
+                               : FFTW_UNALIGNED;
+    const unsigned colal = fftw_alignment_of((double *)(sp->tbuf + n)) == fftw_alignment_of((double *)sp->tbuf) ? 0 : FFTW_UNALIGNED;
+    p[0]                 = fftw_plan_dft_r2c_1d(n, sp->rbuf, sp->cbuf, flags | rowal);
+    p[1]                 = fftw_plan_dft_c2r_1d(n, sp->cbuf, sp->rbuf, flags | rowal);
+    p[2]                 = fftw_plan_dft_1d(n, sp->tbuf, sp->tbuf, FFTW_FORWARD, flags | colal);
+    p[3]                 = fftw_plan_dft_1d(n, sp->tbuf, sp->tbuf, FFTW_BACKWARD, flags | colal);
+  }
 }
 
-PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, PetscReal L, SnapSpectral *out)
+static void DestroyPlans(fftw_plan p[4])
 {
-  SnapSpectral sp;
-  PetscClassId cid;
-  PetscInt     N;
+  for (int i = 0; i < 4; i++)
+    if (p[i]) fftw_destroy_plan(p[i]);
+}
+
+/* |q| of every mode this rank holds, and the local index of the mean mode. */
+static PetscErrorCode SetModes(SnapSpectral sp)
+{
+  const PetscInt  n = sp->n, nh = n / 2 + 1;
+  const PetscReal L = sp->L;
 
   PetscFunctionBegin;
-  PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "spectral operator: interface dimension %" PetscInt_FMT " not supported (1 or 2)", dim);
-  PetscCheck(n >= 4 && n % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", n);
-  N = dim == 1 ? n : n * n;
-  PetscCall(PetscNew(&sp));
-  sp->comm   = comm;
-  sp->dim    = dim;
-  sp->n      = n;
-  sp->N      = N;
-  sp->L      = L;
-  sp->nmodes = dim == 1 ? n / 2 + 1 : n * (n / 2 + 1);
-  PetscCallMPI(MPI_Comm_size(comm, &sp->size));
-  PetscCall(PetscMalloc1(sp->nmodes, &sp->qabs));
-  if (dim == 1) {
+  PetscCall(PetscMalloc1(PetscMax(sp->nmodes, 1), &sp->qabs));
+  sp->mean = 0;
+  if (sp->dim == 1) {
     for (PetscInt k = 0; k < sp->nmodes; k++) sp->qabs[k] = 2.0 * PETSC_PI * (PetscReal)k / L;
-  } else {
+  } else if (!sp->dist) {
     /* r2c_2d layout: mode (j, i) at j (n/2+1) + i, q_x = 2 pi i/L for
      * i = 0..n/2, q_y = 2 pi j'/L with j' = j for j <= n/2, j - n above. */
-    const PetscInt nh = n / 2 + 1;
     for (PetscInt j = 0; j < n; j++) {
       const PetscReal qy = 2.0 * PETSC_PI * (PetscReal)(j <= n / 2 ? j : j - n) / L;
       for (PetscInt i = 0; i < nh; i++) {
@@ -185,28 +242,93 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
         sp->qabs[j * nh + i] = PetscSqrtReal(qx * qx + qy * qy);
       }
     }
+  } else {
+    /* transposed layout: local column c (i = l1s + c), then j = 0..n-1 */
+    for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) {
+      const PetscReal qx = 2.0 * PETSC_PI * (PetscReal)(sp->l1s + c) / L;
+      for (PetscInt j = 0; j < n; j++) {
+        const PetscReal qy  = 2.0 * PETSC_PI * (PetscReal)(j <= n / 2 ? j : j - n) / L;
+        sp->qabs[c * n + j] = PetscSqrtReal(qx * qx + qy * qy);
+      }
+    }
+    sp->mean = (sp->l1s == 0 && sp->ln1 > 0) ? 0 : -1;
   }
-  sp->rbuf  = (double *)fftw_malloc(sizeof(double) * (size_t)N);
-  sp->cbuf  = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
-  sp->cbuf2 = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
-  PetscCheck(sp->rbuf && sp->cbuf && sp->cbuf2, PETSC_COMM_SELF, PETSC_ERR_MEM, "FFTW could not allocate buffers for N = %" PetscInt_FMT, N);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, PetscReal L, SnapSpectral *out)
+{
+  SnapSpectral sp;
+  PetscClassId cid;
+  PetscInt     N, dist, B;
+  PetscBool    measure;
+  char         wisdom[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBegin;
+  PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "spectral operator: interface dimension %" PetscInt_FMT " not supported (1 or 2)", dim);
+  PetscCheck(n >= 4 && n % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", n);
+  PetscCall(SpectralOptions(comm, &measure, wisdom, sizeof(wisdom), &dist));
+  PetscCheck(dim == 2 || dist != 1, comm, PETSC_ERR_USER,
+             "option -spectral_distributed: value yes is not allowed with a line contact (1-D interface); FFTW-MPI has no distributed 1-D "
+             "r2c transform (use auto or no)");
+  N = dim == 1 ? n : n * n;
+  PetscCall(PetscNew(&sp));
+  sp->comm = comm;
+  sp->dim  = dim;
+  sp->n    = n;
+  sp->N    = N;
+  sp->L    = L;
+  sp->dist = (dim == 2 && dist != 2) ? PETSC_TRUE
+                                     : PETSC_FALSE; /* auto: distributed for every 2-D grid (a rule of n alone: 1 and P ranks take the same path) */
+  PetscCallMPI(MPI_Comm_size(comm, &sp->size));
+  PetscCallMPI(MPI_Comm_rank(comm, &sp->rank));
+  if (dim == 2) {
+    /* FFTW-MPI's slabs: rows of the n x n field and columns of the n x (n/2+1)
+     * spectrum (complex = 2 doubles); used for the Vec layout of both 2-D
+     * paths, so that switching the transform changes nothing else */
+    static PetscBool fftw_mpi_ready = PETSC_FALSE;
+    const ptrdiff_t  dims[2]        = {(ptrdiff_t)n, (ptrdiff_t)(n / 2 + 1)};
+    ptrdiff_t        alloc;
+    if (!fftw_mpi_ready) {
+      fftw_mpi_init();
+      fftw_mpi_ready = PETSC_TRUE;
+    }
+    alloc =
+        fftw_mpi_local_size_many_transposed(2, dims, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, comm, &sp->ln0, &sp->l0s, &sp->ln1, &sp->l1s);
+    sp->nlocal = (PetscInt)sp->ln0 * n;
+    if (sp->dist) {
+      const size_t nc = (size_t)PetscMax(alloc / 2, PetscMax(n, n / 2 + 1));
+      sp->nmodes      = (PetscInt)sp->ln1 * n;
+      sp->rbuf        = fftw_alloc_real((size_t)PetscMax(sp->ln0, 1) * (size_t)n);
+      sp->cbuf        = fftw_alloc_complex(nc);
+      sp->tbuf        = fftw_alloc_complex(nc);
+      sp->tbuf2       = fftw_alloc_complex(nc);
+      PetscCheck(sp->rbuf && sp->cbuf && sp->tbuf && sp->tbuf2, PETSC_COMM_SELF, PETSC_ERR_MEM,
+                 "FFTW could not allocate buffers for n = %" PetscInt_FMT, n);
+    }
+  } else {
+    PetscCall(SnapReduceLocalSize(comm, N, &sp->nlocal));
+  }
+  if (!sp->dist) {
+    sp->nmodes = dim == 1 ? n / 2 + 1 : n * (n / 2 + 1);
+    sp->rbuf   = (double *)fftw_malloc(sizeof(double) * (size_t)N);
+    sp->cbuf   = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
+    sp->cbuf2  = (fftw_complex *)fftw_malloc(sizeof(fftw_complex) * (size_t)sp->nmodes);
+    PetscCheck(sp->rbuf && sp->cbuf && sp->cbuf2, PETSC_COMM_SELF, PETSC_ERR_MEM, "FFTW could not allocate buffers for N = %" PetscInt_FMT, N);
+  }
+  PetscCall(SetModes(sp));
   /* Planner effort (-fftw_planner): FFTW_MEASURE plans run 1.2-1.9x faster
    * than FFTW_ESTIMATE ones for N = 4096..262144 (bench/bench_spectral), at a
    * planning cost of a fraction of a second, once. Rank 0 plans and its
    * wisdom is broadcast, so every rank executes the same algorithm and the
-   * redundant transforms agree bit for bit. ESTIMATE is deterministic across
-   * runs; MEASURE may pick another algorithm on another run (last-bit
-   * differences only), unless the plans come from the same wisdom file
-   * (-fftw_wisdom, kept by default in the user's cache: planned once per
-   * machine and size, the same plans on every later run). */
+   * redundant (or row/column) transforms agree bit for bit. ESTIMATE is
+   * deterministic across runs; MEASURE may pick another algorithm on another
+   * run (last-bit differences only), unless the plans come from the same
+   * wisdom file (-fftw_wisdom, kept by default in the user's cache: planned
+   * once per machine and size, the same plans on every later run). */
   {
-    PetscBool   measure;
-    PetscMPIInt rank;
-    unsigned    flags;
-    char        wisdom[PETSC_MAX_PATH_LEN];
-    PetscCall(SpectralOptions(comm, &measure, wisdom, sizeof(wisdom)));
-    flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    unsigned  flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+    fftw_plan p[4];
     if (measure) {
       /* Wisdom file (-fftw_wisdom): rank 0 reads it, plans (instantly for the
        * sizes it knows), writes it back if the plans added wisdom, and sends
@@ -214,15 +336,12 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
        * never touches wisdom: those runs stay bit-reproducible. */
       char *wis = NULL;
       int   len = 0;
-      if (!rank) {
-        char     *before;
-        fftw_plan a, b;
+      if (!sp->rank) {
+        char *before;
         PetscCall(WisdomRead(wisdom));
         before = fftw_export_wisdom_to_string();
-        a      = PlanFwd(sp, flags);
-        b      = PlanBwd(sp, flags);
-        fftw_destroy_plan(a);
-        fftw_destroy_plan(b);
+        MakePlans(sp, flags, p);
+        DestroyPlans(p);
         wis = fftw_export_wisdom_to_string();
         len = (int)strlen(wis) + 1;
         if (!before || strcmp(before, wis)) PetscCall(WisdomWrite(wisdom, wis));
@@ -230,32 +349,71 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
       }
       if (sp->size > 1) {
         PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
-        if (rank) PetscCall(PetscMalloc1(len, &wis));
+        if (sp->rank) PetscCall(PetscMalloc1(len, &wis));
         PetscCallMPI(MPI_Bcast(wis, len, MPI_CHAR, 0, comm));
-        if (rank) {
+        if (sp->rank) {
           PetscCheck(fftw_import_wisdom_from_string(wis), PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not import the wisdom of rank 0");
           PetscCall(PetscFree(wis));
           flags = FFTW_WISDOM_ONLY | FFTW_MEASURE;
         }
       }
-      if (!rank) free(wis);
+      if (!sp->rank) free(wis);
     }
     /* planning with MEASURE overwrites the buffers: they hold no data yet */
-    sp->fwd = PlanFwd(sp, flags);
-    sp->bwd = PlanBwd(sp, flags);
+    MakePlans(sp, flags, p);
+    if (!sp->dist) {
+      sp->fwd = p[0];
+      sp->bwd = p[1];
+      PetscCheck(sp->fwd && sp->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not plan a transform of size %" PetscInt_FMT, N);
+    } else {
+      sp->rowf = p[0];
+      sp->rowb = p[1];
+      sp->colf = p[2];
+      sp->colb = p[3];
+      PetscCheck(sp->rowf && sp->rowb && sp->colf && sp->colb, PETSC_COMM_SELF, PETSC_ERR_LIB,
+                 "FFTW could not plan the 1-D transforms of length %" PetscInt_FMT, n);
+    }
   }
-  PetscCheck(sp->fwd && sp->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not plan a transform of size %" PetscInt_FMT, N);
+  if (sp->dist) {
+    /* the all-to-alls: exact data movement, so ESTIMATE (no timing, the same
+     * plan on every rank without wisdom) costs nothing in accuracy */
+    const ptrdiff_t nn = (ptrdiff_t)n, nh = (ptrdiff_t)(n / 2 + 1);
+    sp->tfwd = fftw_mpi_plan_many_transpose(nn, nh, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->cbuf, (double *)sp->tbuf, comm,
+                                            FFTW_ESTIMATE);
+    sp->tbwd = fftw_mpi_plan_many_transpose(nh, nn, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->tbuf, (double *)sp->cbuf, comm,
+                                            FFTW_ESTIMATE);
+    PetscCheck(sp->tfwd && sp->tbwd, PETSC_COMM_SELF, PETSC_ERR_LIB,
+               "FFTW-MPI could not plan the transposes of the %" PetscInt_FMT " x %" PetscInt_FMT " spectrum", n, n / 2 + 1);
+    /* mode columns of every rank, for the quadratic form's ordered sum */
+    {
+      PetscMPIInt mine[2], *all;
+      PetscCall(PetscMPIIntCast((PetscInt)sp->l1s, &mine[0]));
+      PetscCall(PetscMPIIntCast((PetscInt)sp->ln1, &mine[1]));
+      PetscCall(PetscMalloc1(2 * sp->size, &all));
+      PetscCall(PetscMalloc2(sp->size, &sp->mcnt, sp->size, &sp->mdsp));
+      PetscCallMPI(MPI_Allgather(mine, 2, MPI_INT, all, 2, MPI_INT, comm));
+      for (PetscMPIInt r = 0; r < sp->size; r++) {
+        sp->mdsp[r] = all[2 * r];
+        sp->mcnt[r] = all[2 * r + 1];
+      }
+      PetscCall(PetscFree(all));
+      PetscCall(PetscMalloc2(PetscMax(sp->ln1, 1), &sp->mcol, n / 2 + 1, &sp->mall));
+    }
+  }
   /* chunk-aligned layout with rank-independent reductions (src/reduce.c):
-   * every Vec duplicated from it sums in the same order on any number of ranks */
-  {
-    PetscInt nlocal;
-    PetscCall(SnapReduceLocalSize(comm, N, &nlocal));
-    PetscCall(VecCreateMPI(comm, nlocal, N, &sp->layout));
-    PetscCall(SnapReduceRegister(sp->layout));
-  }
+   * every Vec duplicated from it sums in the same order on any number of ranks
+   * (2-D: chunks of whole rows, so FFTW's slabs are whole chunks) */
+  B = SnapReduceChunkSize(N, dim == 2 ? n : 0);
+  PetscCall(VecCreateMPI(comm, sp->nlocal, N, &sp->layout));
+  PetscCall(SnapReduceRegisterChunk(sp->layout, B));
   PetscCall(VecGetOwnershipRange(sp->layout, &sp->rstart, NULL));
-  PetscCall(VecGetLocalSize(sp->layout, &sp->nlocal));
-  if (sp->size > 1) PetscCall(VecScatterCreateToAll(sp->layout, &sp->toall, &sp->full));
+  {
+    const PetscInt *rr;
+    PetscCall(VecGetOwnershipRanges(sp->layout, &rr));
+    PetscCall(PetscMalloc1(sp->size + 1, &sp->ranges));
+    PetscCall(PetscArraycpy(sp->ranges, rr, sp->size + 1));
+  }
+  if (sp->size > 1 && !sp->dist) PetscCall(VecScatterCreateToAll(sp->layout, &sp->toall, &sp->full));
   if (!SnapSpectralEvent) {
     PetscCall(PetscClassIdRegister("SnapSpectral", &cid));
     PetscCall(PetscLogEventRegister("SnapFFTPair", cid, &SnapSpectralEvent));
@@ -265,21 +423,37 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSpectralDestroy(SnapSpectral *sp)
+PetscErrorCode SnapSpectralDestroy(SnapSpectral *spp)
 {
+  SnapSpectral sp = *spp;
+
   PetscFunctionBegin;
-  if (!*sp) PetscFunctionReturn(0);
-  fftw_destroy_plan((*sp)->fwd);
-  fftw_destroy_plan((*sp)->bwd);
-  fftw_free((*sp)->rbuf);
-  fftw_free((*sp)->cbuf);
-  fftw_free((*sp)->cbuf2);
-  PetscCall(PetscFree((*sp)->qabs));
-  PetscCall(SnapReduceUnregister((*sp)->layout));
-  PetscCall(VecDestroy(&(*sp)->layout));
-  PetscCall(VecDestroy(&(*sp)->full));
-  PetscCall(VecScatterDestroy(&(*sp)->toall));
-  PetscCall(PetscFree(*sp));
+  if (!sp) PetscFunctionReturn(0);
+  {
+    fftw_plan p[4] = {sp->fwd, sp->bwd, sp->rowf, sp->rowb};
+    DestroyPlans(p);
+    p[0] = sp->colf;
+    p[1] = sp->colb;
+    p[2] = sp->tfwd;
+    p[3] = sp->tbwd;
+    DestroyPlans(p);
+  }
+  fftw_free(sp->rbuf);
+  fftw_free(sp->cbuf);
+  if (sp->cbuf2) fftw_free(sp->cbuf2);
+  if (sp->tbuf) fftw_free(sp->tbuf);
+  if (sp->tbuf2) fftw_free(sp->tbuf2);
+  if (sp->dist) {
+    PetscCall(PetscFree2(sp->mcnt, sp->mdsp));
+    PetscCall(PetscFree2(sp->mcol, sp->mall));
+  }
+  PetscCall(PetscFree(sp->qabs));
+  PetscCall(PetscFree(sp->ranges));
+  PetscCall(SnapReduceUnregister(sp->layout));
+  PetscCall(VecDestroy(&sp->layout));
+  PetscCall(VecDestroy(&sp->full));
+  PetscCall(VecScatterDestroy(&sp->toall));
+  PetscCall(PetscFree(*spp));
   PetscFunctionReturn(0);
 }
 
@@ -292,6 +466,9 @@ PetscErrorCode SnapSpectralCreateVec(SnapSpectral sp, Vec *v)
 
 PetscInt         SnapSpectralNumModes(SnapSpectral sp) { return sp->nmodes; }
 const PetscReal *SnapSpectralAbsQ(SnapSpectral sp) { return sp->qabs; }
+PetscInt         SnapSpectralMeanMode(SnapSpectral sp) { return sp->mean; }
+PetscBool        SnapSpectralDistributed(SnapSpectral sp) { return sp->dist; }
+PetscReal        SnapSpectralQ1(SnapSpectral sp) { return 2.0 * PETSC_PI / sp->L; }
 PetscReal        SnapSpectralPairs(SnapSpectral sp) { return 0.5 * (PetscReal)sp->transforms; }
 PetscInt         SnapSpectralN(SnapSpectral sp) { return sp->N; }
 PetscReal        SnapSpectralL(SnapSpectral sp) { return sp->L; }
@@ -302,11 +479,46 @@ PetscReal        SnapSpectralCellMeasure(SnapSpectral sp)
   return sp->dim == 1 ? sp->L / (PetscReal)sp->n : (sp->L / (PetscReal)sp->n) * (sp->L / (PetscReal)sp->n);
 }
 
+PetscErrorCode SnapSpectralModesMin(SnapSpectral sp, PetscReal *v)
+{
+  PetscFunctionBegin;
+  if (sp->dist && sp->size > 1) PetscCall(MPIU_Allreduce(MPI_IN_PLACE, v, 1, MPIU_REAL, MPIU_MIN, sp->comm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralModesOr(SnapSpectral sp, PetscBool *b)
+{
+  PetscFunctionBegin;
+  if (sp->dist && sp->size > 1) {
+    PetscMPIInt v = *b ? 1 : 0;
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_LOR, sp->comm));
+    *b = v ? PETSC_TRUE : PETSC_FALSE;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralMeanValue(SnapSpectral sp, const PetscReal *mult, PetscReal *v)
+{
+  PetscFunctionBegin;
+  if (!sp->dist || sp->size == 1) {
+    *v = mult[sp->mean];
+    PetscFunctionReturn(0);
+  }
+  /* column 0 is rank 0's (FFTW's blocks start there and hold >= 1 column) */
+  PetscCheck(sp->rank != 0 || sp->mean == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "spectral operator: the mean mode is not on rank 0");
+  *v = sp->mean >= 0 ? mult[sp->mean] : 0.0;
+  PetscCallMPI(MPI_Bcast(v, 1, MPIU_REAL, 0, sp->comm));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full)
 {
   const PetscScalar *xa;
 
   PetscFunctionBegin;
+  PetscCheck(!sp->dist, sp->comm, PETSC_ERR_SUP,
+             "spectral operator: a distributed 2-D field is never gathered whole (SnapSpectralGatherRow/Indices/Support gather parts of it; "
+             "-spectral_distributed no gathers)");
   if (sp->size == 1) {
     PetscCall(VecGetArrayRead(x, &xa));
     PetscCall(PetscArraycpy(full, xa, sp->N));
@@ -321,9 +533,138 @@ PetscErrorCode SnapSpectralGather(SnapSpectral sp, Vec x, PetscReal *full)
   PetscFunctionReturn(0);
 }
 
-/* Common tail of the applications: inverse transform of cbuf, this rank's
- * part of the result into y, counters and log (ntrans transforms in all). */
-static PetscErrorCode InverseToVec(SnapSpectral sp, Vec y, PetscInt ntrans)
+/* vals[t] = x[idx[t]] on every rank, idx ascending (so that rank r's
+ * entries are one contiguous run, gathered in place by one Allgatherv). */
+PetscErrorCode SnapSpectralGatherIndices(SnapSpectral sp, Vec x, PetscInt nidx, const PetscInt idx[], PetscReal vals[])
+{
+  const PetscScalar *xa;
+  PetscMPIInt       *cnt, *dsp;
+  PetscInt           r = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc2(sp->size, &cnt, sp->size, &dsp));
+  for (PetscMPIInt q = 0; q < sp->size; q++) cnt[q] = 0;
+  for (PetscInt t = 0; t < nidx; t++) {
+    PetscCheck(idx[t] >= 0 && idx[t] < sp->N && (t == 0 || idx[t] > idx[t - 1]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "SnapSpectralGatherIndices: indices must ascend within [0, %" PetscInt_FMT ")", sp->N);
+    while (idx[t] >= sp->ranges[r + 1]) r++;
+    cnt[r]++;
+  }
+  dsp[0] = 0;
+  for (PetscMPIInt q = 1; q < sp->size; q++) dsp[q] = dsp[q - 1] + cnt[q - 1];
+  PetscCall(VecGetArrayRead(x, &xa));
+  for (PetscMPIInt t = 0; t < cnt[sp->rank]; t++) vals[dsp[sp->rank] + t] = PetscRealPart(xa[idx[dsp[sp->rank] + t] - sp->rstart]);
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  if (sp->size > 1) PetscCallMPI(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, vals, cnt, dsp, MPIU_REAL, sp->comm));
+  PetscCall(PetscFree2(cnt, dsp));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralGatherRow(SnapSpectral sp, Vec x, PetscInt iy, PetscReal row[])
+{
+  const PetscInt     lo = sp->dim == 1 ? 0 : iy * sp->n, len = sp->dim == 1 ? sp->N : sp->n;
+  const PetscScalar *xa;
+  PetscMPIInt       *cnt, *dsp;
+
+  PetscFunctionBegin;
+  PetscCheck(sp->dim == 1 || (iy >= 0 && iy < sp->n), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "SnapSpectralGatherRow: row %" PetscInt_FMT, iy);
+  PetscCall(PetscMalloc2(sp->size, &cnt, sp->size, &dsp));
+  for (PetscMPIInt q = 0; q < sp->size; q++) {
+    const PetscInt a = PetscMax(lo, sp->ranges[q]), b = PetscMin(lo + len, sp->ranges[q + 1]);
+    cnt[q] = (PetscMPIInt)PetscMax(b - a, 0);
+    dsp[q] = (PetscMPIInt)(PetscMax(a, lo) - lo);
+  }
+  PetscCall(VecGetArrayRead(x, &xa));
+  for (PetscMPIInt t = 0; t < cnt[sp->rank]; t++) row[dsp[sp->rank] + t] = PetscRealPart(xa[lo + dsp[sp->rank] + t - sp->rstart]);
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  if (sp->size > 1) {
+    for (PetscMPIInt q = 0; q < sp->size; q++)
+      if (!cnt[q]) dsp[q] = 0;
+    PetscCallMPI(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, row, cnt, dsp, MPIU_REAL, sp->comm));
+  }
+  PetscCall(PetscFree2(cnt, dsp));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralGatherSupport(SnapSpectral sp, Vec x, PetscInt *nz, PetscInt **idx, PetscReal **val)
+{
+  const PetscScalar *xa;
+  PetscInt           nl = 0, off;
+  PetscMPIInt       *cnt, *dsp, mine;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(x, &xa));
+  for (PetscInt i = 0; i < sp->nlocal; i++)
+    if (PetscRealPart(xa[i]) != 0.0) nl++;
+  PetscCall(PetscMalloc2(sp->size, &cnt, sp->size, &dsp));
+  PetscCall(PetscMPIIntCast(nl, &mine));
+  if (sp->size > 1) PetscCallMPI(MPI_Allgather(&mine, 1, MPI_INT, cnt, 1, MPI_INT, sp->comm));
+  else cnt[0] = mine;
+  dsp[0] = 0;
+  for (PetscMPIInt q = 1; q < sp->size; q++) dsp[q] = dsp[q - 1] + cnt[q - 1];
+  *nz = (PetscInt)dsp[sp->size - 1] + cnt[sp->size - 1];
+  PetscCall(PetscMalloc2(PetscMax(*nz, 1), idx, PetscMax(*nz, 1), val));
+  off = dsp[sp->rank];
+  for (PetscInt i = 0; i < sp->nlocal; i++)
+    if (PetscRealPart(xa[i]) != 0.0) {
+      (*idx)[off] = sp->rstart + i;
+      (*val)[off] = PetscRealPart(xa[i]);
+      off++;
+    }
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  if (sp->size > 1) {
+    PetscCallMPI(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, *idx, cnt, dsp, MPIU_INT, sp->comm));
+    PetscCallMPI(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, *val, cnt, dsp, MPIU_REAL, sp->comm));
+  }
+  PetscCall(PetscFree2(cnt, dsp));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------ distributed 2-D transform */
+/* t = the transposed spectrum of the local rows x (t: local column c, j = 0..n-1 at c n + j) */
+static PetscErrorCode DistForward(SnapSpectral sp, Vec x, fftw_complex *t)
+{
+  const PetscInt     n = sp->n, nh = n / 2 + 1;
+  const PetscScalar *xa;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(PetscArraycpy(sp->rbuf, xa, sp->nlocal));
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_r2c(sp->rowf, sp->rbuf + r * n, sp->cbuf + r * nh);
+  fftw_mpi_execute_r2r(sp->tfwd, (double *)sp->cbuf, (double *)t);
+  for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) fftw_execute_dft(sp->colf, t + c * n, t + c * n);
+  PetscFunctionReturn(0);
+}
+
+/* y = the local rows of the inverse transform of t (t is overwritten) */
+static PetscErrorCode DistInverse(SnapSpectral sp, fftw_complex *t, Vec y)
+{
+  const PetscInt n = sp->n, nh = n / 2 + 1;
+  PetscScalar   *ya;
+
+  PetscFunctionBegin;
+  for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) fftw_execute_dft(sp->colb, t + c * n, t + c * n);
+  fftw_mpi_execute_r2r(sp->tbwd, (double *)t, (double *)sp->cbuf);
+  for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_c2r(sp->rowb, sp->cbuf + r * nh, sp->rbuf + r * n);
+  PetscCall(VecGetArray(y, &ya));
+  PetscCall(PetscArraycpy(ya, sp->rbuf, sp->nlocal));
+  PetscCall(VecRestoreArray(y, &ya));
+  PetscFunctionReturn(0);
+}
+
+/* Common tail of the applications: counters and log (ntrans transforms in all). */
+static PetscErrorCode Count(SnapSpectral sp, PetscInt ntrans)
+{
+  PetscFunctionBegin;
+  sp->transforms += ntrans;
+  PetscCall(PetscLogFlops(2.5 * ntrans * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * (ntrans - 1) * sp->nmodes));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Replicated: inverse transform of cbuf, this rank's part of the result into y. */
+static PetscErrorCode InverseToVec(SnapSpectral sp, Vec y)
 {
   PetscScalar *ya;
 
@@ -332,9 +673,6 @@ static PetscErrorCode InverseToVec(SnapSpectral sp, Vec y, PetscInt ntrans)
   PetscCall(VecGetArray(y, &ya));
   PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
   PetscCall(VecRestoreArray(y, &ya));
-  sp->transforms += ntrans;
-  PetscCall(PetscLogFlops(2.5 * ntrans * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * (ntrans - 1) * sp->nmodes));
-  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
@@ -344,10 +682,17 @@ PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, 
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
-  PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
-  fftw_execute(sp->fwd);
-  for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] *= mult[k] * inv;
-  PetscCall(InverseToVec(sp, y, 2));
+  if (sp->dist) {
+    PetscCall(DistForward(sp, x, sp->tbuf));
+    for (PetscInt k = 0; k < sp->nmodes; k++) sp->tbuf[k] *= mult[k] * inv;
+    PetscCall(DistInverse(sp, sp->tbuf, y));
+  } else {
+    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
+    fftw_execute(sp->fwd);
+    for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] *= mult[k] * inv;
+    PetscCall(InverseToVec(sp, y));
+  }
+  PetscCall(Count(sp, 2));
   PetscFunctionReturn(0);
 }
 
@@ -357,15 +702,34 @@ PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, 
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
-  /* the plans were made for rbuf -> cbuf; the second spectrum goes to cbuf2
-   * through the new-array interface (same size, same fftw_malloc alignment) */
-  PetscCall(SnapSpectralGather(sp, x2, sp->rbuf));
-  fftw_execute_dft_r2c(sp->fwd, sp->rbuf, sp->cbuf2);
-  PetscCall(SnapSpectralGather(sp, x1, sp->rbuf));
-  fftw_execute(sp->fwd);
-  for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] = (m1[k] * sp->cbuf[k] + m2[k] * sp->cbuf2[k]) * inv;
-  PetscCall(InverseToVec(sp, y, 3));
+  if (sp->dist) {
+    PetscCall(DistForward(sp, x2, sp->tbuf2));
+    PetscCall(DistForward(sp, x1, sp->tbuf));
+    for (PetscInt k = 0; k < sp->nmodes; k++) sp->tbuf[k] = (m1[k] * sp->tbuf[k] + m2[k] * sp->tbuf2[k]) * inv;
+    PetscCall(DistInverse(sp, sp->tbuf, y));
+  } else {
+    /* the plans were made for rbuf -> cbuf; the second spectrum goes to cbuf2
+     * through the new-array interface (same size, same fftw_malloc alignment) */
+    PetscCall(SnapSpectralGather(sp, x2, sp->rbuf));
+    fftw_execute_dft_r2c(sp->fwd, sp->rbuf, sp->cbuf2);
+    PetscCall(SnapSpectralGather(sp, x1, sp->rbuf));
+    fftw_execute(sp->fwd);
+    for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] = (m1[k] * sp->cbuf[k] + m2[k] * sp->cbuf2[k]) * inv;
+    PetscCall(InverseToVec(sp, y));
+  }
+  PetscCall(Count(sp, 3));
   PetscFunctionReturn(0);
+}
+
+/* Sum of w(k) |c_k|^2 mult_k over n consecutive modes, 8 interleaved partial sums (a fixed order) */
+static PetscReal ColumnSum(const fftw_complex *c, const PetscReal *mult, PetscInt n)
+{
+  PetscReal s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (PetscInt j = 0; j < n; j++) {
+    const PetscReal a = creal(c[j]), b = cimag(c[j]);
+    s[j & 7] += mult[j] * (a * a + b * b);
+  }
+  return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
 }
 
 PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec x, PetscReal *val)
@@ -375,13 +739,29 @@ PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec 
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
-  PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
-  fftw_execute(sp->fwd);
-  /* Parseval over the half spectrum: the modes 0 < i < n/2 of each row stand for their conjugates too */
-  for (PetscInt k = 0; k < sp->nmodes; k++) {
-    const PetscInt  i = k % nh;
-    const PetscReal a = creal(sp->cbuf[k]), b = cimag(sp->cbuf[k]);
-    s += (i == 0 || i == sp->n / 2 ? 1.0 : 2.0) * mult[k] * (a * a + b * b);
+  if (sp->dist) {
+    /* Parseval column by column (column i: weight 1 for i = 0, n/2, else 2
+     * for the conjugate half), the columns added in order on every rank */
+    const PetscInt n = sp->n;
+    PetscCall(DistForward(sp, x, sp->tbuf));
+    for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) {
+      const PetscInt i = (PetscInt)sp->l1s + c;
+      sp->mcol[c]      = (i == 0 || i == n / 2 ? 1.0 : 2.0) * ColumnSum(sp->tbuf + c * n, mult + c * n, n);
+    }
+    if (sp->size > 1) {
+      for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) sp->mall[sp->l1s + c] = sp->mcol[c];
+      PetscCallMPI(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, sp->mall, sp->mcnt, sp->mdsp, MPIU_REAL, sp->comm));
+    } else PetscCall(PetscArraycpy(sp->mall, sp->mcol, nh));
+    for (PetscInt i = 0; i < nh; i++) s += sp->mall[i];
+  } else {
+    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
+    fftw_execute(sp->fwd);
+    /* Parseval over the half spectrum: the modes 0 < i < n/2 of each row stand for their conjugates too */
+    for (PetscInt k = 0; k < sp->nmodes; k++) {
+      const PetscInt  i = k % nh;
+      const PetscReal a = creal(sp->cbuf[k]), b = cimag(sp->cbuf[k]);
+      s += (i == 0 || i == sp->n / 2 ? 1.0 : 2.0) * mult[k] * (a * a + b * b);
+    }
   }
   *val = s / (PetscReal)sp->N;
   sp->transforms += 1;

@@ -85,6 +85,9 @@ snapoff_unit_test(test_spectral)   # spectral operator on single modes, linearit
 snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, gathered transform)
 snapoff_unit_test(test_spectral2d)        # 2-D operator (sphere) on single modes cos/sin(q.r): sigma = |q| E/2 u; sphere grid, h, total force
 snapoff_unit_test(test_spectral2d NP 2)   # the same on 2 ranks
+snapoff_unit_test(test_spectral_dist)      # distributed 2-D transform (FFTW-MPI slabs) against closed form, serial r2c_2d and one rank (bit for bit); gathers
+snapoff_unit_test(test_spectral_dist NP 2) # the same on 2 ranks
+snapoff_unit_test(test_spectral_dist NP 3) # and on 3 (oversubscribed; n = 4, 6: ranks without rows or mode columns)
 snapoff_unit_test(test_reduce)             # rank-independent reductions (src/reduce.c): dot, mdot, norms, sum, split phase, 2 blocks, WRMS vs one-rank copy, bit for bit
 snapoff_unit_test(test_reduce NP 2)        # the same on 2 ranks
 snapoff_unit_test(test_reduce NP 3)        # and on 3 (oversubscribed)

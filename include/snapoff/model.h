@@ -43,7 +43,7 @@ struct _p_SnapModel {
   Vec          x, h;              /* grid coordinate (1-D: x; 2-D: distance r from the tip axis) and tip profile */
   Vec          g, s, c, w;        /* work: gap, V'(g), V''(g), scratch */
   PetscReal   *mult;              /* scratch multiplier array, SnapSpectralNumModes */
-  PetscReal   *full;              /* scratch gathered field, N */
+  PetscReal   *full;              /* scratch gathered row (the cut of the crack tips), Nside */
 };
 
 PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *model);
@@ -83,11 +83,12 @@ typedef struct {
 void SnapCrackTips(const PetscReal *g, const PetscReal *gdot, PetscInt N, PetscReal dx, PetscReal L, PetscReal gp, SnapCrackTipInfo *tips);
 
 /* Offset, in a gathered field, of the cut on which the crack tips are taken
- * (0 in 1-D; the row iy = Nside/2 through the tip axis in 2-D); the cut has
- * Nside points. */
+ * (0 in 1-D; the row iy = Nside/2 through the tip axis in 2-D), and that
+ * row (SnapSpectralGatherRow's argument); the cut has Nside points. */
 PetscInt SnapModelCutOffset(SnapModel model);
-/* Contact area dA #{g_i < gp} of a gathered gap field (1-D: contact length). */
-PetscReal SnapModelContactArea(SnapModel model, const PetscReal *g, PetscReal gp);
+PetscInt SnapModelCutRow(SnapModel model);
+/* Contact area dA #{g_i < gp} of the gap field g (1-D: contact length); collective. */
+PetscErrorCode SnapModelContactArea(SnapModel model, Vec g, PetscReal gp, PetscReal *area);
 
 PetscErrorCode SnapModelObserve(SnapModel model, PetscReal z, Vec u, SnapObservables *obs);
 /* Only the force (cheap: no FFT). */

@@ -110,7 +110,7 @@ struct _p_SnapObsCtx {
   PetscBool interrupted; /* stopped by a signal: the finish calls write no new files (snapshots) */
   /* loaded state and scratch (pull) */
   Vec        Y, Yd, Y0, Yd0, u, ud, gd, V;
-  PetscReal *gfull, *gdfull;
+  PetscReal *gfull, *gdfull; /* gathered cut (Nside values) of g and dg/dt: the crack tips */
   PetscInt   cur_id, next_id;
   /* the observers */
   SnapObserver obs[SNAP_OBS_MAX];

@@ -24,12 +24,22 @@
  * itself (WRMS norms, weighted L2 norm). */
 #include <petscvec.h>
 
-/* Local size of this rank's part of an N-point grid: whole chunks. */
+/* Local size of this rank's part of an N-point grid: whole chunks (of the
+ * default size, or of B points). */
 PetscErrorCode SnapReduceLocalSize(MPI_Comm comm, PetscInt N, PetscInt *nlocal);
-/* Registers the chunk layout of the N-point grid of layout (created with
- * SnapReduceLocalSize's size) and attaches the reductions to it; one
- * SnapReduceUnregister per SnapReduceRegister. */
+PetscErrorCode SnapReduceLocalSizeChunk(MPI_Comm comm, PetscInt N, PetscInt B, PetscInt *nlocal);
+/* Chunk size of an N-point grid stored in rows of `row` points (0: a 1-D
+ * grid): the default size when it divides the row (or row = 0), else one
+ * row, so that every split into whole rows (FFTW's slabs, any number of
+ * ranks) is a split into whole chunks. A function of N and row only. */
+PetscInt SnapReduceChunkSize(PetscInt N, PetscInt row);
+/* Registers the chunk layout of the N-point grid of layout (any split that
+ * gives every rank whole chunks, e.g. SnapReduceLocalSize's; checked) and
+ * attaches the reductions to it; one SnapReduceUnregister per
+ * SnapReduceRegister. The Chunk form takes the chunk size B (the order of the
+ * sums is then a function of N and B alone). */
 PetscErrorCode SnapReduceRegister(Vec layout);
+PetscErrorCode SnapReduceRegisterChunk(Vec layout, PetscInt B);
 PetscErrorCode SnapReduceUnregister(Vec layout);
 /* Deterministic reductions for v, a Vec of nb >= 1 grid blocks of a
  * registered grid (an error otherwise). */

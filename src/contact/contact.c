@@ -266,7 +266,7 @@ static PetscErrorCode SetMultiplier(SnapContact ct, const PetscReal *a)
                (double)a[k]);
     ct->a[k]    = a[k];
     ct->ainv[k] = 1.0 / a[k];
-    ct->kinv[k] = (k || ct->unprojected) ? 1.0 / a[k] : 0.0;
+    ct->kinv[k] = (k != SnapSpectralMeanMode(ct->m->sp) || ct->unprojected) ? 1.0 / a[k] : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -385,22 +385,26 @@ PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscIn
   PetscFunctionReturn(0);
 }
 
-PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af)
+PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, PetscBool *moved)
 {
   const PetscReal r = ct->par.wb_aratio;
 
-  if (ct->rebuild) return PETSC_TRUE;
-  for (PetscInt k = 0; k < ct->nm; k++)
-    if (ct->a[k] > r * af[k] || af[k] > r * ct->a[k]) return PETSC_TRUE;
-  return PETSC_FALSE;
+  PetscFunctionBegin;
+  *moved = ct->rebuild;
+  for (PetscInt k = 0; k < ct->nm && !*moved; k++)
+    if (ct->a[k] > r * af[k] || af[k] > r * ct->a[k]) *moved = PETSC_TRUE;
+  PetscCall(SnapSpectralModesOr(ct->m->sp, moved)); /* this rank's modes only: every rank decides alike */
+  PetscFunctionReturn(0);
 }
 
-PetscBool SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies)
+PetscErrorCode SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies, PetscBool *stale)
 {
   const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1); /* Krylov iterations per linear solve */
 
-  if (ct->par.wb_refactor == 0 || kps > ct->par.wb_refactor) return PETSC_TRUE;
-  return SnapContactMultiplierMoved(ct, af);
+  PetscFunctionBegin;
+  if (ct->par.wb_refactor == 0 || kps > ct->par.wb_refactor) *stale = PETSC_TRUE;
+  else PetscCall(SnapContactMultiplierMoved(ct, af, stale));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode SnapContactFourierFallback(SnapContact ct)

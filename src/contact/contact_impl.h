@@ -60,10 +60,11 @@ PetscErrorCode SnapContactFourierFallback(SnapContact ct);
  * set-up) are to be rebuilt: the caller's quality report (or applies - 1)
  * above -contact_woodbury_refactor, or a(q) moved by more than
  * -contact_woodbury_aratio in some mode. */
-PetscBool SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies);
+PetscErrorCode SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies, PetscBool *stale);
 /* The second half of that rule alone (nystrom's box basis); also true when
- * the operator's form (projected or not) changed since the last set-up. */
-PetscBool SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af);
+ * the operator's form (projected or not) changed since the last set-up.
+ * Both are collective: the modes are distributed in 2-D. */
+PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, PetscBool *moved);
 /* The last step of both zone types: y -= K~^-1 E_Z w for the zone points
  * idx (global grid indices, nz of them) and the multiplier kinv (0 at
  * q = 0); e and work are scratch fields. One FFT pair. */

@@ -9,8 +9,10 @@ PetscErrorCode SnapContactFourierSetUp(SnapContact ct, PetscReal *cbar)
   PetscFunctionBegin;
   /* ct->cbar: the mean of V'' itself at the set-up's linearisation (also
    * for the SPD surrogate, and kept when only the multiplier changes) */
-  ct->finv[0] = 1.0 / (ct->a[0] + (ct->unprojected ? ct->cbar : 0.0)); /* unprojected: the mean row holds <C v> too */
-  for (PetscInt k = 1; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + ct->cbar);
+  const PetscInt mean = SnapSpectralMeanMode(ct->m->sp);
+
+  for (PetscInt k = 0; k < ct->nm; k++) ct->finv[k] = 1.0 / (ct->a[k] + ct->cbar);
+  if (mean >= 0) ct->finv[mean] = 1.0 / (ct->a[mean] + (ct->unprojected ? ct->cbar : 0.0)); /* unprojected: the mean row holds <C v> too */
   if (cbar) *cbar = ct->cbar;
   PetscFunctionReturn(0);
 }

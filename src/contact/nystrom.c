@@ -39,10 +39,10 @@ typedef struct {
   PetscInt   lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
   PetscInt   nb, r;        /* box points, rank */
   PetscInt  *bidx;         /* box points: global indices */
-  PetscInt  *pos;          /* grid index -> row in the box (-1 outside); N */
   PetscReal *UB;           /* G_BB W, nb x r, column major */
   PetscReal *S;            /* W^T G_BB W, r x r */
   PetscReal *af, *afinv, *kfinv;
+  PetscReal  afinv0; /* afinv at the mean mode, on every rank */
   PetscBool  basis_valid;
   PetscReal  delta; /* SPD surrogate: bound on the largest eigenvalue of G_BB - U_B S^-1 U_B^T (0: not computed) */
   /* zone factorisation */
@@ -60,7 +60,9 @@ typedef struct {
   PetscInt64    applies;
   PetscReal     eps;  /* -contact_nystrom_eps */
   PetscInt      rmax; /* -contact_nystrom_rmax */
-  PetscReal    *full;
+  PetscInt      nsup; /* support of the curvature at the last set-up (gathered: the zone only, never a whole field) */
+  PetscInt     *sidx;
+  PetscReal    *sval;
   Vec           e, yv;
 } Nystrom;
 
@@ -114,8 +116,7 @@ static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
     }
     PetscCall(VecRestoreArray(ny->e, &ea));
     PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
-    PetscCall(SnapSpectralGather(m->sp, ny->yv, ny->full));
-    for (PetscInt b = 0; b < nb; b++) y[b] = ny->full[ny->bidx[b]];
+    PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, y));
     /* y -= U_B S^-1 U_B^T x */
     {
       const PetscScalar one = 1.0, zero = 0.0, mone = -1.0;
@@ -137,7 +138,7 @@ static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
 static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
 {
   SnapModel        m = ct->m;
-  const PetscInt   d = m->dim, n = m->Nside, N = m->N;
+  const PetscInt   d = m->dim, n = m->Nside;
   const PetscReal *q  = SnapSpectralAbsQ(m->sp);
   const PetscReal  dx = m->dx, kmax = m->czm->kmax;
   PetscInt         nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
@@ -152,8 +153,9 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   /* rank: modes of the box with a(q) < kmax/eps; eps raised until r <= rmax */
   for (;;) {
     qstar = PETSC_MAX_REAL;
-    for (PetscInt k = 1; k < ct->nm; k++)
-      if (ct->a[k] >= kmax / eps && q[k] < qstar) qstar = q[k];
+    for (PetscInt k = 0; k < ct->nm; k++)
+      if (k != SnapSpectralMeanMode(m->sp) && ct->a[k] >= kmax / eps && q[k] < qstar) qstar = q[k];
+    PetscCall(SnapSpectralModesMin(m->sp, &qstar)); /* over every rank's modes */
     /* every mode short of the threshold: full rank */
     r = 0;
     for (PetscInt a = 0; a < d; a++)
@@ -175,12 +177,10 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   ny->nzmax = 0; /* CU depends on r */
   ny->nb    = nb;
   ny->r     = r;
-  for (PetscInt i = 0; i < N; i++) ny->pos[i] = -1;
   for (PetscInt j = 0, b = 0; j < (d == 2 ? nax[1] : 1); j++)
     for (PetscInt i = 0; i < nax[0]; i++, b++) {
       const PetscInt gi = (d == 2) ? (ny->lo[1] + j) * n + (ny->lo[0] + i) : ny->lo[0] + i;
-      ny->bidx[b]       = gi;
-      ny->pos[gi]       = b;
+      ny->bidx[b]       = gi; /* ascending: rows of the box in order */
     }
   /* W0: cosine products, then orthonormalised */
   PetscCall(PetscMalloc1((size_t)nb * (size_t)r, &W));
@@ -219,6 +219,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     ny->afinv[k] = ct->ainv[k];
     ny->kfinv[k] = ct->kinv[k];
   }
+  PetscCall(SnapSpectralMeanValue(m->sp, ny->afinv, &ny->afinv0));
   for (PetscInt c = 0; c < r; c++) {
     PetscScalar *ea;
     PetscCall(VecSet(ny->e, 0.0));
@@ -229,8 +230,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     }
     PetscCall(VecRestoreArray(ny->e, &ea));
     PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
-    PetscCall(SnapSpectralGather(m->sp, ny->yv, ny->full));
-    for (PetscInt b = 0; b < nb; b++) ny->UB[b + c * nb] = ny->full[ny->bidx[b]];
+    PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, ny->UB + c * nb)); /* the box's values only */
   }
   /* S = W^T U_B (symmetric positive definite) */
   {
@@ -291,21 +291,22 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   SnapModel        m  = ct->m;
   const PetscInt   N = m->N, d = m->dim, n = m->Nside;
   PetscInt         nz = 0, lo[2] = {PETSC_MAX_INT, PETSC_MAX_INT}, hi[2] = {-1, -1};
-  PetscBool        rebuild = PETSC_FALSE, refactor;
+  PetscBool        rebuild = PETSC_FALSE, refactor = PETSC_FALSE;
   const PetscInt64 applies = ny->applies;
 
   PetscFunctionBegin;
   ny->applies = 0;
-  PetscCall(SnapSpectralGather(m->sp, ct->cpc, ny->full));
-  for (PetscInt i = 0; i < N; i++)
-    if (ny->full[i] != 0.0) {
-      const PetscInt ix = d == 2 ? i % n : i, iy = d == 2 ? i / n : 0;
-      nz++;
-      lo[0] = PetscMin(lo[0], ix);
-      hi[0] = PetscMax(hi[0], ix);
-      lo[1] = PetscMin(lo[1], iy);
-      hi[1] = PetscMax(hi[1], iy);
-    }
+  /* the interacting zone (V'' != 0) with its values, on every rank */
+  PetscCall(PetscFree2(ny->sidx, ny->sval));
+  PetscCall(SnapSpectralGatherSupport(m->sp, ct->cpc, &ny->nsup, &ny->sidx, &ny->sval));
+  for (PetscInt t = 0; t < ny->nsup; t++) {
+    const PetscInt i = ny->sidx[t], ix = d == 2 ? i % n : i, iy = d == 2 ? i / n : 0;
+    nz++;
+    lo[0] = PetscMin(lo[0], ix);
+    hi[0] = PetscMax(hi[0], ix);
+    lo[1] = PetscMin(lo[1], iy);
+    hi[1] = PetscMax(hi[1], iy);
+  }
   ct->st.zone_last = nz;
   ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
   if (!ny->decided && nz > 0) {
@@ -326,6 +327,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     ny->nz       = 0;
     ny->factored = PETSC_TRUE;
     for (PetscInt k = 0; k < ct->nm; k++) ny->afinv[k] = ct->ainv[k];
+    PetscCall(SnapSpectralMeanValue(m->sp, ny->afinv, &ny->afinv0));
     PetscFunctionReturn(0);
   }
   /* the box basis: rebuilt when the zone leaves the box, covers less than
@@ -333,7 +335,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   if (!ny->basis_valid) rebuild = PETSC_TRUE;
   for (PetscInt a = 0; a < d && !rebuild; a++)
     if (lo[a] < ny->lo[a] || hi[a] > ny->hi[a] || 2 * (hi[a] - lo[a] + 1) < ny->hi[a] - ny->lo[a] + 1) rebuild = PETSC_TRUE;
-  if (!rebuild && SnapContactMultiplierMoved(ct, ny->af)) rebuild = PETSC_TRUE;
+  if (!rebuild) PetscCall(SnapContactMultiplierMoved(ct, ny->af, &rebuild));
   if (rebuild) {
     const PetscInt nside = d == 2 ? n : N;
     for (PetscInt a = 0; a < d; a++) { /* margin: a tenth of the width, at least 4 points, each side */
@@ -342,9 +344,9 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
       ny->hi[a] = PetscMin(nside - 1, hi[a] + mg);
     }
     PetscCall(BuildBasis(ct, ny));
-    PetscCall(SnapSpectralGather(m->sp, ct->cpc, ny->full)); /* full was BuildBasis's scratch */
   }
-  refactor = (rebuild || !ny->factored || SnapContactFactorsStale(ct, ny->af, applies)) ? PETSC_TRUE : PETSC_FALSE;
+  if (rebuild || !ny->factored) refactor = PETSC_TRUE;
+  else PetscCall(SnapContactFactorsStale(ct, ny->af, applies, &refactor));
   if (!refactor && PetscAbsInt(nz - ny->nz) > PetscMax(nz, ny->nz) / 10) refactor = PETSC_TRUE;
   if (!refactor) PetscFunctionReturn(0);
   if (nz > ny->nzmax || !ny->zrow) {
@@ -355,13 +357,14 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     ny->nzmax = 0; /* CU reallocated in Factorise */
   }
   ny->nz = 0;
-  for (PetscInt i = 0; i < N; i++)
-    if (ny->full[i] != 0.0) {
-      ny->zidx[ny->nz] = i;
-      ny->zrow[ny->nz] = ny->pos[i];
-      ny->cz[ny->nz]   = ct->spd ? ny->full[i] / (1.0 + ny->delta * ny->full[i]) : ny->full[i]; /* SPD: C_d (ResidualBound) */
-      ny->nz++;
-    }
+  for (PetscInt t = 0; t < ny->nsup; t++) {
+    const PetscInt  i = ny->sidx[t], ix = d == 2 ? i % n : i, iy = d == 2 ? i / n : 0;
+    const PetscReal c = ny->sval[t];
+    ny->zidx[ny->nz]  = i;
+    ny->zrow[ny->nz]  = (iy - (d == 2 ? ny->lo[1] : 0)) * (ny->hi[0] - ny->lo[0] + 1) + (ix - ny->lo[0]); /* row in the box */
+    ny->cz[ny->nz]    = ct->spd ? c / (1.0 + ny->delta * c) : c;                                          /* SPD: C_d (ResidualBound) */
+    ny->nz++;
+  }
   PetscCall(Factorise(ct, ny));
   PetscFunctionReturn(0);
 }
@@ -375,8 +378,8 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, 
   PetscBLASInt      bz, br, inc                 = 1, info;
 
   PetscFunctionBegin;
-  PetscCall(SnapSpectralGather(m->sp, y, ny->full));
-  for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->full[ny->zidx[j]] - shift);
+  PetscCall(SnapSpectralGatherIndices(m->sp, y, nz, ny->zidx, ny->t)); /* y on the zone */
+  for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->t[j] - shift);
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(ny->r, &br));
   PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uz, &bz, ny->t, &inc, &zero, ny->v, &inc)); /* v = U^T t */
@@ -403,7 +406,7 @@ static PetscErrorCode Apply_Nystrom(SnapContact ct, Vec r, Vec y)
   if (ny->spd_f && !ct->unprojected) { /* symmetric surrogate: the zone sees K~^-1 r = y - <r>/a(0) (woodbury.c) */
     PetscScalar rsum;
     PetscCall(VecSum(r, &rsum));
-    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * ny->afinv[0];
+    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * ny->afinv0;
   }
   PetscCall(ZoneCorrect(ct, ny, shift, y));
   PetscFunctionReturn(0);
@@ -438,7 +441,8 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
   PetscCall(PetscFree(ny->t));
   PetscCall(PetscFree2(ny->CU, ny->Uz));
-  PetscCall(PetscFree5(ny->af, ny->afinv, ny->kfinv, ny->full, ny->pos));
+  PetscCall(PetscFree3(ny->af, ny->afinv, ny->kfinv));
+  PetscCall(PetscFree2(ny->sidx, ny->sval));
   PetscCall(VecDestroy(&ny->e));
   PetscCall(VecDestroy(&ny->yv));
   PetscCall(PetscFree(ct->data));
@@ -453,7 +457,7 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
   PetscCall(PetscNew(&ny));
   ny->eps  = ct->par.ny_eps;
   ny->rmax = ct->par.ny_rmax;
-  PetscCall(PetscMalloc5(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv, ct->m->N, &ny->full, ct->m->N, &ny->pos));
+  PetscCall(PetscMalloc3(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));
   ct->data        = ny;

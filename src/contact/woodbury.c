@@ -37,51 +37,99 @@ typedef struct {
   PetscReal    *w;         /* zone work */
   PetscScalar  *M;         /* LU factors of I + C_Z G, column major */
   PetscBLASInt *piv;
-  PetscReal    *af, *afinv, *kfinv; /* a_f, 1/a_f, 1/a_f with 0 at q = 0 */
+  PetscReal    *af, *afinv, *kfinv; /* a_f, 1/a_f, 1/a_f with 0 at q = 0 (this rank's modes) */
+  PetscReal     afinv0;             /* 1/a_f at q = 0, on every rank */
   PetscBool     factored, fallback, spd;
   PetscInt64    applies; /* applies since the previous set-up */
 } Slot;
 
 typedef struct {
   Slot       slot;
-  PetscInt  *idx_new; /* zone of the current set-up (before the decision) */
-  PetscInt   nnew_max;
-  PetscReal *full, *gk;
+  PetscReal *gk;            /* kernel at the zone's offsets: noff[1] x noff[0] */
+  PetscInt   w[2], noff[2]; /* zone box width per axis; distinct offsets mod n per axis */
+  PetscInt  *off[2], *p[2]; /* the offsets (ascending); position of offset d + w - 1 */
   Vec        e, yv;
 } Woodbury;
 
-/* Offset of grid point i relative to point j in the periodic cell, as an
- * index of the kernel field (1-D: (i - j) mod N; 2-D: per axis). The kernel
- * is even, so the sign convention does not matter. */
-static inline PetscInt Offset(PetscInt dim, PetscInt n, PetscInt N, PetscInt i, PetscInt j)
+/* The kernel entries the zone matrix needs, and only those (the zone is
+ * small; the kernel field is never gathered whole): with the zone's bounding
+ * box of wx x wy points, the offsets d = -(w-1) .. w-1 per axis, taken
+ * mod n. rows[]/cols[]: the distinct offsets mod n per axis, ascending;
+ * the kernel is gathered at rows[a] n + cols[b] (1-D: cols only, n = N),
+ * ascending, into wb->gk (nrows x ncols); wb->px/py map an offset
+ * d + (w-1) to its column/row position. */
+static PetscErrorCode KernelOffsets(SnapContact ct, Woodbury *wb, Slot *sl)
 {
-  if (dim == 1) return ((i - j) % N + N) % N;
-  {
-    PetscInt ix = i % n, iy = i / n, jx = j % n, jy = j / n;
-    return (((iy - jy) % n + n) % n) * n + (((ix - jx) % n + n) % n);
+  SnapModel      m = ct->m;
+  const PetscInt d = m->dim, n = d == 2 ? m->Nside : m->N;
+  PetscInt       lo[2] = {PETSC_MAX_INT, PETSC_MAX_INT}, hi[2] = {-1, -1};
+
+  PetscFunctionBegin;
+  for (PetscInt t = 0; t < sl->nz; t++) {
+    const PetscInt i = sl->idx[t], ix = d == 2 ? i % n : i, iy = d == 2 ? i / n : 0;
+    lo[0] = PetscMin(lo[0], ix);
+    hi[0] = PetscMax(hi[0], ix);
+    lo[1] = PetscMin(lo[1], iy);
+    hi[1] = PetscMax(hi[1], iy);
   }
+  for (PetscInt a = 0; a < 2; a++) {
+    const PetscInt w = a < d ? hi[a] - lo[a] + 1 : 1, no = 2 * w - 1;
+    PetscInt      *v, nv                                 = no;
+    wb->w[a] = w;
+    PetscCall(PetscFree2(wb->off[a], wb->p[a]));
+    PetscCall(PetscMalloc2(no, &wb->off[a], no, &wb->p[a]));
+    v = wb->off[a];
+    for (PetscInt k = 0; k < no; k++) v[k] = ((k - (w - 1)) % n + n) % n;
+    PetscCall(PetscSortRemoveDupsInt(&nv, v));
+    wb->noff[a] = nv;
+    for (PetscInt k = 0; k < no; k++) { /* position of offset k - (w-1) in the sorted list */
+      const PetscInt o = ((k - (w - 1)) % n + n) % n;
+      PetscInt       loc;
+      PetscCall(PetscFindInt(o, nv, v, &loc));
+      wb->p[a][k] = loc;
+    }
+  }
+  {
+    const PetscInt nk = wb->noff[0] * wb->noff[1];
+    PetscInt      *kidx;
+    PetscCall(PetscFree(wb->gk));
+    PetscCall(PetscMalloc1(nk, &wb->gk));
+    PetscCall(PetscMalloc1(nk, &kidx));
+    for (PetscInt b = 0; b < wb->noff[1]; b++)
+      for (PetscInt a = 0; a < wb->noff[0]; a++) kidx[b * wb->noff[0] + a] = (d == 2 ? wb->off[1][b] * n : 0) + wb->off[0][a];
+    PetscCall(SnapSpectralGatherIndices(m->sp, wb->yv, nk, kidx, wb->gk));
+    PetscCall(PetscFree(kidx));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* kernel k~ at the offset of zone point i relative to zone point j (the
+ * kernel is even, so the sign convention does not matter) */
+static inline PetscReal Kernel(const Woodbury *wb, PetscInt dim, PetscInt n, PetscInt i, PetscInt j)
+{
+  const PetscInt dx = dim == 2 ? i % n - j % n : i - j, dy = dim == 2 ? i / n - j / n : 0;
+  return wb->gk[wb->p[1][dy + wb->w[1] - 1] * wb->noff[0] + wb->p[0][dx + wb->w[0] - 1]];
 }
 
 static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
 {
   SnapModel      m  = ct->m;
-  const PetscInt nz = sl->nz, N = m->N;
+  const PetscInt nz = sl->nz;
   PetscScalar   *ea;
   PetscBLASInt   n, info;
 
   PetscFunctionBegin;
-  /* kernel column k~ = K~^-1 e_0 (one FFT pair) */
+  /* kernel column k~ = K~^-1 e_0 (one FFT pair), read at the zone's offsets */
   PetscCall(VecSet(wb->e, 0.0));
-  if (m->rstart == 0) {
+  if (m->rstart == 0 && m->nlocal > 0) {
     PetscCall(VecGetArray(wb->e, &ea));
     ea[0] = 1.0;
     PetscCall(VecRestoreArray(wb->e, &ea));
   }
   PetscCall(SnapSpectralApply(m->sp, sl->kfinv, wb->e, wb->yv));
-  PetscCall(SnapSpectralGather(m->sp, wb->yv, wb->gk));
+  PetscCall(KernelOffsets(ct, wb, sl));
   for (PetscInt j = 0; j < nz; j++)
-    for (PetscInt i = 0; i < nz; i++)
-      sl->M[i + j * nz] = (i == j ? 1.0 : 0.0) + sl->cz[i] * wb->gk[Offset(m->dim, m->Nside, N, sl->idx[i], sl->idx[j])];
+    for (PetscInt i = 0; i < nz; i++) sl->M[i + j * nz] = (i == j ? 1.0 : 0.0) + sl->cz[i] * Kernel(wb, m->dim, m->Nside, sl->idx[i], sl->idx[j]);
   PetscCall(PetscBLASIntCast(nz, &n));
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&n, &n, sl->M, &n, sl->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrf info %d", (int)info);
@@ -102,50 +150,46 @@ static PetscErrorCode Factorise(SnapContact ct, Woodbury *wb, Slot *sl)
 
 static PetscErrorCode SetUp_Woodbury(SnapContact ct)
 {
-  Woodbury      *wb = (Woodbury *)ct->data;
-  Slot          *sl = &wb->slot;
-  SnapModel      m  = ct->m;
-  const PetscInt N  = m->N;
-  PetscInt       nz = 0, common = 0;
-  PetscBool      refactor;
-  PetscInt64     applies = sl->applies;
+  Woodbury  *wb = (Woodbury *)ct->data;
+  Slot      *sl = &wb->slot;
+  SnapModel  m  = ct->m;
+  PetscInt   nz = 0, common = 0, *sidx;
+  PetscReal *sval;
+  PetscBool  refactor = PETSC_FALSE;
+  PetscInt64 applies  = sl->applies;
 
   PetscFunctionBegin;
   sl->applies = 0;
   sl->spd     = ct->spd;
-  PetscCall(SnapSpectralGather(m->sp, ct->cpc, wb->full));
-  for (PetscInt i = 0; i < N; i++)
-    if (wb->full[i] != 0.0) nz++;
+  /* the interacting zone with its curvature, on every rank (the zone only) */
+  PetscCall(SnapSpectralGatherSupport(m->sp, ct->cpc, &nz, &sidx, &sval));
   ct->st.zone_last = nz;
   ct->st.zone_max  = PetscMax(ct->st.zone_max, nz);
   if (nz > ct->par.wb_max) { /* too large for the dense path */
+    PetscCall(PetscFree2(sidx, sval));
     PetscCall(SnapContactFourierFallback(ct));
     sl->fallback = PETSC_TRUE;
     sl->factored = PETSC_FALSE;
     PetscFunctionReturn(0);
   }
   sl->fallback = PETSC_FALSE;
-  if (nz > wb->nnew_max) {
-    PetscCall(PetscFree(wb->idx_new));
-    PetscCall(PetscMalloc1(nz, &wb->idx_new));
-    wb->nnew_max = nz;
-  }
-  nz = 0;
-  for (PetscInt i = 0; i < N; i++)
-    if (wb->full[i] != 0.0) wb->idx_new[nz++] = i;
-  refactor = (!sl->factored || SnapContactFactorsStale(ct, sl->af, applies)) ? PETSC_TRUE : PETSC_FALSE;
+  if (!sl->factored) refactor = PETSC_TRUE;
+  else PetscCall(SnapContactFactorsStale(ct, sl->af, applies, &refactor));
   if (!refactor) { /* zone moved? (both lists ascending) */
     for (PetscInt i = 0, j = 0; i < nz && j < sl->nz;) {
-      if (wb->idx_new[i] == sl->idx[j]) {
+      if (sidx[i] == sl->idx[j]) {
         common++;
         i++;
         j++;
-      } else if (wb->idx_new[i] < sl->idx[j]) i++;
+      } else if (sidx[i] < sl->idx[j]) i++;
       else j++;
     }
     if ((nz - common) + (sl->nz - common) > PetscMax(nz, sl->nz) / 10) refactor = PETSC_TRUE;
   }
-  if (!refactor) PetscFunctionReturn(0);
+  if (!refactor) {
+    PetscCall(PetscFree2(sidx, sval));
+    PetscFunctionReturn(0);
+  }
   if (nz > sl->nzmax) {
     PetscCall(PetscFree(sl->M));
     PetscCall(PetscFree(sl->piv));
@@ -157,14 +201,16 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   }
   sl->nz = nz;
   for (PetscInt i = 0; i < nz; i++) {
-    sl->idx[i] = wb->idx_new[i];
-    sl->cz[i]  = wb->full[sl->idx[i]];
+    sl->idx[i] = sidx[i];
+    sl->cz[i]  = sval[i];
   }
+  PetscCall(PetscFree2(sidx, sval));
   for (PetscInt k = 0; k < ct->nm; k++) {
     sl->af[k]    = ct->a[k];
     sl->afinv[k] = ct->ainv[k];
     sl->kfinv[k] = ct->kinv[k];
   }
+  PetscCall(SnapSpectralMeanValue(m->sp, sl->afinv, &sl->afinv0));
   if (nz == 0) {
     sl->factored = PETSC_TRUE;
     PetscFunctionReturn(0);
@@ -183,8 +229,8 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscR
   PetscBLASInt   n, one = 1, info;
 
   PetscFunctionBegin;
-  PetscCall(SnapSpectralGather(m->sp, y, wb->full));
-  for (PetscInt j = 0; j < nz; j++) sl->w[j] = sl->cz[j] * (wb->full[sl->idx[j]] - shift);
+  PetscCall(SnapSpectralGatherIndices(m->sp, y, nz, sl->idx, sl->w)); /* y on the zone */
+  for (PetscInt j = 0; j < nz; j++) sl->w[j] = sl->cz[j] * (sl->w[j] - shift);
   PetscCall(PetscBLASIntCast(nz, &n));
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, sl->w, &n, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
@@ -210,7 +256,7 @@ static PetscErrorCode Apply_Woodbury(SnapContact ct, Vec r, Vec y)
   if (sl->spd && !ct->unprojected) { /* symmetric surrogate F_a + P C_+ P: the zone sees K~^-1 r = y - <r>/a(0) */
     PetscScalar rsum;
     PetscCall(VecSum(r, &rsum));
-    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * sl->afinv[0];
+    shift = PetscRealPart(rsum) / (PetscReal)ct->m->N * sl->afinv0;
   }
   PetscCall(ZoneCorrect(ct, wb, sl, shift, y));
   PetscFunctionReturn(0);
@@ -250,8 +296,8 @@ static PetscErrorCode Destroy_Woodbury(SnapContact ct)
     PetscCall(PetscFree3(sl->idx, sl->cz, sl->w));
     PetscCall(PetscFree3(sl->af, sl->afinv, sl->kfinv));
   }
-  PetscCall(PetscFree(wb->idx_new));
-  PetscCall(PetscFree2(wb->full, wb->gk));
+  PetscCall(PetscFree(wb->gk));
+  for (PetscInt a = 0; a < 2; a++) PetscCall(PetscFree2(wb->off[a], wb->p[a]));
   PetscCall(VecDestroy(&wb->e));
   PetscCall(VecDestroy(&wb->yv));
   PetscCall(PetscFree(ct->data));
@@ -265,7 +311,6 @@ PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
   PetscFunctionBegin;
   PetscCall(PetscNew(&wb));
   PetscCall(PetscMalloc3(ct->nm, &wb->slot.af, ct->nm, &wb->slot.afinv, ct->nm, &wb->slot.kfinv));
-  PetscCall(PetscMalloc2(ct->m->N, &wb->full, ct->m->N, &wb->gk));
   PetscCall(SnapModelCreateVec(ct->m, &wb->e));
   PetscCall(SnapModelCreateVec(ct->m, &wb->yv));
   ct->data        = wb;

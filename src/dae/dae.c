@@ -117,8 +117,8 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(SnapModelCreateVec(m, &d->T));
   PetscCall(SnapModelCreateVec(m, &d->tmp));
   PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->amult));
-  d->kmult[0] = 0.0;
-  for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
+  for (PetscInt k = 0; k < nm; k++) d->kmult[k] = 0.5 * q[k];
+  if (SnapSpectralMeanMode(m->sp) >= 0) d->kmult[SnapSpectralMeanMode(m->sp)] = 0.0;
   PetscCall(SnapContactCreate(m, NULL, &d->ct));
   *out = d;
   PetscFunctionReturn(0);
@@ -325,8 +325,10 @@ static void SchurMultiplier(SnapDAE d, PetscReal alpha)
   const PetscInt   nm   = SnapSpectralNumModes(d->m->sp);
   const PetscReal  Eeff = SnapRheologyEffectiveModulus(d->rh, alpha);
 
-  d->amult[0] = d->m->k0 + alpha * d->eta;
-  for (PetscInt k = 1; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
+  const PetscInt mean = SnapSpectralMeanMode(d->m->sp);
+
+  for (PetscInt k = 0; k < nm; k++) d->amult[k] = 0.5 * q[k] * Eeff + alpha * d->eta;
+  if (mean >= 0) d->amult[mean] = d->m->k0 + alpha * d->eta;
   d->pc_alpha = alpha;
 }
 

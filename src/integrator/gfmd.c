@@ -116,8 +116,7 @@ static PetscErrorCode GainEstimate(GFMDData *d, Vec u, PetscReal z, PetscReal *g
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc1(nm, &mult));
-  mult[0] = 0;
-  for (PetscInt k = 1; k < nm; k++) mult[k] = 1.0 / (0.5 * q[k] * d->rh->a);
+  for (PetscInt k = 0; k < nm; k++) mult[k] = k == SnapSpectralMeanMode(d->m->sp) ? 0.0 : 1.0 / (0.5 * q[k] * d->rh->a);
   PetscCall(SnapModelInterface(d->m, z, u));
   PetscCall(VecCopy(d->m->c, c));
   /* start: V'' itself, mean-free (weights the interacting zone), plus a ramp */
@@ -199,10 +198,11 @@ static PetscErrorCode SetUp_GFMD(SnapIntegrator in, SnapDAE dae, PetscReal t0, V
   nm = SnapSpectralNumModes(m->sp);
   q  = SnapSpectralAbsQ(m->sp);
   PetscCall(PetscMalloc2(nm, &d->minv, nm, &d->mb));
-  d->minv[0] = 0; /* the mean of u stays 0 */
-  d->mb[0]   = 0;
-  for (PetscInt k = 1; k < nm; k++) {
-    if (d->variant == GFMD_PAPER) {
+  for (PetscInt k = 0; k < nm; k++) {
+    if (k == SnapSpectralMeanMode(m->sp)) { /* the mean of u stays 0 */
+      d->minv[k] = 0;
+      d->mb[k]   = 0;
+    } else if (d->variant == GFMD_PAPER) {
       d->minv[k] = 1.0 / (0.5 * q[k] * rh->E_relaxed); /* K0^-1 */
       d->mb[k]   = 0;
     } else {

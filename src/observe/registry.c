@@ -286,21 +286,20 @@ PetscErrorCode SnapObsTips(SnapObsCtx c, SnapObsPoint *r)
 {
   SnapModel        m = c->m;
   SnapCrackTipInfo t;
-  PetscInt         off;
 
   PetscFunctionBegin;
   if (r->have_tips) PetscFunctionReturn(0);
   PetscCall(SnapObsLoad(c, r));
-  PetscCall(SnapSpectralGather(m->sp, m->g, c->gfull));
-  PetscCall(SnapSpectralGather(m->sp, c->gd, c->gdfull));
-  off = SnapModelCutOffset(m);
-  SnapCrackTips(c->gfull + off, c->gdfull + off, m->Nside, m->dx, m->L, m->czm->g_peak, &t);
-  r->contact   = t.contact;
-  r->xl        = t.xl;
-  r->xr        = t.xr;
-  r->w         = t.contact ? t.xr - t.xl : 0.0;
-  r->v         = t.contact ? -0.5 * (t.vr - t.vl) : 0.0;
-  r->area      = SnapModelContactArea(m, c->gfull, m->czm->g_peak);
+  /* the cut through the tip axis only (never a whole field) */
+  PetscCall(SnapSpectralGatherRow(m->sp, m->g, SnapModelCutRow(m), c->gfull));
+  PetscCall(SnapSpectralGatherRow(m->sp, c->gd, SnapModelCutRow(m), c->gdfull));
+  SnapCrackTips(c->gfull, c->gdfull, m->Nside, m->dx, m->L, m->czm->g_peak, &t);
+  r->contact = t.contact;
+  r->xl      = t.xl;
+  r->xr      = t.xr;
+  r->w       = t.contact ? t.xr - t.xl : 0.0;
+  r->v       = t.contact ? -0.5 * (t.vr - t.vl) : 0.0;
+  PetscCall(SnapModelContactArea(m, m->g, m->czm->g_peak, &r->area));
   r->have_tips = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

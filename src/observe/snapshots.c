@@ -25,49 +25,50 @@ static PetscErrorCode SetUp_Snapshots(SnapObserver o, SnapObsCtx ctx, PetscBool 
   PetscFunctionReturn(0);
 }
 
-/* 2-D: the row iy = Nside/2 (y = 0) through the tip axis; x recomputed (m->x holds r there) */
+/* 2-D: the row iy = Nside/2 (y = 0) through the tip axis; x recomputed (m->x
+ * holds r there). Only that row of each field is gathered (on every rank). */
 static PetscErrorCode WriteSnapshot(SnapObsCtx c, const char prefix[], const char suffix[], Vec Y, PetscReal t)
 {
   SnapModel      m = c->m;
   SnapCSV        csv;
   Vec            v;
   PetscScalar    s;
-  PetscReal      smean, *full, row[7];
+  PetscReal      smean, *cut, row[7];
   char           path[PETSC_MAX_PATH_LEN + 16];
   const char    *cols[7] = {"x", "u", "g", "sigma_int", "sigma_el", "sigma_el_inst", "sigma_ve"};
-  const PetscInt N = m->N, off = SnapModelCutOffset(m), nrow = m->Nside;
+  const PetscInt N = m->N, iy = SnapModelCutRow(m), nrow = m->Nside;
 
   PetscFunctionBegin;
   snprintf(path, sizeof(path), "%s%s", prefix, suffix);
   c->cur_id = 0; /* the model's fields are overwritten below */
-  PetscCall(PetscMalloc1(7 * N, &full));
+  PetscCall(PetscMalloc1(7 * nrow, &cut));
   PetscCall(SnapDAEGetU(c->dae, Y, &v));
   PetscCall(VecCopy(v, c->u));
   PetscCall(SnapDAERestoreU(c->dae, Y, &v));
   PetscCall(SnapModelInterface(m, SnapDAEHeight(c->dae, t), c->u));
   PetscCall(VecSum(m->s, &s));
   smean = PetscRealPart(s) / (PetscReal)N;
-  PetscCall(SnapSpectralGather(m->sp, m->x, full));
-  PetscCall(SnapSpectralGather(m->sp, c->u, full + N));
-  PetscCall(SnapSpectralGather(m->sp, m->g, full + 2 * N));
-  PetscCall(SnapSpectralGather(m->sp, m->s, full + 3 * N));
+  PetscCall(SnapSpectralGatherRow(m->sp, m->x, iy, cut));
+  PetscCall(SnapSpectralGatherRow(m->sp, c->u, iy, cut + nrow));
+  PetscCall(SnapSpectralGatherRow(m->sp, m->g, iy, cut + 2 * nrow));
+  PetscCall(SnapSpectralGatherRow(m->sp, m->s, iy, cut + 3 * nrow));
   PetscCall(SnapModelElasticStress(m, m->rheo->E_relaxed, c->u, c->V));
   PetscCall(VecShift(c->V, smean));
-  PetscCall(SnapSpectralGather(m->sp, c->V, full + 4 * N));
+  PetscCall(SnapSpectralGatherRow(m->sp, c->V, iy, cut + 4 * nrow));
   PetscCall(SnapModelElasticStress(m, m->rheo->E_instant, c->u, c->V));
   PetscCall(VecShift(c->V, smean));
-  PetscCall(SnapSpectralGather(m->sp, c->V, full + 5 * N));
+  PetscCall(SnapSpectralGatherRow(m->sp, c->V, iy, cut + 5 * nrow));
   PetscCall(SnapDAEStress(c->dae, Y, c->V));
   PetscCall(VecShift(c->V, smean));
-  PetscCall(SnapSpectralGather(m->sp, c->V, full + 6 * N));
+  PetscCall(SnapSpectralGatherRow(m->sp, c->V, iy, cut + 6 * nrow));
   PetscCall(SnapCSVOpenOption(PETSC_COMM_WORLD, "-pull_snapshots", path, cols, 7, &csv));
   for (PetscInt i = 0; i < nrow; i++) {
-    for (PetscInt k = 0; k < 7; k++) row[k] = full[k * N + off + i];
+    for (PetscInt k = 0; k < 7; k++) row[k] = cut[k * nrow + i];
     if (m->dim > 1) row[0] = -0.5 * m->L + (PetscReal)i * m->dx;
     PetscCall(SnapCSVRow(csv, row));
   }
   PetscCall(SnapCSVClose(&csv));
-  PetscCall(PetscFree(full));
+  PetscCall(PetscFree(cut));
   PetscFunctionReturn(0);
 }
 

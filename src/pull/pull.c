@@ -518,7 +518,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapModelCreateVec(m, &c->ud));
   PetscCall(SnapModelCreateVec(m, &c->gd));
   PetscCall(SnapModelCreateVec(m, &c->V));
-  PetscCall(PetscMalloc2(m->N, &c->gfull, m->N, &c->gdfull));
+  PetscCall(PetscMalloc2(m->Nside, &c->gfull, m->Nside, &c->gdfull)); /* the cut of the crack tips */
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObserversColumns(c, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));
   if (!ckin) {

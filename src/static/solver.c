@@ -359,7 +359,7 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(PetscMalloc2(nmodes, &st->kmult_lc, nmodes, &st->amult_lc));
   PetscCall(SnapModelStiffnessMultiplier(m, st->E, 0.0, st->kmult));
   for (PetscInt k = 0; k < nmodes; k++) st->kinv[k] = 1.0 / st->kmult[k];
-  for (PetscInt k = 0; k < nmodes; k++) st->kmult_lc[k] = k ? st->kmult[k] : 0.0;
+  for (PetscInt k = 0; k < nmodes; k++) st->kmult_lc[k] = k == SnapSpectralMeanMode(m->sp) ? 0.0 : st->kmult[k];
   /* Default of the static solver: fourier (-contact_pc_type, when given,
    * overrides it). The zone preconditioners do not pay in the relaxed static
    * problem (measured, session 6): with E0 the Nystrom rank hits its cap of

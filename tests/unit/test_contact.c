@@ -338,8 +338,7 @@ static PetscErrorCode TestDim(PetscInt dim)
     PetscCall(VecSum(m->c, &s));
     cbar = PetscMax(PetscRealPart(s) / (PetscReal)m->N, 0.0);
     PetscCall(PetscMalloc1(nm, &fi));
-    fi[0] = 1.0 / op.a[0];
-    for (PetscInt k = 1; k < nm; k++) fi[k] = 1.0 / (op.a[k] + cbar);
+    for (PetscInt k = 0; k < nm; k++) fi[k] = k == SnapSpectralMeanMode(m->sp) ? 1.0 / op.a[k] : 1.0 / (op.a[k] + cbar); /* local modes */
     PetscCall(SnapSpectralApply(m->sp, fi, v, w));
     PetscCall(SnapContactPCApply(op.ct, v, f));
     PetscCall(VecAXPY(f, -1.0, w));

@@ -55,31 +55,43 @@ static PetscErrorCode MaxDiffScaled(Vec y, PetscReal s, Vec x, PetscReal *d)
 /* |q| of mode (a, b) [1/length] */
 static PetscReal AbsQ(PetscInt a, PetscInt b, PetscReal L) { return 2.0 * PETSC_PI * PetscSqrtReal((PetscReal)(a * a + b * b)) / L; }
 
-static PetscErrorCode TestSpectral2D(void)
+/* dist: "yes" (FFTW-MPI slabs, local modes) or "no" (replicated r2c_2d, every mode on every rank) */
+static PetscErrorCode TestSpectral2D(const char *dist)
 {
   const PetscInt  n = 32, nh = n / 2 + 1, N = n * n;
   const PetscReal L = 0.75, E = 2.5, m0 = 0.7;
   SnapSpectral    sp;
   PetscReal      *mult, *m2, d, nx, pairs = 0;
+  PetscInt        nm;
   Vec             x, y, x2, want;
   const PetscInt  modes[][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {3, -2}, {-5, 7}, {16, 0}, {0, 16}, {16, 16}, {16, 5}, {7, 16}, {11, -13}, {15, 15}};
   const PetscInt  nmodes     = (PetscInt)(sizeof(modes) / sizeof(modes[0]));
 
   PetscFunctionBegin;
+  PetscCall(PetscOptionsSetValue(NULL, "-spectral_distributed", dist));
   PetscCall(SnapSpectralCreateDim(PETSC_COMM_WORLD, 2, n, L, &sp));
+  PetscCall(PetscOptionsClearValue(NULL, "-spectral_distributed"));
+  nm = SnapSpectralNumModes(sp);
   SNAP_CHECK(SnapSpectralDim(sp) == 2 && SnapSpectralNSide(sp) == n && SnapSpectralN(sp) == N, "dim %d, NSide %d, N %d", (int)SnapSpectralDim(sp),
              (int)SnapSpectralNSide(sp), (int)SnapSpectralN(sp));
-  SNAP_CHECK(SnapSpectralNumModes(sp) == n * nh, "NumModes = %d, expected n (n/2+1) = %d", (int)SnapSpectralNumModes(sp), (int)(n * nh));
+  {
+    PetscInt all = nm;
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &all, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
+    if (SnapSpectralDistributed(sp))
+      SNAP_CHECK(all == n * nh, "%s: NumModes summed over ranks = %d, expected n (n/2+1) = %d", dist, (int)all, (int)(n * nh));
+    else SNAP_CHECK(nm == n * nh, "%s: NumModes = %d, expected n (n/2+1) = %d", dist, (int)nm, (int)(n * nh));
+  }
   SNAP_CHECK_CLOSE(SnapSpectralCellMeasure(sp), (L / n) * (L / n), 1e-15, 0, "cell measure (L/n)^2");
-  for (PetscInt j = 0; j < n; j++)
-    for (PetscInt i = 0; i < nh; i++) {
-      const PetscInt jj = j <= n / 2 ? j : j - n;
-      SNAP_CHECK_CLOSE(SnapSpectralAbsQ(sp)[j * nh + i], AbsQ(i, jj, L), 1e-14, 0, "|q| of mode (i %d, j %d)", (int)i, (int)j);
-    }
-  PetscCall(PetscMalloc2(n * nh, &mult, n * nh, &m2));
-  for (PetscInt k = 0; k < n * nh; k++) mult[k] = 0.5 * E * SnapSpectralAbsQ(sp)[k];
-  mult[0] = m0;
-  for (PetscInt k = 0; k < n * nh; k++) m2[k] = -0.7 * mult[k] + 0.3;
+  if (!SnapSpectralDistributed(sp)) /* the r2c_2d layout, every mode on every rank (the distributed layout: test_spectral_dist) */
+    for (PetscInt j = 0; j < n; j++)
+      for (PetscInt i = 0; i < nh; i++) {
+        const PetscInt jj = j <= n / 2 ? j : j - n;
+        SNAP_CHECK_CLOSE(SnapSpectralAbsQ(sp)[j * nh + i], AbsQ(i, jj, L), 1e-14, 0, "|q| of mode (i %d, j %d)", (int)i, (int)j);
+      }
+  PetscCall(PetscMalloc2(PetscMax(nm, 1), &mult, PetscMax(nm, 1), &m2));
+  for (PetscInt k = 0; k < nm; k++) mult[k] = 0.5 * E * SnapSpectralAbsQ(sp)[k];
+  if (SnapSpectralMeanMode(sp) >= 0) mult[SnapSpectralMeanMode(sp)] = m0;
+  for (PetscInt k = 0; k < nm; k++) m2[k] = -0.7 * mult[k] + 0.3;
   PetscCall(SnapSpectralCreateVec(sp, &x));
   PetscCall(VecDuplicate(x, &y));
   PetscCall(VecDuplicate(x, &x2));
@@ -221,7 +233,8 @@ int main(int argc, char **argv)
 {
   int rc;
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(TestSpectral2D());
+  PetscCall(TestSpectral2D("no"));
+  PetscCall(TestSpectral2D("yes"));
   PetscCall(TestSphereModel());
   rc = SnapTestFinish("test_spectral2d");
   PetscCall(PetscFinalize());
