@@ -108,6 +108,12 @@ snapoff_integration_test(reproducible reproducible.sh TIMEOUT 300)  # issue 13 i
 # 90 s before the static solver was sped up: if it grows past 60 s again, drop
 # the label fast here.
 snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
+# The sphere with the distributed 2-D transform on 1, 2 and 3 ranks (64^2):
+# bit-identical summaries and CSV rows (asserted to 1e-10), the zone
+# preconditioners on 2 ranks, and the replicated r2c_2d path as a second
+# method. 9 runs, 150 s wall at load 7 on 2 cores (the 3-rank run is
+# oversubscribed): in the default suite, not in the Sanitize stage's "fast".
+snapoff_integration_test(sphere_mpi sphere_mpi.sh LABELS mpi NP 2 TIMEOUT 900)
 
 # --- static solver tests (owned by the lead)
 # Continuum F_p(0) (spec section 7) within the issue's tolerances: R0 = 1 at
