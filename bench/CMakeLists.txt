@@ -3,6 +3,12 @@ add_executable(bench_spectral bench_spectral.c)
 target_compile_options(bench_spectral PRIVATE ${SNAPOFF_WARN})
 target_link_libraries(bench_spectral PRIVATE snapoffcore)
 
+# 2-D transform, distributed against replicated (docs/performance.md, the crossover):
+# build/bench/bench_spectral2d, or mpiexec -n 2 build/bench/bench_spectral2d
+add_executable(bench_spectral2d bench_spectral2d.c)
+target_compile_options(bench_spectral2d PRIVATE ${SNAPOFF_WARN})
+target_link_libraries(bench_spectral2d PRIVATE snapoffcore)
+
 add_custom_target(bench
                   COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 $<TARGET_FILE:bench_spectral>
                   DEPENDS bench_spectral

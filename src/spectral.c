@@ -375,13 +375,15 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
     }
   }
   if (sp->dist) {
-    /* the all-to-alls: exact data movement, so ESTIMATE (no timing, the same
-     * plan on every rank without wisdom) costs nothing in accuracy */
+    /* the all-to-alls: exact data movement, so the planner (MEASURE with
+     * -fftw_measure: FFTW-MPI times them collectively and every rank takes
+     * the same plan) changes the speed only, never a bit of the result */
     const ptrdiff_t nn = (ptrdiff_t)n, nh = (ptrdiff_t)(n / 2 + 1);
-    sp->tfwd = fftw_mpi_plan_many_transpose(nn, nh, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->cbuf, (double *)sp->tbuf, comm,
-                                            FFTW_ESTIMATE);
-    sp->tbwd = fftw_mpi_plan_many_transpose(nh, nn, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->tbuf, (double *)sp->cbuf, comm,
-                                            FFTW_ESTIMATE);
+    const unsigned  tflags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+    sp->tfwd =
+        fftw_mpi_plan_many_transpose(nn, nh, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->cbuf, (double *)sp->tbuf, comm, tflags);
+    sp->tbwd =
+        fftw_mpi_plan_many_transpose(nh, nn, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, (double *)sp->tbuf, (double *)sp->cbuf, comm, tflags);
     PetscCheck(sp->tfwd && sp->tbwd, PETSC_COMM_SELF, PETSC_ERR_LIB,
                "FFTW-MPI could not plan the transposes of the %" PetscInt_FMT " x %" PetscInt_FMT " spectrum", n, n / 2 + 1);
     /* mode columns of every rank, for the quadratic form's ordered sum */
@@ -629,9 +631,14 @@ static PetscErrorCode DistForward(SnapSpectral sp, Vec x, fftw_complex *t)
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayRead(x, &xa));
-  PetscCall(PetscArraycpy(sp->rbuf, xa, sp->nlocal));
+  if (sp->ln0 > 0 && fftw_alignment_of((double *)xa) == fftw_alignment_of(sp->rbuf)) {
+    /* the rows straight from the Vec (out-of-place r2c keeps its input): no copy */
+    for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_r2c(sp->rowf, (double *)xa + r * n, sp->cbuf + r * nh);
+  } else {
+    PetscCall(PetscArraycpy(sp->rbuf, xa, sp->nlocal));
+    for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_r2c(sp->rowf, sp->rbuf + r * n, sp->cbuf + r * nh);
+  }
   PetscCall(VecRestoreArrayRead(x, &xa));
-  for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_r2c(sp->rowf, sp->rbuf + r * n, sp->cbuf + r * nh);
   fftw_mpi_execute_r2r(sp->tfwd, (double *)sp->cbuf, (double *)t);
   for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) fftw_execute_dft(sp->colf, t + c * n, t + c * n);
   PetscFunctionReturn(0);
@@ -646,9 +653,13 @@ static PetscErrorCode DistInverse(SnapSpectral sp, fftw_complex *t, Vec y)
   PetscFunctionBegin;
   for (PetscInt c = 0; c < (PetscInt)sp->ln1; c++) fftw_execute_dft(sp->colb, t + c * n, t + c * n);
   fftw_mpi_execute_r2r(sp->tbwd, (double *)t, (double *)sp->cbuf);
-  for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_c2r(sp->rowb, sp->cbuf + r * nh, sp->rbuf + r * n);
   PetscCall(VecGetArray(y, &ya));
-  PetscCall(PetscArraycpy(ya, sp->rbuf, sp->nlocal));
+  if (sp->ln0 > 0 && fftw_alignment_of((double *)ya) == fftw_alignment_of(sp->rbuf)) { /* straight into the Vec */
+    for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_c2r(sp->rowb, sp->cbuf + r * nh, (double *)ya + r * n);
+  } else {
+    for (PetscInt r = 0; r < (PetscInt)sp->ln0; r++) fftw_execute_dft_c2r(sp->rowb, sp->cbuf + r * nh, sp->rbuf + r * n);
+    PetscCall(PetscArraycpy(ya, sp->rbuf, sp->nlocal));
+  }
   PetscCall(VecRestoreArray(y, &ya));
   PetscFunctionReturn(0);
 }
