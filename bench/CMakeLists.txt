@@ -87,3 +87,13 @@ add_custom_target(bench_scaling
                   DEPENDS snapoff
                   COMMENT "Running bench/bench_scaling.sh (long)"
                   USES_TERMINAL)
+
+# `make bench_dist`: strong scaling (1 and 2 ranks) and memory per rank of the
+# sphere pull with the distributed 2-D transform at 512^2 and 1024^2, a short
+# pull segment from a cached force-free state (docs/performance.md,
+# "Distributed 2-D fields"; a few minutes, one run at a time).
+add_custom_target(bench_dist
+                  COMMAND bash ${CMAKE_SOURCE_DIR}/bench/bench_dist.sh $<TARGET_FILE:snapoff> ${CMAKE_SOURCE_DIR} -o ${CMAKE_BINARY_DIR}/bench_dist
+                  DEPENDS snapoff
+                  COMMENT "Running bench/bench_dist.sh"
+                  USES_TERMINAL)
