@@ -29,6 +29,7 @@ typedef struct {
   PetscReal rtol;                      /* residual tolerance relative to sigma_c */
   PetscReal ptc_shift0;                /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
+  PetscBool fold_predict;              /* after a snap, the next solve starts with the minimiser */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
   PetscInt  newton_stall;              /* Newton gives up after this many non-contracting iterations (0: never) */
   char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */
@@ -113,6 +114,9 @@ typedef struct {
   PetscReal z0, d_sep;                        /* force-free height, pulled distance at separation */
   PetscReal W;                                /* work of separation: integral of F dd to separation (trapezoid) */
   PetscInt  steps, newton_its, krylov_its, snaps;
+  /* parts of newton_its/krylov_its: in Newton solves that failed (a fold: the
+   * minimiser follows), and in the trust-region minimiser itself */
+  PetscInt  newton_failed, krylov_failed, tao_its, tao_krylov;
   PetscBool separated;
   PetscBool start_past_max; /* near_max: F did not rise after the start (the start may lie past the maximum) */
   PetscReal F_start;        /* force at the start of the continuation */

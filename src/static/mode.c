@@ -174,6 +174,10 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryInt(sum, "snaps", r.snaps));
   PetscCall(SnapSummaryInt(sum, "newton_iters", r.newton_its));
   PetscCall(SnapSummaryInt(sum, "krylov_iters", r.krylov_its));
+  PetscCall(SnapSummaryInt(sum, "newton_failed_iters", r.newton_failed));
+  PetscCall(SnapSummaryInt(sum, "krylov_failed_iters", r.krylov_failed));
+  PetscCall(SnapSummaryInt(sum, "tao_iters", r.tao_its));
+  PetscCall(SnapSummaryInt(sum, "tao_krylov_iters", r.tao_krylov));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));
   {
     SnapContactStats cs;

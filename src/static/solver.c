@@ -23,10 +23,12 @@ struct _p_SnapStatic {
   PetscBool     lc;
   PetscReal    *kmult_lc, *amult_lc; /* kmult with 0 at q = 0; the same + shift */
   PetscInt      newton, krylov, ptc_steps;
-  PetscBool     ff_loaded;          /* last force-free state came from -static_state */
-  PetscInt      maxit, maxit_probe; /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
-  PetscReal     fnorm_prev;         /* residual norm of the previous Newton iteration (stall test) */
-  PetscInt      stalled;            /* consecutive non-contracting Newton iterations */
+  PetscInt      newton_failed, krylov_failed, tao_its, tao_krylov; /* of newton/krylov: in failed Newton solves (folds), in the minimiser */
+  PetscBool     ff_loaded;                                         /* last force-free state came from -static_state */
+  PetscInt      maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
+  PetscReal     fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
+  PetscInt      stalled;                                           /* consecutive non-contracting Newton iterations */
+  PetscBool     snapped;                                           /* the last solve needed the minimiser (it crossed a fold) */
   PetscLogEvent ev_solve;
 };
 
@@ -40,6 +42,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->rtol          = 1e-10;
   p->ptc_shift0    = 0.1;
   p->snap_tao      = PETSC_TRUE;
+  p->fold_predict  = PETSC_TRUE;
   p->fine_n        = 64;
   p->newton_stall  = 0; /* off: see NewtonConverged */
   p->state[0]      = 0;
@@ -62,6 +65,10 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsBool("-static_snap_tao",
                              "Follow snaps by trust-region energy minimisation (TAO, prefix -static_tao_); false: pseudo-transient continuation",
                              NULL, p->snap_tao, &p->snap_tao, NULL));
+  PetscCall(PetscOptionsBool("-static_fold_predict",
+                             "After a solve that crossed a fold, start the next one with the trust-region minimiser instead of a Newton "
+                             "attempt that would fail at the next fold (R0 = 1: 39 percent of the Newton iterations were such failures)",
+                             NULL, p->fold_predict, &p->fold_predict, NULL));
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
@@ -331,6 +338,8 @@ static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
   st->newton += its;
   st->krylov += lits;
   st->ptc_steps += its;
+  st->tao_its += its;
+  st->tao_krylov += lits;
   *ok = (reason > 0) ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
@@ -483,6 +492,10 @@ static PetscErrorCode NewtonSolve(SnapStatic st, Vec u, PetscInt maxit, PetscBoo
   st->newton += its;
   st->krylov += lits;
   *ok = (reason > 0) ? PETSC_TRUE : PETSC_FALSE;
+  if (!*ok) {
+    st->newton_failed += its;
+    st->krylov_failed += lits;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -539,12 +552,21 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
   st->z     = z;
   st->shift = 0;
   PetscCall(VecCopy(u, ubak));
-  PetscCall(NewtonSolve(st, u, st->maxit, converged));
+  /* Fold prediction: on the pull-off branch the tips hop cell by cell, so a
+   * solve that crossed a fold is mostly followed by one that crosses the
+   * next. The minimiser starts from the same point (ubak) whether or not a
+   * Newton attempt failed first, so skipping the attempt changes nothing
+   * where it would have failed; where it would have converged, the
+   * minimiser descends into the same nearby minimum and Newton polishes it. */
+  if (st->p.snap_tao && st->p.fold_predict && st->snapped) *converged = PETSC_FALSE;
+  else PetscCall(NewtonSolve(st, u, st->maxit, converged));
+  st->snapped = PETSC_FALSE;
   if (!*converged) {
     PetscCall(VecCopy(ubak, u));
     if (st->p.snap_tao) {
       PetscCall(TaoMinimise(st, u, converged));
       if (*converged) PetscCall(NewtonSolve(st, u, st->maxit, converged)); /* polish to the SNES tolerance */
+      st->snapped = PETSC_TRUE;
     } else PetscCall(PseudoTransient(st, u, converged));
   }
   PetscCall(PetscLogEventEnd(st->ev_solve, 0, 0, 0, 0));
@@ -1037,8 +1059,12 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   res->z0      = z0;
   res->W       = W;
 done:
-  res->newton_its = st->newton;
-  res->krylov_its = st->krylov;
+  res->newton_its    = st->newton;
+  res->krylov_its    = st->krylov;
+  res->newton_failed = st->newton_failed;
+  res->krylov_failed = st->krylov_failed;
+  res->tao_its       = st->tao_its;
+  res->tao_krylov    = st->tao_krylov;
   PetscCall(VecDestroy(&uold));
   PetscCall(VecDestroy(&uold2));
   PetscCall(VecDestroy(&ua));
