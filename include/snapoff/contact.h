@@ -52,6 +52,8 @@
  * symmetric positive definite, as STCG requires. */
 #include <snapoff/model.h>
 
+struct _p_SnapCheckpoint; /* include/snapoff/checkpoint.h */
+
 typedef struct _p_SnapContact *SnapContact;
 
 typedef struct {
@@ -136,3 +138,14 @@ PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, V
  * (the Fourier part of the preconditioner; one FFT pair). */
 PetscErrorCode SnapContactFourierSolve(SnapContact ct, Vec r, Vec y);
 PetscErrorCode SnapContactGetStats(SnapContact ct, SnapContactStats *s);
+/* Saves or restores (SnapCheckpointLoading) the state an exact restart of
+ * the DAE needs (docs/robustness.md section 6): the linearisation (V'' and
+ * the curvature the preconditioner was built for), the multiplier of the last
+ * set-up, the reuse state (quality report, operator form), the statistics,
+ * and the exact operator's preconditioner: the type's own data where its
+ * set-up reuses earlier work (woodbury's factors, nystrom's basis, factors
+ * and once-per-run decision: ops.checkpoint), else rebuilt at load from the
+ * restored linearisation (fourier, deflation: memoryless set-ups, the same
+ * numbers). A checkpoint of another -contact_pc_type is rebuilt the same
+ * way (not step for step). Before any set-up there is nothing to restore. */
+PetscErrorCode SnapContactCheckpoint(SnapContact ct, struct _p_SnapCheckpoint *ck);

@@ -87,6 +87,13 @@ PetscErrorCode SnapDAEInitialState(SnapDAE dae, Vec u0, Vec Y, Vec Ydot, PetscRe
 PetscErrorCode SnapDAEGetU(SnapDAE dae, Vec Y, Vec *u);
 PetscErrorCode SnapDAERestoreU(SnapDAE dae, Vec Y, Vec *u);
 PetscErrorCode SnapDAEGetCounters(SnapDAE dae, SnapDAECounters *c);
+/* Saves or restores (SnapCheckpointLoading) what the DAE carries from step to
+ * step besides the state: the preconditioner's alpha and multiplier, the
+ * marks of its quality report, and the contact operator's linearisation and
+ * preconditioner (SnapContactCheckpoint), so that a restarted integration
+ * preconditions as the uninterrupted one. The counters above are not
+ * restored (the caller adds the run's before the checkpoint). */
+PetscErrorCode SnapDAECheckpoint(SnapDAE dae, struct _p_SnapCheckpoint *ck);
 
 /* ------------------------------------------------------------ energies
  * (spec section 6; derivation and checks in docs/robustness.md section 1). Per unit length

@@ -64,8 +64,9 @@ struct _p_SnapIntegrator {
   char                type[64];
   SnapIntegratorOps   ops;
   SnapDAE             dae;
-  PetscReal           rtol;   /* relative tolerance in use (for the summary) */
-  SnapIntegratorStats stats0; /* counts of the run before a restart (added by SnapIntegratorGetStats) */
+  PetscReal           rtol;              /* relative tolerance in use (for the summary) */
+  SnapIntegratorStats stats0;            /* counts of the run before a restart (added by SnapIntegratorGetStats) */
+  PetscBool           counters_restored; /* set by ops.checkpoint when it restored the type's own counters (then stats0 stays 0) */
   SnapIntegratorCaps  caps;
   void               *data;
 };

@@ -17,6 +17,7 @@ typedef struct {
   char      checkpoint[PETSC_MAX_PATH_LEN]; /* checkpoint file; "" for none */
   PetscReal checkpoint_interval;            /* wall seconds between checkpoints [s] */
   char      restart[PETSC_MAX_PATH_LEN];    /* checkpoint to continue from; "" for none */
+  PetscInt  stop_after;                     /* act as on SIGTERM after this many accepted steps of the run (0: never; tests of restarts) */
   PetscBool step_timing;                    /* CPU time of the stepping loop and of the observation in the summary */
 } SnapPullParams;
 

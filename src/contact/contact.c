@@ -417,3 +417,67 @@ PetscErrorCode SnapContactFourierSolve(SnapContact ct, Vec r, Vec y)
   PetscCall(SnapSpectralApply(ct->m->sp, ct->ainv, r, y));
   PetscFunctionReturn(0);
 }
+
+/* What SnapContactCheckpoint saves besides the arrays and fields. */
+typedef struct {
+  char             type[32]; /* -contact_pc_type of the exact operator */
+  PetscReal        cbar, quality;
+  PetscBool        spd, unprojected, unproj[2];
+  SnapContactStats st;
+} ContactState;
+
+PetscErrorCode SnapContactCheckpoint(SnapContact ct, SnapCheckpoint ck)
+{
+  ContactState    cs;
+  const size_t    na   = (size_t)ct->nm * sizeof(PetscReal);
+  const PetscBool load = SnapCheckpointLoading(ck);
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&cs, sizeof(cs))); /* padding too: the bytes go to the file */
+  if (!load) {
+    PetscCall(PetscStrncpy(cs.type, ct->pc[0].type, sizeof(cs.type)));
+    cs.cbar        = ct->cbar;
+    cs.quality     = ct->quality;
+    cs.spd         = ct->spd;
+    cs.unprojected = ct->unprojected;
+    cs.unproj[0]   = ct->pc[0].unproj;
+    cs.unproj[1]   = ct->pc[1].unproj;
+    cs.st          = ct->st;
+  }
+  PetscCall(SnapCheckpointBytes(ck, "contact.state", sizeof(cs), &cs));
+  if (!load && cs.st.pc_setups == 0) PetscFunctionReturn(0); /* nothing set up yet (gfmd; a checkpoint before the first step) */
+  if (load && cs.st.pc_setups == 0) PetscFunctionReturn(0);
+  PetscCheck(!cs.spd, PETSC_COMM_WORLD, PETSC_ERR_SUP, "contact checkpoint: only the exact operator's preconditioner (the DAE's) is checkpointed");
+  PetscCall(SnapCheckpointBytes(ck, "contact.a", na, ct->a));
+  PetscCall(SnapCheckpointBytes(ck, "contact.ainv", na, ct->ainv));
+  PetscCall(SnapCheckpointBytes(ck, "contact.finv", na, ct->finv));
+  PetscCall(SnapCheckpointBytes(ck, "contact.kinv", na, ct->kinv));
+  PetscCall(SnapCheckpointVec(ck, "contact.c", ct->c));
+  PetscCall(SnapCheckpointVec(ck, "contact.cpc", ct->cpc));
+  Select(ct, 0);
+  if (!load) {
+    if (ct->ops.checkpoint) PetscCall((*ct->ops.checkpoint)(ct, ck));
+    PetscFunctionReturn(0);
+  }
+  ct->cbar         = cs.cbar;
+  ct->unprojected  = cs.unprojected;
+  ct->pc[0].unproj = cs.unproj[0];
+  ct->pc[1].unproj = cs.unproj[1];
+  ct->spd          = PETSC_FALSE;
+  {
+    PetscBool same;
+    PetscCall(PetscStrcmp(cs.type, ct->pc[0].type, &same));
+    if (same && ct->ops.checkpoint) PetscCall((*ct->ops.checkpoint)(ct, ck));
+    else {
+      /* a memoryless set-up (or another type than the checkpoint's): built
+       * again from the restored linearisation and multiplier */
+      if (!same) PetscCall(PetscInfo(NULL, "contact checkpoint of -contact_pc_type %s restored into %s: set up afresh\n", cs.type, ct->pc[0].type));
+      ct->rebuild = ct->pc[0].unproj != ct->unprojected ? PETSC_TRUE : PETSC_FALSE;
+      PetscCall((*ct->ops.setup)(ct));
+      ct->rebuild = PETSC_FALSE;
+    }
+  }
+  ct->quality = cs.quality;
+  ct->st      = cs.st; /* after the set-up: the statistics of the run */
+  PetscFunctionReturn(0);
+}

@@ -2,6 +2,7 @@
 /* Private part of the contact operator (include/snapoff/contact.h): the
  * object and the operations a preconditioner type implements. */
 #include <snapoff/contact.h>
+#include <snapoff/checkpoint.h>
 
 typedef struct {
   /* builds the preconditioner for ct->a at the linearisation point, with the
@@ -12,6 +13,11 @@ typedef struct {
    * (two forward transforms, one inverse); NULL: the rhs is formed first */
   PetscErrorCode (*apply2)(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y);
   PetscErrorCode (*destroy)(SnapContact ct);
+  /* optional: saves or restores the type's data (ct->data) when its set-up
+   * depends on earlier set-ups (reuse); NULL: the set-up is a function of
+   * ct->cpc, ct->a and the operator form alone, and SnapContactCheckpoint
+   * rebuilds it at load */
+  PetscErrorCode (*checkpoint)(SnapContact ct, SnapCheckpoint ck);
 } SnapContactPCOps;
 
 typedef struct {

@@ -445,6 +445,107 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
+/* The scalars of the preconditioner's state (SnapContactCheckpoint). */
+typedef struct {
+  PetscInt   lo[2], hi[2], nb, r, nz, nzmax, nzcap;
+  PetscReal  delta;
+  PetscBool  basis_valid, factored, fallback, spd_f, decided, fourier_only;
+  PetscInt64 applies;
+} NystromState;
+
+/* Checkpoint: the box basis (U_B, S and the multiplier it was built for),
+ * the zone factors (U, C U, the LU of T with its pivots), the once-per-run
+ * fourier decision and the reuse counters: the set-ups after a restart then
+ * reuse, rebuild and refactorise exactly as the uninterrupted run's. The data
+ * are replicated on every rank (rank 0's are written, every rank reads). */
+static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
+{
+  Nystrom        *ny   = (Nystrom *)ct->data;
+  const PetscBool load = SnapCheckpointLoading(ck);
+  const PetscInt  N = ct->m->N, nm = ct->nm;
+  NystromState    st;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&st, sizeof(st)));
+  if (!load) {
+    for (PetscInt a = 0; a < 2; a++) {
+      st.lo[a] = ny->lo[a];
+      st.hi[a] = ny->hi[a];
+    }
+    st.nb           = ny->bidx ? ny->nb : 0;
+    st.r            = ny->bidx ? ny->r : 0;
+    st.nz           = ny->nz;
+    st.nzmax        = ny->nzmax;
+    st.nzcap        = ny->zrow ? PetscMax(ny->nz, ny->nzmax) : 0; /* the zone arrays hold at least this many */
+    st.delta        = ny->delta;
+    st.basis_valid  = ny->basis_valid;
+    st.factored     = ny->factored;
+    st.fallback     = ny->fallback;
+    st.spd_f        = ny->spd_f;
+    st.decided      = ny->decided;
+    st.fourier_only = ny->fourier_only;
+    st.applies      = ny->applies;
+  }
+  PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.state", sizeof(st), &st));
+  if (load) {
+    for (PetscInt a = 0; a < 2; a++) {
+      ny->lo[a] = st.lo[a];
+      ny->hi[a] = st.hi[a];
+    }
+    ny->nb           = st.nb;
+    ny->r            = st.r;
+    ny->nz           = st.nz;
+    ny->nzmax        = st.nzmax;
+    ny->delta        = st.delta;
+    ny->basis_valid  = st.basis_valid;
+    ny->factored     = st.factored;
+    ny->fallback     = st.fallback;
+    ny->spd_f        = st.spd_f;
+    ny->decided      = st.decided;
+    ny->fourier_only = st.fourier_only;
+    ny->applies      = st.applies;
+    /* the arrays, as BuildBasis, SetUp_Nystrom and Factorise allocate them */
+    PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
+    PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
+    PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
+    PetscCall(PetscFree(ny->t));
+    PetscCall(PetscFree2(ny->CU, ny->Uz));
+    if (st.nb > 0) {
+      PetscCall(PetscMalloc3(st.nb, &ny->bidx, (size_t)st.nb * (size_t)st.r, &ny->UB, (size_t)st.r * (size_t)st.r, &ny->S));
+      PetscCall(PetscMalloc3((size_t)st.r * (size_t)st.r, &ny->T, st.r, &ny->piv, st.r, &ny->v));
+    }
+    if (st.nzcap > 0) {
+      PetscCall(PetscMalloc3(st.nzcap, &ny->zrow, st.nzcap, &ny->zidx, st.nzcap, &ny->cz));
+      PetscCall(PetscMalloc1(st.nzcap, &ny->t));
+    }
+    if (st.nzmax > 0) PetscCall(PetscMalloc2((size_t)st.nzmax * (size_t)st.r, &ny->CU, (size_t)st.nzmax * (size_t)st.r, &ny->Uz));
+  }
+  PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.pos", (size_t)N * sizeof(PetscInt), ny->pos));
+  PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.af", (size_t)nm * sizeof(PetscReal), ny->af));
+  PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.afinv", (size_t)nm * sizeof(PetscReal), ny->afinv));
+  PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.kfinv", (size_t)nm * sizeof(PetscReal), ny->kfinv));
+  if (st.nb > 0) {
+    const size_t r = (size_t)st.r;
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.bidx", (size_t)st.nb * sizeof(PetscInt), ny->bidx));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.UB", (size_t)st.nb * r * sizeof(PetscReal), ny->UB));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.S", r * r * sizeof(PetscReal), ny->S));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.T", r * r * sizeof(PetscReal), ny->T));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.piv", r * sizeof(PetscBLASInt), ny->piv));
+  }
+  if (st.nzcap > 0) { /* the zone of the last factorisation (nz points; the capacity may be larger) */
+    const size_t nz = (size_t)PetscMin(st.nz, st.nzcap);
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.zrow", nz * sizeof(PetscInt), ny->zrow));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.zidx", nz * sizeof(PetscInt), ny->zidx));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.cz", nz * sizeof(PetscReal), ny->cz));
+  }
+  if (st.nzmax > 0) { /* nz x r, leading dimension nz */
+    const size_t nzr = (size_t)PetscMin(st.nz, st.nzmax) * (size_t)st.r;
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.CU", nzr * sizeof(PetscReal), ny->CU));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uz", nzr * sizeof(PetscReal), ny->Uz));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
 {
   Nystrom *ny;
@@ -456,10 +557,11 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
   PetscCall(PetscMalloc5(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv, ct->m->N, &ny->full, ct->m->N, &ny->pos));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));
-  ct->data        = ny;
-  ct->ops.setup   = SetUp_Nystrom;
-  ct->ops.apply   = Apply_Nystrom;
-  ct->ops.apply2  = Apply2_Nystrom;
-  ct->ops.destroy = Destroy_Nystrom;
+  ct->data           = ny;
+  ct->ops.setup      = SetUp_Nystrom;
+  ct->ops.apply      = Apply_Nystrom;
+  ct->ops.apply2     = Apply2_Nystrom;
+  ct->ops.destroy    = Destroy_Nystrom;
+  ct->ops.checkpoint = Checkpoint_Nystrom;
   PetscFunctionReturn(0);
 }

@@ -258,6 +258,65 @@ static PetscErrorCode Destroy_Woodbury(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
+/* The scalars of the factorisation (SnapContactCheckpoint). */
+typedef struct {
+  PetscInt   nz, nzmax;
+  PetscBool  factored, fallback, spd;
+  PetscInt64 applies;
+} WoodburyState;
+
+/* Checkpoint: the factorisation (zone, C_Z, LU factors and pivots, the
+ * multiplier it was built for) and its reuse counter, so that the set-ups
+ * after a restart reuse and refactorise as the uninterrupted run's. The data
+ * are replicated on every rank. */
+static PetscErrorCode Checkpoint_Woodbury(SnapContact ct, SnapCheckpoint ck)
+{
+  Woodbury       *wb   = (Woodbury *)ct->data;
+  Slot           *sl   = &wb->slot;
+  const PetscBool load = SnapCheckpointLoading(ck);
+  const size_t    na   = (size_t)ct->nm * sizeof(PetscReal);
+  WoodburyState   st;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&st, sizeof(st)));
+  if (!load) {
+    st.nz       = sl->nz;
+    st.nzmax    = sl->nzmax;
+    st.factored = sl->factored;
+    st.fallback = sl->fallback;
+    st.spd      = sl->spd;
+    st.applies  = sl->applies;
+  }
+  PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.state", sizeof(st), &st));
+  if (load) {
+    sl->nz       = st.nz;
+    sl->factored = st.factored;
+    sl->fallback = st.fallback;
+    sl->spd      = st.spd;
+    sl->applies  = st.applies;
+    if (st.nzmax > sl->nzmax) { /* as SetUp_Woodbury allocates */
+      PetscCall(PetscFree(sl->M));
+      PetscCall(PetscFree(sl->piv));
+      PetscCall(PetscFree3(sl->idx, sl->cz, sl->w));
+      PetscCall(PetscMalloc1((size_t)st.nzmax * (size_t)st.nzmax, &sl->M));
+      PetscCall(PetscMalloc1(st.nzmax, &sl->piv));
+      PetscCall(PetscMalloc3(st.nzmax, &sl->idx, st.nzmax, &sl->cz, st.nzmax, &sl->w));
+      sl->nzmax = st.nzmax;
+    }
+  }
+  PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.af", na, sl->af));
+  PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.afinv", na, sl->afinv));
+  PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.kfinv", na, sl->kfinv));
+  if (st.nzmax > 0 && st.nz > 0) {
+    const size_t nz = (size_t)st.nz;
+    PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.idx", nz * sizeof(PetscInt), sl->idx));
+    PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.cz", nz * sizeof(PetscReal), sl->cz));
+    PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.M", nz * nz * sizeof(PetscScalar), sl->M));
+    PetscCall(SnapCheckpointBytes(ck, "contact.woodbury.piv", nz * sizeof(PetscBLASInt), sl->piv));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
 {
   Woodbury *wb;
@@ -268,10 +327,11 @@ PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
   PetscCall(PetscMalloc2(ct->m->N, &wb->full, ct->m->N, &wb->gk));
   PetscCall(SnapModelCreateVec(ct->m, &wb->e));
   PetscCall(SnapModelCreateVec(ct->m, &wb->yv));
-  ct->data        = wb;
-  ct->ops.setup   = SetUp_Woodbury;
-  ct->ops.apply   = Apply_Woodbury;
-  ct->ops.apply2  = Apply2_Woodbury;
-  ct->ops.destroy = Destroy_Woodbury;
+  ct->data           = wb;
+  ct->ops.setup      = SetUp_Woodbury;
+  ct->ops.apply      = Apply_Woodbury;
+  ct->ops.apply2     = Apply2_Woodbury;
+  ct->ops.destroy    = Destroy_Woodbury;
+  ct->ops.checkpoint = Checkpoint_Woodbury;
   PetscFunctionReturn(0);
 }

@@ -6,6 +6,7 @@
 #include <snapoff/dae.h>
 #include <snapoff/contact.h>
 #include <snapoff/reduce.h>
+#include <snapoff/checkpoint.h>
 
 /* A set of views of the 1+m blocks of one state Vec. */
 typedef struct {
@@ -28,6 +29,7 @@ struct _p_SnapDAE {
   SnapContact     ct; /* interface residual, curvature, preconditioner (include/snapoff/contact.h) */
   SnapDAECounters cnt;
   PetscInt64      jv_mark, ps_mark; /* jac_vecs, pc_solves at the last set-up */
+  PetscInt64      setups_before;    /* preconditioner set-ups of the run before a restart (SnapDAECheckpoint) */
   /* the state the contact operator is linearised at (Curvature): J v at the
    * same (t, Y) -- every Krylov iteration of one Newton iteration -- reuses it */
   Vec              lin_Y;
@@ -340,7 +342,7 @@ PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
      * counters: with left-preconditioned GMRES each Newton iteration costs one
      * preconditioner solve more than it has Krylov iterations (J v each) */
     const PetscInt64 jv = d->cnt.jac_vecs - d->jv_mark, ps = d->cnt.pc_solves - d->ps_mark;
-    if (ps > jv && d->cnt.pc_setups > 0) PetscCall(SnapContactPCSetQuality(d->ct, (PetscReal)jv / (PetscReal)(ps - jv)));
+    if (ps > jv && d->cnt.pc_setups + d->setups_before > 0) PetscCall(SnapContactPCSetQuality(d->ct, (PetscReal)jv / (PetscReal)(ps - jv)));
     d->jv_mark = d->cnt.jac_vecs;
     d->ps_mark = d->cnt.pc_solves;
   }
@@ -643,5 +645,37 @@ PetscErrorCode SnapDAESolverOptionsHelp(MPI_Comm comm)
   PetscCall(PCSetType(pc, PCSHELL));
   PetscCall(KSPSetFromOptions(ksp));
   PetscCall(KSPDestroy(&ksp));
+  PetscFunctionReturn(0);
+}
+
+/* What SnapDAECheckpoint saves besides the multiplier. */
+typedef struct {
+  PetscReal  pc_alpha;
+  PetscInt64 jv_rel, ps_rel; /* the set-up marks relative to the counters (which a restart starts from 0) */
+  PetscInt64 setups;         /* preconditioner set-ups of the run so far */
+} DAEState;
+
+PetscErrorCode SnapDAECheckpoint(SnapDAE d, SnapCheckpoint ck)
+{
+  DAEState s;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&s, sizeof(s)));
+  if (!SnapCheckpointLoading(ck)) {
+    s.pc_alpha = d->pc_alpha;
+    s.jv_rel   = d->jv_mark - d->cnt.jac_vecs;
+    s.ps_rel   = d->ps_mark - d->cnt.pc_solves;
+    s.setups   = d->cnt.pc_setups + d->setups_before;
+  }
+  PetscCall(SnapCheckpointBytes(ck, "dae.pc", sizeof(s), &s));
+  PetscCall(SnapCheckpointBytes(ck, "dae.amult", (size_t)SnapSpectralNumModes(d->m->sp) * sizeof(PetscReal), d->amult));
+  if (SnapCheckpointLoading(ck)) {
+    d->pc_alpha      = s.pc_alpha;
+    d->jv_mark       = d->cnt.jac_vecs + s.jv_rel;
+    d->ps_mark       = d->cnt.pc_solves + s.ps_rel;
+    d->setups_before = s.setups - d->cnt.pc_setups;
+    d->lin_Y         = NULL; /* the next J v linearises afresh (the same numbers as the cached ones) */
+  }
+  PetscCall(SnapContactCheckpoint(d->ct, ck));
   PetscFunctionReturn(0);
 }

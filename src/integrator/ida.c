@@ -25,9 +25,24 @@
 #include <stdio.h>
 #include <string.h>
 
+/* Exact restart from a checkpoint needs IDA's private state (the checkpoint
+ * section below says what and why it is safe): SUNDIALS 6.4's private
+ * headers only. Any other version restarts by IDAReInit. */
+#if SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR == 4
+#define SNAP_IDA_EXACT 1
+#include <ida/ida_impl.h>
+#include <ida/ida_ls_impl.h>
+#include <sundials/sundials_version.h>
+/* Exported by libsundials_ida 6.4 (ida.c), declared in no installed header. */
+int IDAInitialSetup(IDAMem IDA_mem);
+#else
+#define SNAP_IDA_EXACT 0
+#endif
+
 typedef struct {
   /* options */
   PetscReal rtol, atol, init_step, max_step, eplifac;
+  PetscReal atol_used, tstop; /* in use after the set-up (absolute tolerance [length], stop time [time]) */
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg, lean_vec;
   char      linsol[16];
@@ -108,8 +123,10 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   PetscReal atol;
 
   PetscFunctionBegin;
-  d->dae = dae;
-  atol   = d->atol > 0 ? d->atol : d->rtol * SnapDAEStateScale(dae);
+  d->dae       = dae;
+  atol         = d->atol > 0 ? d->atol : d->rtol * SnapDAEStateScale(dae);
+  d->atol_used = atol;
+  d->tstop     = tstop;
   {
     int flag = SUNContext_Create((void *)&comm, &d->ctx);
     PetscCheck(flag == 0, comm, PETSC_ERR_LIB, "SUNDIALS call SUNContext_Create failed (flag %d)", flag);
@@ -249,28 +266,245 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
   PetscFunctionReturn(0);
 }
 
-/* Checkpoint: t_n, y_n, y'_n and the step size IDA would try next. IDA's
- * history (its divided differences and order) is not reachable through the
- * public API, so a restart re-initialises IDA there (IDAReInit, order 1) with
- * that step as its first: the steps that follow differ from the uninterrupted
- * run's, by about the local error tolerance (docs/robustness.md). */
+/* ---------------------------------------------------------------- checkpoint
+ *
+ * Exact restart (SUNDIALS 6.4 only). After an accepted step in IDA_ONE_STEP
+ * mode, what IDA does next is a function of (read off SUNDIALS 6.4.1's
+ * ida.c, ida_nls.c, ida_ls.c and the Newton solver: IDASolve, IDAStopTest1,
+ * IDAStep, IDASetCoeffs, IDAPredict, IDANls, IDATestError, IDAHandleNFlag,
+ * IDACompleteStep, idaNlsLSetup, idaNlsConvTest, idaLsSolve):
+ *  - the divided differences phi[0..max(maxord,3)] (IDAGetDky reads them too);
+ *  - the step-size history psi, and alpha, beta, sigma, gamma, which
+ *    IDASetCoeffs does not recompute after k + 2 steps at constant h and k
+ *    (ns = kk + 2), so they carry over from older steps;
+ *  - the order state kk, kused, knew, phase, ns; the step sizes hh, hused,
+ *    eta (and hin, h0u: first step only, kept for IDAGetActualInitStep);
+ *  - tn and tretlast (the ONE_STEP stop test compares them), tstop;
+ *  - cj and cjlast (ss is reset when cj changes), cjold and cjratio (the
+ *    preconditioner set-up is triggered when cj/cjold leaves
+ *    [(1-dcj)/(1+dcj), (1+dcj)/(1-dcj)]), ss (the Newton convergence rate
+ *    carried from step to step), oldnrm, epsNewt and toldel (set by the
+ *    first call), tolsf;
+ *  - the counters nst (IDASolve's and IDAStep's "first step" branches test
+ *    nst == 0), nre, ncfn, netf, nni, nnf, nsetups, and the linear solver
+ *    interface's nje, npe, nli, nps, ncfl, nreDQ, njtsetup, njtimes.
+ * Not needed: ewt (recomputed from phi[0] before every step), yy, yp,
+ * yypredict, yppredict, delta, savres, ee, tempv* (scratch overwritten in
+ * the step before being read), the IC and root-finding fields (unused
+ * here), the options (identical: the same set-up, checked below). The
+ * Newton solver holds no state across steps (its jcur is false after every
+ * successful solve, as after its initialisation); SPGMR starts every solve
+ * from a zero guess; idaLsPerf's marks are reset at every IDASolve call.
+ * The fields are written after IDAInit of the same problem; IDAInitialSetup
+ * (what IDASolve does at its first call: error weights, linit: SPGMR's
+ * allocation, the nonlinear solver's initialisation) is then called by hand,
+ * because IDASolve only calls it while nst == 0. The restarted run then
+ * takes the same steps, Newton and Krylov iterations as the uninterrupted one.
+ *
+ * Safety: ida_impl.h and ida_ls_impl.h are SUNDIALS' private headers, whose
+ * layout changes between minor versions. The exact path is compiled only
+ * against 6.4 headers and taken only when the library loaded at run time
+ * reports 6.4 too (SUNDIALSGetVersionNumber); the record carries its own
+ * layout version and size. Otherwise -- or when an option the continuation
+ * depends on differs from the checkpoint's -- the restart re-initialises IDA
+ * at the checkpoint (IDAReInit with t_n, y_n, y'_n, order 1, the step IDA
+ * would have tried next as the first), which continues the pull within the
+ * tolerance but not step for step (docs/robustness.md section 6). */
+
+/* The options the continuation depends on: an exact restart needs them equal. */
+typedef struct {
+  PetscReal rtol, atol, max_step, eplifac, tstop;
+  PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
+  PetscBool suppress_alg;
+  char      linsol[16];
+} IDAConfig;
+
+static void ConfigOf(IDAData *d, IDAConfig *c)
+{
+  memset(c, 0, sizeof(*c)); /* padding too: the record's bytes are compared */
+  c->rtol               = d->rtol;
+  c->atol               = d->atol_used;
+  c->max_step           = d->max_step;
+  c->eplifac            = d->eplifac;
+  c->tstop              = d->tstop;
+  c->maxord             = d->maxord;
+  c->maxl               = d->maxl;
+  c->max_nonlin_iters   = d->max_nonlin_iters;
+  c->max_err_test_fails = d->max_err_test_fails;
+  c->max_conv_fails     = d->max_conv_fails;
+  c->suppress_alg       = d->suppress_alg;
+  memcpy(c->linsol, d->linsol, sizeof(c->linsol));
+}
+
+#if SNAP_IDA_EXACT
+
+#define SNAP_IDA_HISTORY_LAYOUT 640101 /* 6.4.1 field set, version 1 of this record */
+
+typedef struct {
+  int       layout, maxcol;
+  IDAConfig cfg;
+  realtype  psi[MXORDP1], alpha[MXORDP1], beta[MXORDP1], sigma[MXORDP1], gamma[MXORDP1];
+  int       kk, kused, knew, phase, ns, tstopset;
+  realtype  hin, h0u, hh, hused, eta, tn, tretlast, tstop;
+  realtype  cj, cjlast, cjold, cjratio, ss, oldnrm, epsNewt, toldel, tolsf;
+  long int  nst, nre, ncfn, netf, nni, nnf, nsetups;
+  long int  nje, npe, nli, nps, ncfl, nreDQ, njtsetup, njtimes;
+} IDAHistory;
+
+/* the library loaded at run time is the one the headers describe */
+static PetscBool RuntimeIs64(void)
+{
+  int  major = 0, minor = 0, patch = 0;
+  char label[64];
+  if (SUNDIALSGetVersionNumber(&major, &minor, &patch, label, (int)sizeof(label))) return PETSC_FALSE;
+  return major == 6 && minor == 4 ? PETSC_TRUE : PETSC_FALSE;
+}
+
+#define HCOPY(dst, src, f) (dst)->f = (src)->ida_##f
+#define HBACK(dst, src, f) (dst)->ida_##f = (src)->f
+#define HFIELDS(OP, a, b)                                                                                                                            \
+  do {                                                                                                                                               \
+    OP(a, b, kk);                                                                                                                                    \
+    OP(a, b, kused);                                                                                                                                 \
+    OP(a, b, knew);                                                                                                                                  \
+    OP(a, b, phase);                                                                                                                                 \
+    OP(a, b, ns);                                                                                                                                    \
+    OP(a, b, tstopset);                                                                                                                              \
+    OP(a, b, hin);                                                                                                                                   \
+    OP(a, b, h0u);                                                                                                                                   \
+    OP(a, b, hh);                                                                                                                                    \
+    OP(a, b, hused);                                                                                                                                 \
+    OP(a, b, eta);                                                                                                                                   \
+    OP(a, b, tn);                                                                                                                                    \
+    OP(a, b, tretlast);                                                                                                                              \
+    OP(a, b, tstop);                                                                                                                                 \
+    OP(a, b, cj);                                                                                                                                    \
+    OP(a, b, cjlast);                                                                                                                                \
+    OP(a, b, cjold);                                                                                                                                 \
+    OP(a, b, cjratio);                                                                                                                               \
+    OP(a, b, ss);                                                                                                                                    \
+    OP(a, b, oldnrm);                                                                                                                                \
+    OP(a, b, epsNewt);                                                                                                                               \
+    OP(a, b, toldel);                                                                                                                                \
+    OP(a, b, tolsf);                                                                                                                                 \
+    OP(a, b, nst);                                                                                                                                   \
+    OP(a, b, nre);                                                                                                                                   \
+    OP(a, b, ncfn);                                                                                                                                  \
+    OP(a, b, netf);                                                                                                                                  \
+    OP(a, b, nni);                                                                                                                                   \
+    OP(a, b, nnf);                                                                                                                                   \
+    OP(a, b, nsetups);                                                                                                                               \
+  } while (0)
+#define LSFIELDS(OP, a, b)                                                                                                                           \
+  do {                                                                                                                                               \
+    OP(a, b, nje);                                                                                                                                   \
+    OP(a, b, npe);                                                                                                                                   \
+    OP(a, b, nli);                                                                                                                                   \
+    OP(a, b, nps);                                                                                                                                   \
+    OP(a, b, ncfl);                                                                                                                                  \
+    OP(a, b, nreDQ);                                                                                                                                 \
+    OP(a, b, njtsetup);                                                                                                                              \
+    OP(a, b, njtimes);                                                                                                                               \
+  } while (0)
+#define LCOPY(dst, src, f) (dst)->f = (src)->f
+
+/* Saves IDA's history, or restores it when the checkpoint's options match
+ * (*exact then PETSC_TRUE). */
+static PetscErrorCode History(SnapIntegrator in, SnapCheckpoint ck, PetscBool *exact)
+{
+  IDAData   *d  = (IDAData *)in->data;
+  IDAMem     im = (IDAMem)d->mem;
+  IDALsMem   lm = (IDALsMem)im->ida_lmem;
+  IDAHistory h;
+  IDAConfig  cfg;
+  const int  maxcol = PetscMax(im->ida_maxord_alloc, 3);
+
+  PetscFunctionBegin;
+  *exact = PETSC_FALSE;
+  PetscCheck(lm, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "IDA checkpoint: no linear solver attached");
+  ConfigOf(d, &cfg);
+  memset(&h, 0, sizeof(h));
+  if (!SnapCheckpointLoading(ck)) {
+    h.layout = SNAP_IDA_HISTORY_LAYOUT;
+    h.maxcol = maxcol;
+    h.cfg    = cfg;
+    for (int j = 0; j < MXORDP1; j++) {
+      h.psi[j]   = im->ida_psi[j];
+      h.alpha[j] = im->ida_alpha[j];
+      h.beta[j]  = im->ida_beta[j];
+      h.sigma[j] = im->ida_sigma[j];
+      h.gamma[j] = im->ida_gamma[j];
+    }
+    HFIELDS(HCOPY, &h, im);
+    LSFIELDS(LCOPY, &h, lm);
+  }
+  PetscCall(SnapCheckpointBytes(ck, "integrator.ida.history", sizeof(h), &h));
+  if (SnapCheckpointLoading(ck)) {
+    if (h.layout != SNAP_IDA_HISTORY_LAYOUT || h.maxcol != maxcol || memcmp(&h.cfg, &cfg, sizeof(cfg))) {
+      PetscCall(
+          PetscInfo(NULL, "IDA restart: the checkpoint's IDA options or layout differ from this run's; re-initialising IDA (not step for step)\n"));
+      PetscFunctionReturn(0);
+    }
+  }
+  for (int j = 0; j <= maxcol; j++) {
+    char name[64];
+    snprintf(name, sizeof(name), "integrator.ida.phi%d", j);
+    PetscCall(SnapCheckpointVec(ck, name, N_VGetVector_Petsc(im->ida_phi[j])));
+  }
+  if (SnapCheckpointLoading(ck)) {
+    for (int j = 0; j < MXORDP1; j++) {
+      im->ida_psi[j]   = h.psi[j];
+      im->ida_alpha[j] = h.alpha[j];
+      im->ida_beta[j]  = h.beta[j];
+      im->ida_sigma[j] = h.sigma[j];
+      im->ida_gamma[j] = h.gamma[j];
+    }
+    HFIELDS(HBACK, im, &h);
+    /* IDASolve's first-call set-up (it skips it now that nst > 0); it zeroes
+     * the linear solver interface's counters, so these come after it */
+    SnapIDACall(IDAInitialSetup(im));
+    im->ida_SetupDone = SUNTRUE;
+    LSFIELDS(LCOPY, lm, &h);
+    *exact = PETSC_TRUE;
+  }
+  PetscFunctionReturn(0);
+}
+#undef HCOPY
+#undef HBACK
+#undef HFIELDS
+#undef LSFIELDS
+#undef LCOPY
+#endif
+
+/* The checkpoint: t_n, y_n, y'_n and the step IDA would try next (enough for
+ * the fallback), whether IDA's history follows, and the history (above). */
 static PetscErrorCode Checkpoint_IDA(SnapIntegrator in, SnapCheckpoint ck)
 {
-  IDAData *d = (IDAData *)in->data;
-  realtype th[2];
+  IDAData  *d = (IDAData *)in->data;
+  realtype  th[2];
+  int       hist  = 0;
+  PetscBool exact = PETSC_FALSE;
 
   PetscFunctionBegin;
   if (!SnapCheckpointLoading(ck)) {
     SnapIDACall(IDAGetCurrentTime(d->mem, &th[0]));
     SnapIDACall(IDAGetCurrentStep(d->mem, &th[1]));
+#if SNAP_IDA_EXACT
+    hist = RuntimeIs64() ? 1 : 0;
+#endif
   }
   PetscCall(SnapCheckpointBytes(ck, "integrator.ida.t_h", sizeof(th), th));
   PetscCall(SnapCheckpointVec(ck, "integrator.ida.y", d->Yv));
   PetscCall(SnapCheckpointVec(ck, "integrator.ida.yp", d->Ypv));
-  if (SnapCheckpointLoading(ck)) {
+  PetscCall(SnapCheckpointBytes(ck, "integrator.ida.has_history", sizeof(hist), &hist));
+#if SNAP_IDA_EXACT
+  if (hist && (!SnapCheckpointLoading(ck) || RuntimeIs64())) PetscCall(History(in, ck, &exact));
+#endif
+  if (SnapCheckpointLoading(ck) && !exact) { /* the fallback: IDA's own counters restart from 0 */
     SnapIDACall(IDAReInit(d->mem, th[0], d->y, d->yp));
     SnapIDACall(IDASetInitStep(d->mem, th[1]));
   }
+  if (SnapCheckpointLoading(ck)) in->counters_restored = exact;
   PetscFunctionReturn(0);
 }
 

@@ -99,10 +99,13 @@ PetscErrorCode SnapIntegratorCheckpoint(SnapIntegrator in, SnapCheckpoint ck)
   PetscCheck(in->ops.checkpoint, PETSC_COMM_WORLD, PETSC_ERR_USER, "-integrator %s cannot be checkpointed (-pull_checkpoint, -pull_restart)",
              in->type);
   if (SnapCheckpointLoading(ck)) {
-    /* the integrator's own counters restart from 0 (IDAReInit), the run's continue */
+    /* an integrator whose own counters restart from 0 (IDAReInit) adds the
+     * run's before the checkpoint; one that restored them (IDA's exact
+     * restart) counts the whole run itself */
     PetscCall(SnapCheckpointBytes(ck, "integrator.stats", sizeof(s), &s));
+    in->counters_restored = PETSC_FALSE;
     PetscCall(in->ops.checkpoint(in, ck));
-    in->stats0 = s;
+    if (!in->counters_restored) in->stats0 = s;
   } else {
     PetscCall(SnapIntegratorGetStats(in, &s));
     PetscCall(SnapCheckpointBytes(ck, "integrator.stats", sizeof(s), &s));

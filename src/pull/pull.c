@@ -47,6 +47,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->checkpoint[0]       = 0;
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
+  p->stop_after          = 0;
   p->step_timing         = PETSC_FALSE;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
@@ -82,6 +83,11 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              p->checkpoint_interval, &p->checkpoint_interval, NULL));
   PetscCall(PetscOptionsString("-pull_restart", "Continue the pull from the checkpoint FILE written by -pull_checkpoint for the same scene", NULL,
                                p->restart, p->restart, sizeof(p->restart), NULL));
+  PetscCall(PetscOptionsInt("-pull_stop_after_steps",
+                            "Stop after this many accepted steps of the pull (counted from its start, also in a restarted run) as on SIGTERM: "
+                            "checkpoint, summary with \"status\": \"interrupted\", exit status 143; needs -pull_checkpoint (tests of "
+                            "restarts at a chosen step); 0: never",
+                            NULL, p->stop_after, &p->stop_after, NULL));
   PetscCall(PetscOptionsBool("-pull_step_timing",
                              "Add the CPU time of the stepping loop to the summary: steps_cpu_s and observe_cpu_s [s], cpu_us_per_step and "
                              "cpu_us_per_later_step (without the first step) [us], observe_share (timings: they change from run to run)",
@@ -100,6 +106,10 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   PetscCheck(p->checkpoint_interval >= 0, comm, PETSC_ERR_USER, "option -pull_checkpoint_interval: value %g is not allowed; must be >= 0 [s]",
              (double)p->checkpoint_interval);
+  PetscCheck(p->stop_after >= 0, comm, PETSC_ERR_USER, "option -pull_stop_after_steps: value %" PetscInt_FMT " is not allowed; must be >= 0",
+             p->stop_after);
+  PetscCheck(!p->stop_after || p->checkpoint[0], comm, PETSC_ERR_USER,
+             "option -pull_stop_after_steps: needs -pull_checkpoint FILE (the stop writes the checkpoint)");
   if (p->checkpoint[0]) PetscCall(SnapCheckWritable("-pull_checkpoint", p->checkpoint));
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
@@ -395,7 +405,7 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
 }
 
 /* Writes the checkpoint: the driver's state, the initial state, the
- * integrator's and every observer's. */
+ * integrator's, the DAE's (its preconditioner) and every observer's. */
 static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[])
 {
   SnapCheckpoint ck;
@@ -417,6 +427,7 @@ static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[
   PetscCall(SnapCheckpointVec(ck, "pull.Y0", c->Y0));
   PetscCall(SnapCheckpointVec(ck, "pull.Yd0", c->Yd0));
   PetscCall(SnapIntegratorCheckpoint(c->in, ck));
+  PetscCall(SnapDAECheckpoint(c->dae, ck));
   PetscCall(SnapObserversCheckpoint(c, ck));
   PetscCall(SnapCheckpointWrite(ck, "-pull_checkpoint", c->pp->checkpoint, fp));
   PetscCall(SnapCheckpointDestroy(&ck));
@@ -497,7 +508,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     PetscCall(SnapCheckpointVec(ckin, "pull.Yd0", Yd0));
   }
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
-  if (ckin) PetscCall(SnapIntegratorCheckpoint(in, ckin)); /* the state at the checkpoint */
+  if (ckin) { /* the state at the checkpoint: the integrator's, and the DAE's preconditioner */
+    PetscCall(SnapIntegratorCheckpoint(in, ckin));
+    PetscCall(SnapDAECheckpoint(dae, ckin));
+  }
 
   /* 3. the observers */
   PetscCall(PetscMemzero(c, sizeof(*c)));
@@ -614,6 +628,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       int            mine[2], all[2];
       if (pp.checkpoint[0]) PetscCall(PetscTime(&now));
       mine[0] = SnapOutputPendingSignal();
+      if (!mine[0] && pp.stop_after && c->n == pp.stop_after) mine[0] = SIGTERM; /* -pull_stop_after_steps: as if SIGTERM had come in this step */
       mine[1] = pp.checkpoint[0] && now - tck >= pp.checkpoint_interval;
       PetscCallMPI(MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
       sig = all[0];
