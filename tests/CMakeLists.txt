@@ -144,7 +144,8 @@ snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integra
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
 snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
 snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lean_vec true = false: every summary value and CSV row identical
-snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd 1e-10, measured identical; ida 2e-4, measured 1.8e-5); other scene refused
+snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd and ida 1e-10, steps and rows equal, measured identical); other scene refused
+snapoff_integration_test(pull_restart_ida pull_restart_ida.sh LABELS pull NP 2 TIMEOUT 600)  # issue 13 item 3: IDA restart step for step (-pull_stop_after_steps k): R0 = 1 at 2 points, R0 = 8 nystrom and woodbury, twice, 2 ranks: summary 1e-10 (measured identical), counts and rows equal
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)

@@ -8,11 +8,12 @@
 #     relative in every number but the timings (measured: identical), and its
 #     CSV rows equal the uninterrupted ones (measured: identical);
 #  2. SIGINT: exit 130, "interrupted_by": "SIGINT";
-#  3. -integrator ida: a restart re-initialises IDA at the checkpoint (its
-#     history is not reachable), so the steps after it differ: Fp, W, E_diss,
-#     t_sep agree with the uninterrupted run within 2e-4 relative (measured
-#     <= 1.8e-5, of the order of IDA's own error at rtol 1e-6), and the rows
-#     written before the checkpoint are those of the uninterrupted run;
+#  3. -integrator ida: the checkpoint holds IDA's history and the DAE's
+#     preconditioner state, so the restart continues step for step: every
+#     number of the summary but the timings within 1e-10 relative of the
+#     uninterrupted run's (measured: identical), the same steps, Newton and
+#     Krylov iterations, and the same CSV rows (tests/integration/
+#     pull_restart_ida.sh restarts at chosen steps, other scenes, 2 ranks);
 #  4. a checkpoint of another scene (-vp 0.2) is refused with one line naming
 #     -pull_restart, before anything is written (earlier files unchanged).
 # Usage: pull_checkpoint.sh SNAPOFF_BINARY SOURCE_DIR
@@ -97,11 +98,22 @@ ra, rb = rows("g_full.csv"), rows("g_rs.csv")
 same = len(ra) == len(rb) and all(abs(float(x) - float(y)) <= 1e-10 * max(abs(float(x)), 1e-300) for p, q in zip(ra[1:], rb[1:]) for x, y in zip(p, q))
 check(ra[0] == rb[0] and same, f"gfmd restart: the {len(rb) - 1} CSV rows equal the uninterrupted run's ({len(ra) - 1})")
 check(b["steps"] == a["steps"], f"gfmd restart: {b['steps']} steps in all, as uninterrupted ({a['steps']})")
-# 3. ida: the same pull to within IDA's own error
+# 3. ida: the same pull, step for step
 a, b = json.load(open("i_full.json")), json.load(open("i_rs.json"))
 for k in ("Fp", "W", "E_diss", "t_sep"):
     r = abs(a[k] - b[k]) / abs(a[k])
-    check(r <= 2e-4, f"ida restart: {k} = {b[k]:.10g}, uninterrupted {a[k]:.10g} (rel {r:.1e} <= 2e-4)")
+    check(r <= 1e-10, f"ida restart: {k} = {b[k]:.10g}, uninterrupted {a[k]:.10g} (rel {r:.1e} <= 1e-10)")
+worst, wk = 0.0, None
+for k in a:
+    if k in timing or k not in b or not isinstance(a[k], (int, float)) or isinstance(a[k], bool):
+        continue
+    r = abs(a[k] - b[k]) / max(abs(a[k]), 1e-300) if a[k] != b[k] else 0.0
+    if r > worst:
+        worst, wk = r, k
+check(worst <= 1e-10, f"ida restart: every number within 1e-10 relative (largest difference {worst:.2e} in {wk})")
+for k in ("steps", "newton_iters", "krylov_iters", "pc_setups"):
+    check(a[k] == b[k], f"ida restart: {k} = {b[k]}, uninterrupted {a[k]}")
+check(rows("i_rs.csv") == rows("i_full.csv"), f"ida restart: the {len(rows('i_rs.csv')) - 1} CSV rows equal the uninterrupted run's")
 ri, rf = rows("i_int.csv"), rows("i_full.csv")
 rr = rows("i_rs.csv")
 n = len(ri) - 1
