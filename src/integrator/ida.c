@@ -311,6 +311,7 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
  * would have tried next as the first), which continues the pull within the
  * tolerance but not step for step (docs/robustness.md section 6). */
 
+#if SNAP_IDA_EXACT
 /* The options the continuation depends on: an exact restart needs them equal. */
 typedef struct {
   PetscReal rtol, atol, max_step, eplifac, tstop;
@@ -335,8 +336,6 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   c->suppress_alg       = d->suppress_alg;
   memcpy(c->linsol, d->linsol, sizeof(c->linsol));
 }
-
-#if SNAP_IDA_EXACT
 
 #define SNAP_IDA_HISTORY_LAYOUT 640101 /* 6.4.1 field set, version 1 of this record */
 
