@@ -121,6 +121,7 @@ PetscErrorCode SnapDAECreate(SnapModel m, PetscReal z0, PetscReal vp, PetscReal 
   PetscCall(PetscMalloc2(nm, &d->kmult, nm, &d->amult));
   d->kmult[0] = 0.0;
   for (PetscInt k = 1; k < nm; k++) d->kmult[k] = 0.5 * q[k];
+  for (PetscInt k = 0; k < nm; k++) d->amult[k] = 0.0; /* set by the first preconditioner set-up; defined bytes for a checkpoint before it */
   PetscCall(SnapContactCreate(m, NULL, &d->ct));
   *out = d;
   PetscFunctionReturn(0);
