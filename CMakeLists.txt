@@ -38,6 +38,12 @@ pkg_check_modules(FFTW QUIET IMPORTED_TARGET fftw3)
 if(NOT FFTW_FOUND)
   message(FATAL_ERROR "FFTW3 not found: install the Debian package 'libfftw3-dev' (or run scripts/install-deps.sh)")
 endif()
+# PETSc's HDF5 viewer header (petscviewerhdf5.h, the hdf5 snapshots) includes
+# hdf5.h of the MPI build of HDF5 that Debian's PETSc is linked with
+pkg_search_module(HDF5 QUIET IMPORTED_TARGET hdf5-openmpi hdf5-mpi)
+if(NOT HDF5_FOUND)
+  message(FATAL_ERROR "HDF5 (MPI build) not found: install the Debian package 'libhdf5-mpi-dev' (pulled in by 'petsc-dev', or run scripts/install-deps.sh)")
+endif()
 find_package(MPI QUIET COMPONENTS C)
 if(NOT MPI_C_FOUND)
   message(FATAL_ERROR "MPI (C) not found: install the Debian package 'libopenmpi-dev' (pulled in by 'petsc-dev')")
@@ -84,7 +90,7 @@ add_library(snapoffcore STATIC ${SNAPOFF_LIB_SOURCES})
 target_include_directories(snapoffcore PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
                            ${SUNDIALS_INCLUDE_DIR})
 target_compile_options(snapoffcore PRIVATE ${SNAPOFF_WARN})
-target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
+target_link_libraries(snapoffcore PUBLIC PkgConfig::PETSC PkgConfig::FFTW PkgConfig::HDF5 ${SUNDIALS_LIBS} MPI::MPI_C ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
 
 add_executable(snapoff src/main.c)
 target_compile_options(snapoff PRIVATE ${SNAPOFF_WARN})

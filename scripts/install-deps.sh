@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages snapoff needs to build and test (see
 # CMakeLists.txt): a C toolchain, CMake, PETSc 3.18 (which brings OpenMPI),
-# SUNDIALS 6.4, FFTW 3.3 (serial and MPI), and python3 for the test scripts.
+# SUNDIALS 6.4, FFTW 3.3 (serial and MPI), the MPI build of HDF5 (the headers
+# of PETSc's HDF5 viewer; petsc-dev depends on it), and python3 for the test
+# scripts.
 # Idempotent: when every package is installed it prints nothing and does not
 # touch apt. Otherwise it runs apt-get update and installs the missing ones
 # (needs root, or sudo when available).
@@ -16,7 +18,7 @@ set -euo pipefail
 # but its FMA kernels round PETSc's VecAXPY differently from snapoff's own
 # loops, which breaks the bit-for-bit checks of pull_lean_vec (and the
 # reproducibility guarantees rest on the reference BLAS's plain loops).
-PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3)
+PACKAGES=(pkg-config cmake make gcc libc6-dev git petsc-dev libhdf5-mpi-dev libsundials-dev libfftw3-dev libfftw3-mpi-dev python3)
 for arg in "$@"; do
   case $arg in
     --figures) PACKAGES+=(gnuplot-nox) ;;

@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <unistd.h>
+#include <fcntl.h>
 
 static char SnapCmdLine[8192] = "";
 
@@ -241,6 +242,103 @@ PetscErrorCode SnapFileWriteAtomic(const char option[], const char path[], const
   PetscCall(SnapFileOpen(option, path, &f));
   if (n && fwrite(data, 1, n, f.fp) != n) PetscCall(SnapFileFail(&f, "writing", errno ? errno : EIO));
   PetscCall(SnapFileCommit(&f));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------- reserved temporaries */
+
+PetscErrorCode SnapTmpReserve(MPI_Comm comm, const char path[], char tmp[], size_t len)
+{
+  PetscMPIInt rank;
+  int         pid = (int)getpid();
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  /* rank 0's id on every rank: the ranks of one run write one file */
+  PetscCallMPI(MPI_Bcast(&pid, 1, MPI_INT, 0, comm));
+  PetscCheck((size_t)snprintf(tmp, len, "%s.tmp%d", path, pid) < len, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "path '%s' is too long", path);
+  if (rank == 0) PetscCall(SnapOutputRegisterTmp(tmp));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TmpWrite(const char option[], const char tmp[], const void *data, size_t n)
+{
+  struct _p_SnapFile f;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(&f, sizeof(f)));
+  PetscCall(PetscStrncpy(f.option, option, sizeof(f.option)));
+  PetscCall(PetscStrncpy(f.path, tmp, sizeof(f.path)));
+  PetscCall(PetscStrncpy(f.tmp, tmp, sizeof(f.tmp)));
+  f.fp = fopen(tmp, "w");
+  PetscCheck(f.fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "option %s: cannot create '%s' (%s)", option, tmp, strerror(errno));
+  if (n && fwrite(data, 1, n, f.fp) != n) PetscCall(SnapFileFail(&f, "writing", errno ? errno : EIO));
+  PetscCall(SnapFileFlush(&f));
+  if (fsync(fileno(f.fp)) != 0) PetscCall(SnapFileFail(&f, "syncing", errno));
+  if (fclose(f.fp) != 0) {
+    f.fp = NULL;
+    PetscCall(SnapFileFail(&f, "closing", errno));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Rank 0's part of SnapTmpPublish: sync (a crash after the rename must not
+ * leave an empty path) and rename; on a failure the temporary is removed. */
+static PetscErrorCode TmpPublish(const char option[], const char tmp[], const char path[])
+{
+  int fd, err = 0;
+
+  PetscFunctionBegin;
+  fd = open(tmp, O_RDONLY);
+  if (fd < 0 || fsync(fd) != 0) err = errno ? errno : EIO;
+  if (fd >= 0) (void)close(fd);
+  if (!err && rename(tmp, path) != 0) err = errno;
+  if (err) {
+    (void)unlink(tmp);
+    SnapOutputUnregisterTmp(tmp);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "option %s: cannot sync and rename '%s' to '%s' (%s); the earlier file, if any, is left unchanged",
+            option, tmp, path, strerror(err));
+  }
+  SnapOutputUnregisterTmp(tmp);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SnapOutputAgree(MPI_Comm comm, PetscErrorCode ierr);
+
+PetscErrorCode SnapTmpWrite(MPI_Comm comm, const char option[], const char tmp[], const void *data, size_t n)
+{
+  PetscMPIInt    rank;
+  PetscErrorCode ierr = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) ierr = TmpWrite(option, tmp, data, n);
+  PetscCall(SnapOutputAgree(comm, ierr));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapTmpPublish(MPI_Comm comm, const char option[], const char tmp[], const char path[])
+{
+  PetscMPIInt    rank;
+  PetscErrorCode ierr = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) ierr = TmpPublish(option, tmp, path);
+  PetscCall(SnapOutputAgree(comm, ierr));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapTmpDiscard(MPI_Comm comm, const char tmp[])
+{
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    (void)unlink(tmp); /* nothing to report: it may never have been created */
+    SnapOutputUnregisterTmp(tmp);
+  }
   PetscFunctionReturn(0);
 }
 

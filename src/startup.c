@@ -16,6 +16,11 @@ int SnapStartupEnvironment(void)
        * 500 with other snapoff processes running; docs/robustness.md
        * section 8); a single rank needs no shared-memory backing files */
       {"OMPI_MCA_orte_create_session_dirs", "0"},
+      /* and so no shared-file-pointer backing file either: OMPIO's sm
+       * component would look for one in the missing session folder at every
+       * MPI-IO file open (the hdf5 snapshots) and say so on stderr; the other
+       * components serve (HDF5 uses no shared file pointers) */
+      {"OMPI_MCA_sharedfp", "^sm"},
   };
   int n = 0;
 

@@ -162,3 +162,9 @@ snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 360
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %
 snapoff_integration_test(extremes extremes.sh LABELS long NP 2 TIMEOUT 3600)  # E1/E0 1e4, vp 1e-4/100, rtol 1e-2/1e-10: implicit separate, explicit separate or stop with the stability message
 snapoff_integration_test(regression_tol_reference regression_tol.sh LABELS pull long TIMEOUT 1800 ARGS ida reference)  # re-runs the stored reference (IDA 1e-12) and its TSBDF5 check to 1e-8
+
+# --- issue 14 item 4: HDF5 snapshots (-pull_snapshots_format hdf5) and their XDMF index
+# snapoff_h5check: reads them back with PetscViewerHDF5 + VecLoad (tests/tools/snapoff_h5check.c)
+add_executable(snapoff_h5check ${CMAKE_CURRENT_SOURCE_DIR}/tools/snapoff_h5check.c)
+target_compile_options(snapoff_h5check PRIVATE ${SNAPOFF_WARN})
+target_link_libraries(snapoff_h5check PRIVATE snapoffcore)

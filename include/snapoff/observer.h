@@ -106,8 +106,9 @@ struct _p_SnapObsCtx {
   PetscReal Fmax;
   Vec       Ymax, Yrup;
   PetscReal t_Ymax, t_Yrup;
-  PetscReal wall_start;  /* wall clock at the start of the pull [s] */
-  PetscBool interrupted; /* stopped by a signal: the finish calls write no new files (snapshots) */
+  PetscInt  n_Ymax, n_Yrup; /* the accepted step they lie in (0: the initial state) */
+  PetscReal wall_start;     /* wall clock at the start of the pull [s] */
+  PetscBool interrupted;    /* stopped by a signal: the finish calls write no new files (snapshots) */
   /* loaded state and scratch (pull) */
   Vec        Y, Yd, Y0, Yd0, u, ud, gd, V;
   PetscReal *gfull, *gdfull;
@@ -159,6 +160,6 @@ PetscErrorCode SnapObserverCreate_Rupture(SnapObserver);    /* event: final rupt
 PetscErrorCode SnapObserverCreate_Separation(SnapObserver); /* event: complete separation; gmin */
 PetscErrorCode SnapObserverCreate_Steps(SnapObserver);      /* step size and order (pull); Newton count (static) */
 PetscErrorCode SnapObserverCreate_Energy(SnapObserver);     /* energies, dissipation, balance */
-PetscErrorCode SnapObserverCreate_Snapshots(SnapObserver);  /* field snapshots at t = 0, F max, rupture */
+PetscErrorCode SnapObserverCreate_Snapshots(SnapObserver);  /* field snapshots at t = 0, F max, rupture, every N steps */
 PetscErrorCode SnapObserverCreate_Progress(SnapObserver);   /* progress lines on stderr */
 PetscErrorCode SnapObserverCreate_Rows(SnapObserver);       /* the CSV rows */

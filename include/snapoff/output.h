@@ -46,6 +46,22 @@ PetscErrorCode SnapSummaryDestroy(SnapSummary *s);
  * sync and rename as the CSV); called on one rank. */
 PetscErrorCode SnapFileWriteAtomic(const char option[], const char path[], const void *data, size_t n);
 
+/* Files written by another library (the HDF5 snapshots, written by every
+ * rank of comm) or published together (an HDF5 file and its XDMF index):
+ * the same temporary name PATH.tmpPID (rank 0's process id, on every rank),
+ * registered on rank 0 so that a failed or killed run removes it.
+ *   SnapTmpReserve  the temporary name of path (collective);
+ *   SnapTmpWrite    rank 0 writes data to it (every write, the sync and the
+ *                   close checked; the temporary removed on a failure), without
+ *                   renaming; an error on rank 0 stops every rank (collective);
+ *   SnapTmpPublish  rank 0 syncs the (closed) temporary and renames it onto
+ *                   path; an error on rank 0 stops every rank (collective);
+ *   SnapTmpDiscard  rank 0 removes the temporary; path is untouched (collective). */
+PetscErrorCode SnapTmpReserve(MPI_Comm comm, const char path[], char tmp[], size_t len);
+PetscErrorCode SnapTmpWrite(MPI_Comm comm, const char option[], const char tmp[], const void *data, size_t n);
+PetscErrorCode SnapTmpPublish(MPI_Comm comm, const char option[], const char tmp[], const char path[]);
+PetscErrorCode SnapTmpDiscard(MPI_Comm comm, const char tmp[]);
+
 /* The full command line, as given (set once by main). */
 void        SnapSetCommandLine(int argc, char **argv);
 const char *SnapCommandLine(void);

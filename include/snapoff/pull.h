@@ -5,6 +5,8 @@
  * force-free static state until complete separation. */
 #include <snapoff/scene.h>
 
+#define SNAP_SNAPSHOT_MAXFORMATS 4 /* snapshot formats of one run */
+
 typedef struct {
   PetscReal eta;       /* snap-off regularisation: surface dashpot [stress*time/length]; < 0: automatic */
   PetscReal output_dd; /* CSV row interval in pulled distance [length]; 0: every accepted step */
@@ -12,8 +14,11 @@ typedef struct {
   PetscInt  max_steps; /* accepted steps at most */
   PetscReal progress;  /* seconds between progress lines on stderr; 0: none */
   char      integrator[SNAP_NAME_LEN];
-  PetscBool energy;                         /* energies and their balance in the CSV and summary */
-  char      snapshots[PETSC_MAX_PATH_LEN];  /* prefix of the snapshot CSV files; "" for none */
+  PetscBool energy;                                         /* energies and their balance in the CSV and summary */
+  char      snapshots[PETSC_MAX_PATH_LEN];                  /* prefix of the snapshot files; "" for none */
+  char      snapshot_formats[SNAP_SNAPSHOT_MAXFORMATS][64]; /* their formats (registered snapshot writers, include/snapoff/snapshot.h) */
+  PetscInt  nsnapshot_formats;
+  PetscInt  snapshot_every;                 /* a snapshot every this many accepted steps (writers that hold a series); 0: none */
   char      checkpoint[PETSC_MAX_PATH_LEN]; /* checkpoint file; "" for none */
   PetscReal checkpoint_interval;            /* wall seconds between checkpoints [s] */
   char      restart[PETSC_MAX_PATH_LEN];    /* checkpoint to continue from; "" for none */

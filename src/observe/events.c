@@ -44,6 +44,7 @@ static PetscErrorCode MaxCandidate(SnapObsCtx ctx, FMaxData *d, SnapObsPoint *p,
     PetscCall(SnapObsLoad(ctx, p));
     PetscCall(VecCopy(ctx->Y, ctx->Ymax));
     ctx->t_Ymax = p->t;
+    ctx->n_Ymax = ctx->n;
   }
   PetscFunctionReturn(0);
 }
@@ -140,6 +141,7 @@ static PetscErrorCode Checkpoint_FMax(SnapObserver o, SnapObsCtx ctx, SnapCheckp
   if (ctx->Ymax) {
     PetscCall(SnapCheckpointVec(ck, "observer.fmax.Y", ctx->Ymax));
     PetscCall(SnapCheckpointBytes(ck, "observer.fmax.t", sizeof(PetscReal), &ctx->t_Ymax));
+    PetscCall(SnapCheckpointBytes(ck, "observer.fmax.step", sizeof(PetscInt), &ctx->n_Ymax));
   }
   PetscFunctionReturn(0);
 }
@@ -188,6 +190,7 @@ static PetscErrorCode Point_Rupture(SnapObserver o, SnapObsCtx ctx, SnapObsPoint
     PetscCall(SnapObsLoad(ctx, p));
     PetscCall(VecCopy(ctx->Y, ctx->Yrup));
     ctx->t_Yrup = p->t;
+    ctx->n_Yrup = ctx->n;
   }
   PetscFunctionReturn(0);
 }
@@ -220,6 +223,7 @@ static PetscErrorCode Checkpoint_Rupture(SnapObserver o, SnapObsCtx ctx, SnapChe
   if (ctx->Yrup) {
     PetscCall(SnapCheckpointVec(ck, "observer.rupture.Y", ctx->Yrup));
     PetscCall(SnapCheckpointBytes(ck, "observer.rupture.t", sizeof(PetscReal), &ctx->t_Yrup));
+    PetscCall(SnapCheckpointBytes(ck, "observer.rupture.step", sizeof(PetscInt), &ctx->n_Yrup));
   }
   PetscFunctionReturn(0);
 }

@@ -23,6 +23,7 @@
 #include <snapoff/static.h>
 #include <snapoff/integrator.h>
 #include <snapoff/observer.h>
+#include <snapoff/snapshot.h>
 #include <snapoff/checkpoint.h>
 #include <snapoff/output.h>
 #include <snapoff/version.h>
@@ -32,18 +33,59 @@
 #include <signal.h>
 #include <time.h>
 
+/* -pull_snapshots, -pull_snapshots_format, -pull_snapshot_every: known
+ * formats, each once; a series only with a writer that holds one; every
+ * file's folder writable; the format's own refusals. */
+static PetscErrorCode CheckSnapshotOptions(MPI_Comm comm, const SnapPullParams *p)
+{
+  PetscBool series = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscCheck(p->snapshot_every >= 0, comm, PETSC_ERR_USER,
+             "option -pull_snapshot_every: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = none)", p->snapshot_every);
+  for (PetscInt k = 0; k < p->nsnapshot_formats; k++) {
+    SnapSnapshotWriter w;
+    PetscCall(SnapSnapshotWriterCreate("-pull_snapshots_format", p->snapshot_formats[k], p->snapshots, &w));
+    for (PetscInt j = 0; j < k; j++) {
+      PetscBool same;
+      PetscCall(PetscStrcmp(p->snapshot_formats[j], p->snapshot_formats[k], &same));
+      PetscCheck(!same, comm, PETSC_ERR_USER, "option -pull_snapshots_format: format '%s' is given twice", p->snapshot_formats[k]);
+    }
+    if (w->series) series = PETSC_TRUE;
+    if (p->snapshots[0]) {
+      for (PetscInt i = 0; i < SNAP_SNAPSHOT_MAXPATHS; i++) {
+        char path[PETSC_MAX_PATH_LEN + 16];
+        PetscCall(w->ops.path(p->snapshots, i, path, sizeof(path)));
+        if (path[0]) PetscCall(SnapCheckWritable("-pull_snapshots", path));
+      }
+      if (w->ops.check) PetscCall(w->ops.check(comm, p->snapshots));
+    }
+    PetscCall(SnapSnapshotWriterDestroy(&w));
+  }
+  if (p->snapshot_every > 0) {
+    PetscCheck(p->snapshots[0], comm, PETSC_ERR_USER, "option -pull_snapshot_every: needs -pull_snapshots PREFIX (and -pull_snapshots_format hdf5)");
+    PetscCheck(series, comm, PETSC_ERR_USER,
+               "option -pull_snapshot_every: none of the -pull_snapshots_format formats holds a series of snapshots; add hdf5 (e.g. "
+               "-pull_snapshots_format csv,hdf5)");
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
 {
   char types[256];
 
   PetscFunctionBegin;
-  p->eta                 = -1;
-  p->output_dd           = 0;
-  p->dmax                = 0;
-  p->max_steps           = 1000000;
-  p->progress            = 5;
-  p->energy              = PETSC_TRUE;
-  p->snapshots[0]        = 0;
+  p->eta               = -1;
+  p->output_dd         = 0;
+  p->dmax              = 0;
+  p->max_steps         = 1000000;
+  p->progress          = 5;
+  p->energy            = PETSC_TRUE;
+  p->snapshots[0]      = 0;
+  p->nsnapshot_formats = 1;
+  p->snapshot_every    = 0;
+  PetscCall(PetscStrncpy(p->snapshot_formats[0], "csv", sizeof(p->snapshot_formats[0])));
   p->checkpoint[0]       = 0;
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
@@ -74,6 +116,30 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                                "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
                                "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
+  {
+    char     *fmt[SNAP_SNAPSHOT_MAXFORMATS], help[1024], types[256];
+    PetscInt  nf = SNAP_SNAPSHOT_MAXFORMATS;
+    PetscBool set;
+    PetscCall(SnapSnapshotWriterTypes(types, sizeof(types)));
+    snprintf(help, sizeof(help),
+             "Formats of the -pull_snapshots files, a comma-separated list (%s): csv = PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv (the line; "
+             "2-D: the cut y = 0); hdf5 = PREFIX.h5, every field on the whole interface, written in parallel, and its XDMF index PREFIX.xmf "
+             "(ParaView)",
+             types);
+    PetscCall(PetscOptionsStringArray("-pull_snapshots_format", help, NULL, fmt, &nf, &set));
+    if (set) {
+      PetscCheck(nf > 0, comm, PETSC_ERR_USER, "option -pull_snapshots_format: give one or more of %s", types);
+      p->nsnapshot_formats = 0;
+      for (PetscInt k = 0; k < nf; k++) {
+        PetscCall(PetscStrncpy(p->snapshot_formats[p->nsnapshot_formats++], fmt[k], sizeof(p->snapshot_formats[0])));
+        PetscCall(PetscFree(fmt[k]));
+      }
+    }
+  }
+  PetscCall(PetscOptionsInt("-pull_snapshot_every",
+                            "With -pull_snapshots and a format that holds a series (hdf5): also a snapshot at the end of every N-th accepted time "
+                            "step [accepted steps]; 0: none",
+                            NULL, p->snapshot_every, &p->snapshot_every, NULL));
   PetscCall(PetscOptionsString("-pull_checkpoint",
                                "Checkpoint FILE: the state after an accepted step and every observer's accumulators, written atomically every "
                                "-pull_checkpoint_interval seconds and on SIGTERM/SIGINT (continue with -pull_restart FILE)",
@@ -101,16 +167,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->checkpoint_interval >= 0, comm, PETSC_ERR_USER, "option -pull_checkpoint_interval: value %g is not allowed; must be >= 0 [s]",
              (double)p->checkpoint_interval);
   if (p->checkpoint[0]) PetscCall(SnapCheckWritable("-pull_checkpoint", p->checkpoint));
-  if (p->snapshots[0]) {
-    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
-    for (PetscInt k = 0; k < 3; k++) {
-      char path[PETSC_MAX_PATH_LEN + 16];
-      PetscCheck(strlen(p->snapshots) + strlen(suffix[k]) < sizeof(path), comm, PETSC_ERR_USER, "option -pull_snapshots: value '%s' is too long",
-                 p->snapshots);
-      snprintf(path, sizeof(path), "%s%s", p->snapshots, suffix[k]);
-      PetscCall(SnapCheckWritable("-pull_snapshots", path));
-    }
-  }
+  PetscCall(CheckSnapshotOptions(comm, p));
   PetscFunctionReturn(0);
 }
 
@@ -146,15 +203,23 @@ static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParam
                m->rheo->time_option, (double)m->rheo->time_value[i], (double)tr, i + 1, (double)tl);
   }
   {
-    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
-    char               snap[3][PETSC_MAX_PATH_LEN + 16];
-    const char *opts[7]  = {"-summary", "-output", "-static_state", "-pull_checkpoint", "-pull_snapshots", "-pull_snapshots", "-pull_snapshots"};
-    const char *paths[7] = {scene->summary, scene->output, sp->state, pp->checkpoint, "", "", ""};
-    for (PetscInt k = 0; k < 3 && pp->snapshots[0]; k++) {
-      snprintf(snap[k], sizeof(snap[k]), "%s%s", pp->snapshots, suffix[k]);
-      paths[4 + k] = snap[k];
+    enum { NMAX = 4 + SNAP_SNAPSHOT_MAXFORMATS * SNAP_SNAPSHOT_MAXPATHS };
+    char        snap[SNAP_SNAPSHOT_MAXFORMATS * SNAP_SNAPSHOT_MAXPATHS][PETSC_MAX_PATH_LEN + 16];
+    const char *opts[NMAX]  = {"-summary", "-output", "-static_state", "-pull_checkpoint"};
+    const char *paths[NMAX] = {scene->summary, scene->output, sp->state, pp->checkpoint};
+    PetscInt    n = 4, ns = 0;
+    for (PetscInt k = 0; k < pp->nsnapshot_formats && pp->snapshots[0]; k++) {
+      SnapSnapshotWriter w;
+      PetscCall(SnapSnapshotWriterCreate("-pull_snapshots_format", pp->snapshot_formats[k], pp->snapshots, &w));
+      for (PetscInt i = 0; i < SNAP_SNAPSHOT_MAXPATHS; i++) {
+        PetscCall(w->ops.path(pp->snapshots, i, snap[ns], sizeof(snap[ns])));
+        if (!snap[ns][0]) continue;
+        opts[n]    = "-pull_snapshots";
+        paths[n++] = snap[ns++];
+      }
+      PetscCall(SnapSnapshotWriterDestroy(&w));
     }
-    PetscCall(SnapCheckDistinctOutputs(7, opts, paths));
+    PetscCall(SnapCheckDistinctOutputs(n, opts, paths));
     if (pp->restart[0]) { /* the restart file may be the checkpoint file (continued), not another output */
       const char *ro[4] = {"-summary", "-output", "-static_state", "-pull_restart"}, *rp[4] = {scene->summary, scene->output, sp->state, pp->restart};
       PetscCall(SnapCheckDistinctOutputs(4, ro, rp));
