@@ -16,11 +16,11 @@ int SnapStartupEnvironment(void)
        * 500 with other snapoff processes running; docs/robustness.md
        * section 8); a single rank needs no shared-memory backing files */
       {"OMPI_MCA_orte_create_session_dirs", "0"},
-      /* and so no shared-file-pointer backing file either: OMPIO's sm
-       * component would look for one in the missing session folder at every
-       * MPI-IO file open (the hdf5 snapshots) and say so on stderr; the other
-       * components serve (HDF5 uses no shared file pointers) */
-      {"OMPI_MCA_sharedfp", "^sm"},
+      /* MPI-IO (the hdf5 snapshots) through ROMIO: OMPIO's shared-file-
+       * pointer components need that session folder (sm, which then says so
+       * on stderr) or create lock or data files beside the file (lockedfile,
+       * individual) that a killed run leaves behind; ROMIO creates none */
+      {"OMPI_MCA_io", "romio321"},
   };
   int n = 0;
 

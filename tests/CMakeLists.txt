@@ -168,3 +168,5 @@ snapoff_integration_test(regression_tol_reference regression_tol.sh LABELS pull 
 add_executable(snapoff_h5check ${CMAKE_CURRENT_SOURCE_DIR}/tools/snapoff_h5check.c)
 target_compile_options(snapoff_h5check PRIVATE ${SNAPOFF_WARN})
 target_link_libraries(snapoff_h5check PRIVATE snapoffcore)
+# round trip: snap.h5 read back on 1 and 2 ranks = the CSV snapshots, the -output rows, the summary; snap.xmf well-formed with existing datasets; written on 2 ranks = 1; atomic (refusals, SIGTERM)
+snapoff_integration_test(pull_hdf5 pull_hdf5.sh LABELS pull mpi NP 2 TIMEOUT 600 ARGS $<TARGET_FILE:snapoff_h5check>)

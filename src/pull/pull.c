@@ -113,8 +113,9 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                        "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
                        NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots",
-                               "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
-                               "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
+                               "Write the fields at t = 0, at the force maximum and at final rupture (and every -pull_snapshot_every steps) to files "
+                               "named PREFIX...: with -pull_snapshots_format csv (the default) x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve "
+                               "to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv; with hdf5 PREFIX.h5 and PREFIX.xmf",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
   {
     char     *fmt[SNAP_SNAPSHOT_MAXFORMATS], help[1024], types[256];
@@ -122,9 +123,10 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
     PetscBool set;
     PetscCall(SnapSnapshotWriterTypes(types, sizeof(types)));
     snprintf(help, sizeof(help),
-             "Formats of the -pull_snapshots files, a comma-separated list (%s): csv = PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv (the line; "
-             "2-D: the cut y = 0); hdf5 = PREFIX.h5, every field on the whole interface, written in parallel, and its XDMF index PREFIX.xmf "
-             "(ParaView)",
+             "Formats of the -pull_snapshots files, a comma-separated list of %s (default csv): csv = PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv "
+             "(the line; "
+             "2-D: the cut y = 0); hdf5 = PREFIX.h5, u, g, V'(g) and the internal variables on the whole interface, written in parallel, "
+             "and its XDMF index PREFIX.xmf (ParaView)",
              types);
     PetscCall(PetscOptionsStringArray("-pull_snapshots_format", help, NULL, fmt, &nf, &set));
     if (set) {
