@@ -5,6 +5,7 @@ A few hundred seeded random cases, each a command line and often an options file
 random option sets: values that are finite and in range, or inf, nan, negative, zero, huge,
 tiny, out of double range, empty, lists with empty entries, words; misspelled option names;
 bad paths (folders, missing folders, /proc, /dev/full, a trailing '/', the same file twice);
+snapshot formats (csv, hdf5, unknown, repeated) and series (-pull_snapshot_every);
 bad state files (cut in half, a NaN, junk, a folder); options files that include themselves
 or each other, nest too deep, are folders, hold lines without a dash, binary junk, CRLF
 line ends or very long lines. The scenes are tiny (N = 128 or 256 points: a pull takes
@@ -60,6 +61,9 @@ PATHS = ["pre.csv", "pre.json", "adir", "adir/", "nodir/x.json", "new.json/", "/
 STATES = ["good.bin", "half.bin", "nan.bin", "junk.bin", "empty.bin", "adir", "new.bin", "nodir/s.bin"]
 
 
+FORMAT_RNG = random.Random(0)  # reseeded from the seed in main()
+
+
 def misspell(rng, name):
     s = list(name[1:])
     k = rng.randrange(4)
@@ -103,6 +107,13 @@ def option_pairs(rng, n, clean=False):
             pairs.append(("-static_state", rng.choice(STATES)))
         elif r < 0.26:
             pairs.append(("-pull_snapshots", rng.choice(["snap", "adir/", "nodir/s", "pre"])))
+            # the formats (docs/observers.md): known, unknown, repeated; a series with and without hdf5.
+            # Drawn from a generator of their own, so the cases of a seed are those before, plus these.
+            f = FORMAT_RNG
+            if f.random() < 0.5:
+                pairs.append(("-pull_snapshots_format", f.choice(["csv", "hdf5", "csv,hdf5", "hdf5,csv", "vtk", "hdf5,hdf5", ""])))
+            if f.random() < 0.3:
+                pairs.append(("-pull_snapshot_every", f.choice(["0", "3", "-1", "inf"])))
         else:
             opt = rng.choice(sorted(GOOD))
             v = value(rng, opt)
@@ -272,6 +283,7 @@ def main():
     try:
         setup_shared(exe, os.path.join(root, "shared"))
         rng = random.Random(a.seed)
+        FORMAT_RNG.seed(a.seed + 1)
         cases = [make_case(rng, i) for i in range(a.n)]
         with cf.ThreadPoolExecutor(max_workers=a.j) as pool:
             res = list(pool.map(lambda ic: run_case(exe, os.path.join(root, "shared"), root, ic[0], *ic[1]), enumerate(cases)))
