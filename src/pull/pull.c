@@ -118,19 +118,19 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                                "to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv; with hdf5 PREFIX.h5 and PREFIX.xmf",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
   {
-    char     *fmt[SNAP_SNAPSHOT_MAXFORMATS], help[1024], types[256];
+    char     *fmt[SNAP_SNAPSHOT_MAXFORMATS], help[1024], formats[256];
     PetscInt  nf = SNAP_SNAPSHOT_MAXFORMATS;
     PetscBool set;
-    PetscCall(SnapSnapshotWriterTypes(types, sizeof(types)));
+    PetscCall(SnapSnapshotWriterTypes(formats, sizeof(formats)));
     snprintf(help, sizeof(help),
              "Formats of the -pull_snapshots files, a comma-separated list of %s (default csv): csv = PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv "
              "(the line; "
              "2-D: the cut y = 0); hdf5 = PREFIX.h5, u, g, V'(g) and the internal variables on the whole interface, written in parallel, "
              "and its XDMF index PREFIX.xmf (ParaView)",
-             types);
+             formats);
     PetscCall(PetscOptionsStringArray("-pull_snapshots_format", help, NULL, fmt, &nf, &set));
     if (set) {
-      PetscCheck(nf > 0, comm, PETSC_ERR_USER, "option -pull_snapshots_format: give one or more of %s", types);
+      PetscCheck(nf > 0, comm, PETSC_ERR_USER, "option -pull_snapshots_format: give one or more of %s", formats);
       p->nsnapshot_formats = 0;
       for (PetscInt k = 0; k < nf; k++) {
         PetscCall(PetscStrncpy(p->snapshot_formats[p->nsnapshot_formats++], fmt[k], sizeof(p->snapshot_formats[0])));
