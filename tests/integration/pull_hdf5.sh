@@ -32,8 +32,9 @@
 #     streams snapshots into snap.h5.tmpPID leaves the earlier snap.h5 and
 #     snap.xmf byte-identical and the temporary removed.
 # Scenes: the cylinder R0 = 1 at dx = 1/256 (N = 1024) and the sphere on
-# 64^2 (L = 0.5), FFTW_ESTIMATE; 27 s CPU (user + sys; 10 runs, 8 of them under
-# mpiexec, whose start-up is most of it) and 55 s wall at load 6.
+# 64^2 (L = 0.5), FFTW_ESTIMATE; 27 s CPU (user + sys: 11 snapoff and 12
+# snapoff_h5check processes, 8 of them started by mpiexec, whose start-up is
+# most of it) and 55 s wall at load 6.
 # Usage: pull_hdf5.sh SNAPOFF_BINARY SOURCE_DIR SNAPOFF_H5CHECK_BINARY   (MPIEXEC overrides mpiexec)
 set -euo pipefail
 exe=$1
