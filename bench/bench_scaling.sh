@@ -2,9 +2,10 @@
 # Scaling benchmark of the contact solver (issue 11; docs/performance.md):
 # R0 in {1, 8, 64} x {force-free state, -mode static F_p(0), pull at
 # v_p = 0.01, 0.1, 1} and the sphere at 256^2 and 512^2 (pull v_p = 0.01), for
-# each contact preconditioner given (default: "fourier nystrom", i.e. the
-# Fourier-diagonal preconditioner of the earlier code and the new default,
-# side by side). Every run is a whole process without a cached state; one run
+# each contact preconditioner given (default: "fourier default", i.e. the
+# Fourier-diagonal preconditioner of the earlier code everywhere, and
+# snapoff's defaults without -contact_pc_type: nystrom in the pull's DAE,
+# fourier in the static solver; any registered type can be named too). Every run is a whole process without a cached state; one run
 # at a time (the figures are CPU seconds of one process on one core).
 #
 # Columns: scene, pc, cpu_s, newton, krylov, krylov/newton, fft (all transform
@@ -28,7 +29,7 @@ shift 2
 r0s="1 8 64"
 vps="0.01 0.1 1"
 sph="256 512"
-pcs="fourier nystrom"
+pcs="fourier default"
 modes="static pull"
 out="$(dirname "$exe")/bench_scaling"
 table_only=0
@@ -66,7 +67,8 @@ run() { # name, options...
 
 for pc in $pcs; do
   for r in $r0s; do
-    opts=(-options_file "$src/options/cylinder-R$r.opts" -contact_pc_type "$pc")
+    opts=(-options_file "$src/options/cylinder-R$r.opts")
+    [[ $pc != default ]] && opts+=(-contact_pc_type "$pc")
     [[ " $modes " == *" static "* ]] && run "static_R${r}_$pc" "${opts[@]}" -mode static
     if [[ " $modes " == *" pull "* ]]; then
       for vp in $vps; do run "pull_R${r}_vp${vp}_$pc" "${opts[@]}" -mode pull -vp "$vp"; done
@@ -75,7 +77,9 @@ for pc in $pcs; do
   if [[ " $modes " == *" pull "* ]]; then
     for n in $sph; do
       dx=$(python3 -c "print(0.5/$n)")
-      run "sphere_${n}_vp0.01_$pc" -options_file "$src/options/sphere-R1.opts" -dx "$dx" -contact_pc_type "$pc" -mode pull -vp 0.01
+      sopts=(-options_file "$src/options/sphere-R1.opts" -dx "$dx")
+      [[ $pc != default ]] && sopts+=(-contact_pc_type "$pc")
+      run "sphere_${n}_vp0.01_$pc" "${sopts[@]}" -mode pull -vp 0.01
     done
   fi
 done
