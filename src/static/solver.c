@@ -58,8 +58,8 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsReal("-static_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 20 d_scale", NULL, p->dmax,
                              &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-static_maxsteps", "Maximum number of continuation steps", NULL, p->maxsteps, &p->maxsteps, NULL));
-  PetscCall(
-      PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c [dimensionless]", NULL, p->rtol, &p->rtol, NULL));
+  PetscCall(PetscOptionsReal("-static_rtol", "Equilibrium tolerance: RMS force-balance residual / sigma_c, in [1e-12, 1e-2) [dimensionless]", NULL,
+                             p->rtol, &p->rtol, NULL));
   PetscCall(PetscOptionsReal("-static_ptc_shift0", "First pseudo-transient shift, in units of the largest cohesive curvature kmax [dimensionless]",
                              NULL, p->ptc_shift0, &p->ptc_shift0, NULL));
   PetscCall(PetscOptionsBool("-static_snap_tao",
@@ -124,7 +124,11 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCheck(p->ztol >= 0, comm, PETSC_ERR_USER, "option -static_ztol: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->ztol);
   PetscCheck(p->dmax >= 0, comm, PETSC_ERR_USER, "option -static_dmax: value %g is not allowed; must be >= 0 (0 = automatic)", (double)p->dmax);
   PetscCheck(p->maxsteps > 0, comm, PETSC_ERR_USER, "option -static_maxsteps: value %" PetscInt_FMT " is not allowed; must be > 0", p->maxsteps);
-  PetscCheck(p->rtol > 0 && p->rtol < 1e-2, comm, PETSC_ERR_USER, "option -static_rtol: value %g is not allowed; must be in (0, 1e-2)",
+  /* below ~1e-13 the RMS residual is at the rounding level of the force
+   * balance (R0 = 1: 1e-13 converges, 1e-14 does not), so Newton could never
+   * meet it and the run would end in a solver failure naming no option */
+  PetscCheck(p->rtol >= 1e-12 && p->rtol < 1e-2, comm, PETSC_ERR_USER,
+             "option -static_rtol: value %g is not allowed; must be in [1e-12, 1e-2) (smaller is below the rounding level of the force balance)",
              (double)p->rtol);
   PetscFunctionReturn(0);
 }

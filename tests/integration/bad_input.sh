@@ -56,6 +56,7 @@ check "unknown rheology"     -rheology nosuch -rheology nosuch "${files[@]}"
 check "unknown mode"         -mode nosuch     -mode nosuch "${files[@]}"
 check "missing options file" -options_file /nonexistent.opts -options_file /nonexistent.opts "${files[@]}"
 check "static newton stall" -static_newton_stall "-1" -mode static -static_newton_stall -1 "${files[@]}"
+check "static rtol below rounding" -static_rtol "1e-300" -mode pull -static_rtol 1e-300 "${files[@]}"
 check "summary folder"       -summary /nonexistent_dir/x.json -summary /nonexistent_dir/x.json -output series.csv
 # the same refusals when the bad value comes from an options file
 printf -- '-R0 -1\n' > bad.opts
