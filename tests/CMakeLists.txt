@@ -144,6 +144,11 @@ snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integra
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
 snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
 snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lean_vec true = false: every summary value and CSV row identical
+# issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
+# -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,
+# 1e-3, 1e-4 at v_p = 1e-3 and 1 (~40 s CPU) is long, two rungs of it (~6 s) are fast
+snapoff_integration_test(pull_accuracy pull_accuracy.sh LABELS pull fast TIMEOUT 300 ARGS 1:1e-3 1e-3:1e-2)
+snapoff_integration_test(pull_accuracy_ladder pull_accuracy.sh LABELS pull long TIMEOUT 1800 ARGS 1e-3:1e-2 1e-3:1e-3 1e-3:1e-4 1:1e-2 1:1e-3 1:1e-4)
 snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd 1e-10, measured identical; ida 2e-4, measured 1.8e-5); other scene refused
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)

@@ -47,6 +47,10 @@ typedef struct {
    * integrator cannot be checkpointed */
   PetscErrorCode (*checkpoint)(SnapIntegrator, struct _p_SnapCheckpoint *);
   PetscErrorCode (*destroy)(SnapIntegrator);
+  /* chooses the integrator's tolerances for a relative accuracy eps wanted
+   * in F_p and W (-pull_accuracy; the type's calibrated rule, before the
+   * set-up); NULL: the type has no rule */
+  PetscErrorCode (*accuracy)(SnapIntegrator, PetscReal eps);
   /* -help: create the PETSc solver objects the integrator would use, with
    * their prefixes, and call their SetFromOptions so that PETSc lists their
    * options; NULL if it uses none (ida: SUNDIALS; gfmd: explicit) */
@@ -85,6 +89,10 @@ PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *intg);
  * SnapIntegratorCanCheckpoint: whether the type supports it. */
 PetscErrorCode SnapIntegratorCheckpoint(SnapIntegrator intg, struct _p_SnapCheckpoint *ck);
 PetscBool      SnapIntegratorCanCheckpoint(SnapIntegrator intg);
+/* Tolerances from the relative accuracy eps wanted in F_p and W
+ * (-pull_accuracy), before SnapIntegratorSetUp; a type without a rule is a
+ * PETSC_ERR_USER error naming the option. */
+PetscErrorCode SnapIntegratorSetAccuracy(SnapIntegrator intg, PetscReal eps);
 /* Reads the option blocks of every registered integrator (for -help). */
 PetscErrorCode SnapIntegratorOptionsHelp(void);
 /* -help of a run with -integrator type: the PETSc solver options it uses. */

@@ -104,6 +104,7 @@ struct _p_SnapObsCtx {
   /* shared by observers: the force maximum so far (events -> progress), the
    * states at the candidates (events -> snapshots; NULL without snapshots) */
   PetscReal Fmax;
+  PetscReal W; /* work so far (force -> the error estimate of -pull_error_estimate) */
   Vec       Ymax, Yrup;
   PetscReal t_Ymax, t_Yrup;
   PetscReal wall_start;  /* wall clock at the start of the pull [s] */

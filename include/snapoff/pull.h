@@ -18,6 +18,8 @@ typedef struct {
   PetscReal checkpoint_interval;            /* wall seconds between checkpoints [s] */
   char      restart[PETSC_MAX_PATH_LEN];    /* checkpoint to continue from; "" for none */
   PetscBool step_timing;                    /* CPU time of the stepping loop and of the observation in the summary */
+  PetscReal accuracy;                       /* relative accuracy wanted in F_p and W; 0: the integrator's own tolerances */
+  PetscBool error_estimate;                 /* estimate the errors of F_p and W by a second pull at accuracy/10 */
 } SnapPullParams;
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p);

@@ -22,6 +22,7 @@
 #include <snapoff/checkpoint.h>
 #include <snapoff/reduce.h>
 #include "nvec_lean.h"
+#include "error_norm.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -31,6 +32,7 @@ typedef struct {
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg, lean_vec;
   char      linsol[16];
+  char      norm[8]; /* error norm of the local error and Newton tests: rms (IDA's) or max */
   /* objects */
   SUNContext      ctx;
   void           *mem;
@@ -136,6 +138,12 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
     PetscCall(SnapNVecLean(d->yp));
     PetscCall(SnapNVecLean(d->id));
     PetscCall(SnapNVecLean(d->dky));
+  }
+  if (!strcmp(d->norm, "max")) { /* after the lean ops, which would replace the norms again */
+    PetscCall(SnapNVecMaxNorm(d->y));
+    PetscCall(SnapNVecMaxNorm(d->yp));
+    PetscCall(SnapNVecMaxNorm(d->id));
+    PetscCall(SnapNVecMaxNorm(d->dky));
   }
   d->mem = IDACreate(d->ctx);
   PetscCheck(d->mem, comm, PETSC_ERR_LIB, "SUNDIALS call IDACreate failed");
@@ -249,6 +257,36 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
   PetscFunctionReturn(0);
 }
 
+/* -pull_accuracy EPS (relative accuracy wanted in F_p and W): the rule
+ * calibrated by the convergence study (docs/convergence.md section 7): the
+ * local error test in the max norm (src/integrator/error_norm.c) with
+ * rtol = EPS^(3/2) (1e-3, 3.2e-5, 1e-6 for EPS = 1e-2, 1e-3, 1e-4) and
+ * atol = rtol gc (the default). Measured at R0 = 1, E1/E0 = 100,
+ * v_p = 1e-3 ... 10, the error in F_p and W is at most 0.33 EPS, 0.18 EPS
+ * and 0.51 EPS there. rtol = EPS/10 would also meet EPS, but with the error
+ * of rtol 1e-5 ... 1e-7 stalling at 2e-5 - 8e-5 (v_p = 1e-2 ... 1) the run at
+ * EPS/10 of -pull_error_estimate would not be more accurate than the run it
+ * checks. Below EPS = 1e-4 that stall is the error: the rule is not offered
+ * there. The tolerances it chooses must not be given too. */
+static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
+{
+  IDAData           *d      = (IDAData *)in->data;
+  static const char *own[3] = {"-ida_rtol", "-ida_atol", "-ida_error_norm"};
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < 3; k++) {
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(NULL, NULL, own[k], &set));
+    PetscCheck(!set, PETSC_COMM_WORLD, PETSC_ERR_USER, "option %s: cannot be combined with -pull_accuracy, which chooses it (docs/convergence.md)",
+               own[k]);
+  }
+  d->rtol = eps * PetscSqrtReal(eps);
+  d->atol = 0; /* rtol * gc */
+  PetscCall(PetscStrncpy(d->norm, "max", sizeof(d->norm)));
+  in->rtol = d->rtol;
+  PetscFunctionReturn(0);
+}
+
 /* Checkpoint: t_n, y_n, y'_n and the step size IDA would try next. IDA's
  * history (its divided differences and order) is not reachable through the
  * public API, so a restart re-initialises IDA there (IDAReInit, order 1) with
@@ -321,6 +359,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->suppress_alg       = PETSC_FALSE;
   d->lean_vec           = PETSC_TRUE;
   PetscCall(PetscStrncpy(d->linsol, "spgmr", sizeof(d->linsol)));
+  PetscCall(PetscStrncpy(d->norm, "rms", sizeof(d->norm)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
   PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
   PetscCall(PetscOptionsReal(
@@ -341,6 +380,10 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                             d->max_conv_fails, &d->max_conv_fails, NULL));
   PetscCall(PetscOptionsString("-ida_linsol", "Krylov solver of the Newton systems: spgmr or spfgmr", "SUNLinSol_SPGMR", d->linsol, d->linsol,
                                sizeof(d->linsol), &flg));
+  PetscCall(PetscOptionsString("-ida_error_norm",
+                               "Norm of the local error and Newton convergence tests [dimensionless, weighted by 1/(rtol |y| + atol)]: rms (IDA's, "
+                               "over all unknowns) or max (every grid point within the tolerance; chosen by -pull_accuracy)",
+                               "N_VWrmsNorm", d->norm, d->norm, sizeof(d->norm), NULL));
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
   PetscCall(PetscOptionsBool("-ida_lean_vec",
@@ -368,6 +411,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              d->max_conv_fails);
   PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
              "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
+  PetscCheck(!strcmp(d->norm, "rms") || !strcmp(d->norm, "max"), comm, PETSC_ERR_USER,
+             "option -ida_error_norm: value '%s' is not allowed; must be rms or max", d->norm);
   (void)flg;
   in->caps.adaptive      = PETSC_TRUE;
   in->caps.max_internal  = -1;
@@ -379,6 +424,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   in->ops.interpolate    = Interpolate_IDA;
   in->ops.getstats       = GetStats_IDA;
   in->ops.checkpoint     = Checkpoint_IDA;
+  in->ops.accuracy       = Accuracy_IDA;
   in->ops.destroy        = Destroy_IDA;
   PetscFunctionReturn(0);
 }

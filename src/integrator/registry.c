@@ -56,6 +56,17 @@ PetscErrorCode SnapIntegratorSetUp(SnapIntegrator in, SnapDAE dae, PetscReal t0,
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapIntegratorSetAccuracy(SnapIntegrator in, PetscReal eps)
+{
+  PetscFunctionBegin;
+  PetscCheck(in->ops.accuracy, PETSC_COMM_WORLD, PETSC_ERR_USER,
+             "option -pull_accuracy: not supported with -integrator %s (no calibrated tolerance rule; use -integrator ida, or choose its own "
+             "tolerance options)",
+             in->type);
+  PetscCall(in->ops.accuracy(in, eps));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapIntegratorStep(SnapIntegrator in, SnapStepInfo *info)
 {
   PetscFunctionBegin;

@@ -53,6 +53,7 @@ static PetscErrorCode Step_Force(SnapObserver o, SnapObsCtx ctx)
   PetscFunctionBegin;
   if (ctx->tend > ctx->t_prev) f->W += f->Wstep * (ctx->vp * (ctx->tend - ctx->t_prev)); /* the grouping of the pre-observer code: bit-identical W */
   f->last = ctx->end;
+  ctx->W  = f->W;
   PetscFunctionReturn(0);
 }
 
@@ -89,8 +90,8 @@ static PetscErrorCode Finish_Force(SnapObserver o, SnapObsCtx ctx, SnapSummary s
 static PetscErrorCode Checkpoint_Force(SnapObserver o, SnapObsCtx ctx, SnapCheckpoint ck)
 {
   PetscFunctionBegin;
-  (void)ctx;
   PetscCall(SnapCheckpointBytes(ck, "observer.force", sizeof(ForceData), o->data));
+  ctx->W = ((ForceData *)o->data)->W;
   PetscFunctionReturn(0);
 }
 

@@ -27,6 +27,7 @@
 #include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include "pull_impl.h"
 #include <stdio.h>
 #include <string.h>
 #include <signal.h>
@@ -48,6 +49,8 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
   p->step_timing         = PETSC_FALSE;
+  p->accuracy            = 0;
+  p->error_estimate      = PETSC_FALSE;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -86,6 +89,14 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              "Add the CPU time of the stepping loop to the summary: steps_cpu_s and observe_cpu_s [s], cpu_us_per_step and "
                              "cpu_us_per_later_step (without the first step) [us], observe_share (timings: they change from run to run)",
                              NULL, p->step_timing, &p->step_timing, NULL));
+  PetscCall(PetscOptionsReal("-pull_accuracy",
+                             "Relative accuracy wanted in F_p and W [dimensionless], 1e-4 to 0.1: the integrator's tolerances are chosen from it by "
+                             "the rule of docs/convergence.md (-integrator ida); 0: the integrator's own tolerance options",
+                             NULL, p->accuracy, &p->accuracy, NULL));
+  PetscCall(PetscOptionsBool("-pull_error_estimate",
+                             "With -pull_accuracy EPS: estimate the relative errors of F_p and W (summary Fp_err_est, W_err_est [dimensionless]) "
+                             "by a second pull at EPS/10 from the same force-free state; costs 2-4x the pull",
+                             NULL, p->error_estimate, &p->error_estimate, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -100,6 +111,14 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   PetscCheck(p->checkpoint_interval >= 0, comm, PETSC_ERR_USER, "option -pull_checkpoint_interval: value %g is not allowed; must be >= 0 [s]",
              (double)p->checkpoint_interval);
+  PetscCheck(p->accuracy == 0 || (p->accuracy >= 1e-4 && p->accuracy <= 0.1), comm, PETSC_ERR_USER,
+             "option -pull_accuracy: value %g is not allowed; must be 0 (unset) or in [1e-4, 0.1], the range the tolerance rule is calibrated for "
+             "(docs/convergence.md)",
+             (double)p->accuracy);
+  PetscCheck(!p->error_estimate || p->accuracy > 0, comm, PETSC_ERR_USER,
+             "option -pull_error_estimate: needs -pull_accuracy EPS (the second pull runs at EPS/10)");
+  PetscCheck(!p->error_estimate || !(p->checkpoint[0] || p->restart[0]), comm, PETSC_ERR_USER, "option -pull_error_estimate: not supported with %s",
+             p->restart[0] ? "-pull_restart" : "-pull_checkpoint");
   if (p->checkpoint[0]) PetscCall(SnapCheckWritable("-pull_checkpoint", p->checkpoint));
   if (p->snapshots[0]) {
     static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
@@ -178,7 +197,7 @@ typedef struct {
 } PullRun;
 
 /* CPU time of the stepping loop of this process (not checkpointed): all of it
- * and the part spent observing (ObserveStep), with the steps it took. */
+ * and the part spent observing (SnapPullObserveStep), with the steps it took. */
 typedef struct {
   PetscReal loop_cpu, obs_cpu;
   PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
@@ -217,8 +236,8 @@ static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECount
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, PetscReal wall_static, PetscReal wall,
-                              const char *failure, int signal)
+static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, const SnapPullEstimate *est,
+                              PetscReal wall_static, PetscReal wall, const char *failure, int signal)
 {
   SnapSummary         s;
   SnapIntegratorStats is;
@@ -257,11 +276,13 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "vp", scene->vp));
   PetscCall(SnapSummaryReal(s, "reg_eta", SnapDAEEta(c->dae)));
   PetscCall(SnapSummaryReal(s, "rtol", c->in->rtol));
+  if (c->pp->accuracy > 0) PetscCall(SnapSummaryReal(s, "accuracy_requested", c->pp->accuracy));
   PetscCall(SnapSummaryReal(s, "z0", run->z0));
   PetscCall(SnapSummaryReal(s, "ic_residual_rms", run->ic_rms));
   PetscCall(SnapSummaryReal(s, "Fp_static_theory", Fth));
   /* the observables, in the observers' order */
   PetscCall(SnapObserversFinish(c, s));
+  if (c->pp->error_estimate && !failure && !signal) PetscCall(SnapPullEstimateSummary(est, c->Fmax, c->W, s));
   /* the solver's counters */
   PetscCall(SnapSummaryInt(s, "steps", is.steps));
   PetscCall(SnapSummaryInt(s, "rejected_steps", is.err_test_fails + is.conv_fails));
@@ -338,7 +359,7 @@ static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal b, Pet
  * integration interval [t_prev, tend], then each observer's step call. */
 static PetscLogEvent SNAP_Observe = 0;
 
-static PetscErrorCode ObserveStep(SnapObsCtx c)
+PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
 {
   PetscFunctionBegin;
   if (!SNAP_Observe) PetscCall(PetscLogEventRegister("SnapObserve", PETSC_VIEWER_CLASSID, &SNAP_Observe));
@@ -387,10 +408,39 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
        (double)m->rheo->d[i], (double)m->rheo->a);
   FP("dgamma = %.17g\ngc = %.17g\nvp = %.17g\nreg_eta = %.17g\nrtol = %.17g\n", (double)scene->dgamma, (double)m->czm->gc, (double)scene->vp,
      (double)eta, (double)in->rtol);
+  FP("pull_accuracy = %.17g\n", (double)pp->accuracy);
   FP("pull_dmax = %.17g\npull_output_dd = %.17g\npull_energy = %d\noutput = %s\nsnapshots = %s\nranks = %d\n", (double)dmax, (double)pp->output_dd,
      (int)pp->energy, scene->output[0] ? "yes" : "no", pp->snapshots[0] ? "yes" : "no", (int)size);
 #undef FP
   PetscCheck(o < len, PETSC_COMM_SELF, PETSC_ERR_PLIB, "checkpoint fingerprint too long");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapPullObsCtxAlloc(SnapObsCtx c)
+{
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(c->Y0, &c->Y));
+  PetscCall(VecDuplicate(c->Y0, &c->Yd));
+  PetscCall(SnapModelCreateVec(c->m, &c->u));
+  PetscCall(SnapModelCreateVec(c->m, &c->ud));
+  PetscCall(SnapModelCreateVec(c->m, &c->gd));
+  PetscCall(SnapModelCreateVec(c->m, &c->V));
+  PetscCall(PetscMalloc2(c->m->N, &c->gfull, c->m->N, &c->gdfull));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree2(c->gfull, c->gdfull));
+  PetscCall(VecDestroy(&c->Y));
+  PetscCall(VecDestroy(&c->Yd));
+  PetscCall(VecDestroy(&c->u));
+  PetscCall(VecDestroy(&c->ud));
+  PetscCall(VecDestroy(&c->gd));
+  PetscCall(VecDestroy(&c->V));
+  PetscCall(VecDestroy(&c->Ymax));
+  PetscCall(VecDestroy(&c->Yrup));
   PetscFunctionReturn(0);
 }
 
@@ -436,6 +486,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PullRun              run;
   PullTimes            pt = {0, 0, 0, 0};
   DriverState          ds;
+  SnapPullEstimate     est;
   SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
   PetscReal            eta, dmax, Fth, bth;
@@ -457,6 +508,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &pp));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
+  if (pp.accuracy > 0) PetscCall(SnapIntegratorSetAccuracy(in, pp.accuracy));
   PetscCheck(!(pp.checkpoint[0] || pp.restart[0]) || SnapIntegratorCanCheckpoint(in), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option %s: not supported with -integrator %s (use ida or gfmd)", pp.restart[0] ? "-pull_restart" : "-pull_checkpoint", in->type);
   PetscCall(SnapModelCreate(scene, &m));
@@ -512,13 +564,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   c->wall_start = (PetscReal)t1;
   c->Y0         = Y0;
   c->Yd0        = Yd0;
-  PetscCall(VecDuplicate(Y0, &c->Y));
-  PetscCall(VecDuplicate(Y0, &c->Yd));
-  PetscCall(SnapModelCreateVec(m, &c->u));
-  PetscCall(SnapModelCreateVec(m, &c->ud));
-  PetscCall(SnapModelCreateVec(m, &c->gd));
-  PetscCall(SnapModelCreateVec(m, &c->V));
-  PetscCall(PetscMalloc2(m->N, &c->gfull, m->N, &c->gdfull));
+  PetscCall(SnapPullObsCtxAlloc(c));
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObserversColumns(c, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));
   if (!ckin) {
@@ -593,7 +639,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     c->n++;
     {
       const PetscReal o0 = ProcessCPU();
-      PetscCall(ObserveStep(c));
+      PetscCall(SnapPullObserveStep(c));
       pt.obs_cpu += ProcessCPU() - o0;
       if (pt.steps + c->n == 1) pt.first_cpu = ProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
     }
@@ -628,10 +674,19 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   pt.steps += c->n;
   PetscCall(PetscLogStagePop());
   c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscMemzero(&est, sizeof(est)));
+  if (pp.error_estimate && !failed && !sig) {
+    /* the second pull: its transform pairs are not the run's (pairs_base),
+     * and it overwrote the model's loaded state (cur_id) */
+    const PetscReal pairs0 = SnapSpectralPairs(m->sp);
+    PetscCall(SnapPullErrorEstimate(scene, &pp, m, run.z0, eta, Y0, Yd0, dmax, &est));
+    run.pairs_base += SnapSpectralPairs(m->sp) - pairs0;
+    c->cur_id = -2;
+  }
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
-    PetscCall(Summary(scene, c, &run, &pt, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
+    PetscCall(Summary(scene, c, &run, &pt, &est, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
   }
   /* the series last: the summary, written in one piece at the end, is the
    * output a full disk is most likely to stop; if it fails, the earlier CSV
@@ -647,15 +702,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   SnapOutputDeferSignals(PETSC_FALSE);
   PetscCall(SnapObserversDestroy(c));
   PetscCall(PetscFree(fp));
-  PetscCall(PetscFree2(c->gfull, c->gdfull));
-  PetscCall(VecDestroy(&c->Y));
-  PetscCall(VecDestroy(&c->Yd));
-  PetscCall(VecDestroy(&c->u));
-  PetscCall(VecDestroy(&c->ud));
-  PetscCall(VecDestroy(&c->gd));
-  PetscCall(VecDestroy(&c->V));
-  PetscCall(VecDestroy(&c->Ymax));
-  PetscCall(VecDestroy(&c->Yrup));
+  PetscCall(SnapPullObsCtxFree(c));
   PetscCall(VecDestroy(&Y0));
   PetscCall(VecDestroy(&Yd0));
   PetscCall(VecDestroy(&u0));

@@ -56,6 +56,11 @@ check "unknown rheology"     -rheology nosuch -rheology nosuch "${files[@]}"
 check "unknown mode"         -mode nosuch     -mode nosuch "${files[@]}"
 check "missing options file" -options_file /nonexistent.opts -options_file /nonexistent.opts "${files[@]}"
 check "static newton stall" -static_newton_stall "-1" -mode static -static_newton_stall -1 "${files[@]}"
+# -pull_accuracy: out of the calibrated range, an integrator without a rule, a tolerance it chooses given too; the estimate needs it
+check "accuracy range"       -pull_accuracy "1e-05" -mode pull -pull_accuracy 1e-5 "${files[@]}"
+check "accuracy with ts"     -pull_accuracy "ts"    -mode pull -integrator ts -pull_accuracy 1e-3 "${files[@]}"
+check "accuracy and rtol"    -ida_rtol "-pull_accuracy" -mode pull -pull_accuracy 1e-3 -ida_rtol 1e-6 "${files[@]}"
+check "estimate alone"       -pull_error_estimate "-pull_accuracy" -mode pull -pull_error_estimate "${files[@]}"
 check "summary folder"       -summary /nonexistent_dir/x.json -summary /nonexistent_dir/x.json -output series.csv
 # the same refusals when the bad value comes from an options file
 printf -- '-R0 -1\n' > bad.opts

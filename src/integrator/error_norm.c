@@ -1,0 +1,49 @@
+/* Weighted max norm for IDA (-ida_error_norm max; set by -pull_accuracy).
+ *
+ * IDA tests the local error e and the Newton corrections in the weighted RMS
+ * norm sqrt(sum_i (e_i w_i)^2 / n), w_i = 1/(rtol |y_i| + atol), over all
+ * n = (1 + m) N unknowns. In a pull-off almost all of the error sits in the
+ * few cells at the two crack tips (the cohesive zones are ~10 cells of 4096):
+ * the RMS of an error confined to k cells is sqrt(k/n) of its size there, so
+ * the test lets the tips' error grow with the number of unknowns that do
+ * nothing, and the more so the narrower the contact becomes during the peel.
+ * At R0 = 1, v_p = 1e-3 this made the global error of W non-monotone in rtol
+ * (docs/convergence.md section 3, issue 12 item 4). The max norm
+ * max_i |e_i w_i| bounds the error at every grid point by the tolerance
+ * itself. The maximum is exact in any order, so results do not depend on the
+ * number of ranks. */
+#include "error_norm.h"
+#include <nvector/nvector_petsc.h>
+
+static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
+{
+  Vec                xv = N_VGetVector_Petsc(x), wv = N_VGetVector_Petsc(w), iv = id ? N_VGetVector_Petsc(id) : NULL;
+  const PetscScalar *a = NULL, *b = NULL, *c = NULL;
+  PetscInt           n;
+  PetscReal          s = 0, all = 0;
+  MPI_Comm           comm = PetscObjectComm((PetscObject)xv);
+
+  PetscCallAbort(comm, VecGetLocalSize(xv, &n));
+  PetscCallAbort(comm, VecGetArrayRead(xv, &a));
+  PetscCallAbort(comm, VecGetArrayRead(wv, &b));
+  if (iv) PetscCallAbort(comm, VecGetArrayRead(iv, &c));
+  for (PetscInt i = 0; i < n; i++)
+    if (!c || PetscRealPart(c[i]) > 0) s = PetscMax(s, PetscAbsScalar(a[i] * b[i]));
+  if (iv) PetscCallAbort(comm, VecRestoreArrayRead(iv, &c));
+  PetscCallAbort(comm, VecRestoreArrayRead(wv, &b));
+  PetscCallAbort(comm, VecRestoreArrayRead(xv, &a));
+  PetscCallAbort(comm, MPIU_Allreduce(&s, &all, 1, MPIU_REAL, MPIU_MAX, comm));
+  return all;
+}
+
+static realtype MaxNorm(N_Vector x, N_Vector w) { return WMax(x, w, NULL); }
+static realtype MaxNormMask(N_Vector x, N_Vector w, N_Vector id) { return WMax(x, w, id); }
+
+PetscErrorCode SnapNVecMaxNorm(N_Vector v)
+{
+  PetscFunctionBegin;
+  PetscCheck(v && N_VGetVectorID(v) == SUNDIALS_NVEC_PETSC, PETSC_COMM_WORLD, PETSC_ERR_SUP, "max norm: not an nvecpetsc N_Vector");
+  v->ops->nvwrmsnorm     = MaxNorm;
+  v->ops->nvwrmsnormmask = MaxNormMask;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,32 @@
+#pragma once
+/* Shared by the driver of -mode pull (src/pull/pull.c) and its error
+ * estimate (src/pull/error_estimate.c). */
+#include <snapoff/pull.h>
+#include <snapoff/observer.h>
+
+/* The scratch of an observer context (ctx->m, ctx->Y0 set before), and its release. */
+PetscErrorCode SnapPullObsCtxAlloc(SnapObsCtx c);
+PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c);
+/* One accepted step [t_prev, si.t] through the observers (the end point, the
+ * separation time if it separated in the step, the Gauss nodes, the step calls). */
+PetscErrorCode SnapPullObserveStep(SnapObsCtx c);
+
+/* -pull_error_estimate: the second pull and what it gives. */
+typedef struct {
+  PetscBool done;          /* the second pull separated */
+  char      failure[2048]; /* else why not */
+  PetscReal accuracy;      /* its -pull_accuracy (EPS/10) */
+  PetscReal rtol;          /* the tolerance it ran at */
+  PetscReal Fp, W;         /* its F_p and W */
+  PetscInt  steps;
+  PetscReal pairs; /* its transform pairs */
+  PetscReal cpu;   /* its CPU time on this rank [s] */
+} SnapPullEstimate;
+
+/* Runs the pull again at accuracy pp->accuracy/10 from the same consistent
+ * initial state (Y0, Yd0), with a DAE and integrator of its own and only the
+ * observers that need no output (no rows, energies, snapshots, progress). */
+PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParams *pp, SnapModel m, PetscReal z0, PetscReal eta, Vec Y0, Vec Yd0,
+                                     PetscReal dmax, SnapPullEstimate *est);
+/* Its summary keys, for the run's F_p and W. */
+PetscErrorCode SnapPullEstimateSummary(const SnapPullEstimate *est, PetscReal Fp, PetscReal W, SnapSummary s);
