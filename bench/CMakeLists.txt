@@ -81,3 +81,14 @@ add_custom_target(bench_scaling
                   DEPENDS snapoff
                   COMMENT "Running bench/bench_scaling.sh (long)"
                   USES_TERMINAL)
+
+# `make bench_accuracy`: the target table of issue 12 (docs/performance.md, "Accuracy on
+# request"): whole-process wall and CPU of -pull_accuracy 1e-3 at v_p = 1e-3, 1e-2, 0.1, 1
+# against -integrator gfmd at the step that meets 1e-3 (about 2 min of CPU, one process at
+# a time), with the ratios.
+add_custom_target(bench_accuracy
+                  COMMAND ${SNAPOFF_PYTHON3} ${CMAKE_SOURCE_DIR}/bench/accuracy_table.py -b $<TARGET_FILE:snapoff> --src ${CMAKE_SOURCE_DIR}
+                          --out ${CMAKE_BINARY_DIR}/accuracy_table.md
+                  DEPENDS snapoff
+                  COMMENT "Running bench/accuracy_table.py"
+                  USES_TERMINAL)

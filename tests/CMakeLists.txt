@@ -146,7 +146,7 @@ snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # 
 snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lean_vec true = false: every summary value and CSV row identical
 # issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
 # -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,
-# 1e-3, 1e-4 at v_p = 1e-3 and 1 (~40 s CPU) is long, two rungs of it (~6 s) are fast
+# 1e-3, 1e-4 at v_p = 1e-3 and 1 (~31 s CPU) is long, two rungs of it (~11 s) are fast
 snapoff_integration_test(pull_accuracy pull_accuracy.sh LABELS pull fast TIMEOUT 300 ARGS 1:1e-3 1e-3:1e-2)
 snapoff_integration_test(pull_accuracy_ladder pull_accuracy.sh LABELS pull long TIMEOUT 1800 ARGS 1e-3:1e-2 1e-3:1e-3 1e-3:1e-4 1:1e-2 1:1e-3 1:1e-4)
 snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd 1e-10, measured identical; ida 2e-4, measured 1.8e-5); other scene refused

@@ -95,7 +95,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              NULL, p->accuracy, &p->accuracy, NULL));
   PetscCall(PetscOptionsBool("-pull_error_estimate",
                              "With -pull_accuracy EPS: estimate the relative errors of F_p and W (summary Fp_err_est, W_err_est [dimensionless]) "
-                             "by a second pull at EPS/10 from the same force-free state; costs 2-4x the pull",
+                             "by a second pull at EPS/10 from the same force-free state; takes 2.5-15x the pull's steps",
                              NULL, p->error_estimate, &p->error_estimate, NULL));
   PetscOptionsEnd();
   {

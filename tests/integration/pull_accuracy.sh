@@ -18,8 +18,8 @@
 # against IDA at rtol 1e-8 in the max error norm (-1.3e-7, -2.7e-7;
 # -1.4e-7, -1.0e-6): a second method to 1.2e-5 at most, 1e-4 below the
 # smallest EPS tested.
-# Measured (docs/convergence.md section 7): errors <= 0.55 EPS, estimates
-# within a factor 1.6 (floored).
+# Measured (docs/convergence.md section 7.3, 15 runs at v_p = 1e-3 ... 10):
+# errors <= 0.53 EPS, floored estimate ratios within a factor 2.3.
 # Usage: pull_accuracy.sh SNAPOFF_BINARY SOURCE_DIR VP:EPS...
 set -euo pipefail
 exe=$1
@@ -33,7 +33,7 @@ for rung in "$@"; do
   vp=${rung%%:*}
   eps=${rung##*:}
   # the force-free state is the same for every v_p: computed by the first run, read by the others
-  "$exe" -options_file "$src/options/cylinder-R1.opts" -mode pull -E1 100 -vp "$vp" -quiet -pull_energy false -static_state ff.state \
+  "$exe" -options_file "$src/options/cylinder-R1.opts" -mode pull -E1 100 -vp "$vp" -quiet -pull_energy false -fftw_measure false -static_state ff.state \
     -pull_accuracy "$eps" -pull_error_estimate -summary "s_${vp}_${eps}.json"
   python3 - "s_${vp}_${eps}.json" "$vp" "$eps" <<'PY' || fail=1
 import json, sys
