@@ -15,7 +15,8 @@
 # fft_pairs) do much less, so compare those between machines.
 #
 # Usage: bench/bench_sweep.sh SNAPOFF_BINARY SOURCE_DIR [-j JOBS] [-n COUNT]
-#                             [-o OUTDIR] [-t TARGET_S] [-- extra snapoff options]
+#                             [-o OUTDIR] [-t TARGET_S] [-P "pull-only options"]
+#                             [-- extra snapoff options]
 # Defaults: -j 2, -n 19 (third-decade spacing, the main R1-E100 sweep of
 # scripts/figures.sh), OUTDIR a temporary folder
 # (removed at the end; a given OUTDIR must not exist yet, so the sweep is
@@ -25,13 +26,14 @@ set -euo pipefail
 exe=$1
 src=$2
 shift 2
-jobs=2 count=19 out="" target=300 extra=""
+jobs=2 count=19 out="" target=300 extra="" pextra=""
 while [[ $# -gt 0 ]]; do
   case $1 in
     -j) jobs=$2; shift 2 ;;
     -n) count=$2; shift 2 ;;
     -o) out=$2; shift 2 ;;
     -t) target=$2; shift 2 ;;
+    -P) pextra=$2; shift 2 ;;
     --) shift; extra="$*"; break ;;
     *) echo "bench_sweep.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -46,10 +48,10 @@ elif [[ -e $out ]]; then
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 echo "# bench_sweep: $exe"
-echo "# $(nproc) cores, load before $(cut -d' ' -f1-3 /proc/loadavg); R0 = 1, E1/E0 = 100, $count points 1e-4 ... 1e2, -j $jobs, extra options: ${extra:-none}"
+echo "# $(nproc) cores, load before $(cut -d' ' -f1-3 /proc/loadavg); R0 = 1, E1/E0 = 100, $count points 1e-4 ... 1e2, -j $jobs, extra options: ${extra:-none}, pull only: ${pextra:-none}"
 t0=$(date +%s.%N)
 rc=0
-bash "$src/scripts/sweep.sh" -j "$jobs" -b "$exe" ${extra:+-x "$extra"} \
+bash "$src/scripts/sweep.sh" -j "$jobs" -b "$exe" ${extra:+-x "$extra"} ${pextra:+-P "$pextra"} \
   "$src/options/cylinder-R1.opts" 100 "1e-4:1e2:$count" "$out" 2>"$out.log" || rc=$?
 t1=$(date +%s.%N)
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)

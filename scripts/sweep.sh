@@ -20,6 +20,8 @@
 #                  ("all" for every point): vp_<vp>_snap_{t0,tmax,rup}.csv;
 #                  a point already done without its snapshots is rerun
 #   -x "ARGS"      extra snapoff options for every run (static and pull)
+#   -P "ARGS"      extra snapoff options for the pull runs only (e.g.
+#                  "-pull_accuracy 1e-3", which -mode static does not read)
 #   -f             force: rerun every point (ignores existing summaries)
 #   -C             do not cache the force-free state (see below)
 # scripts/sweep.sh -c OUTDIR only rewrites OUTDIR/sweep.csv from the summaries
@@ -67,10 +69,11 @@ KEEP=""
 SNAP=""
 DD=0
 EXTRA=""
+PEXTRA=""
 FORCE=0
 CACHE=1
 COLLECT=0
-while getopts "j:b:k:s:p:x:fCch" o; do
+while getopts "j:b:k:s:p:x:P:fCch" o; do
   case $o in
     j) JOBS=$OPTARG ;;
     b) BIN=$OPTARG ;;
@@ -78,11 +81,12 @@ while getopts "j:b:k:s:p:x:fCch" o; do
     s) DD=$OPTARG ;;
     p) SNAP=$OPTARG ;;
     x) EXTRA=$OPTARG ;;
+    P) PEXTRA=$OPTARG ;;
     f) FORCE=1 ;;
     C) CACHE=0 ;;
     c) COLLECT=1 ;;
-    h) sed -n '2,56p' "$0"; exit 0 ;;
-    *) sed -n '2,56p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,58p' "$0"; exit 0 ;;
+    *) sed -n '2,58p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -90,7 +94,7 @@ if [[ $COLLECT == 1 ]]; then
   if [[ $# -ne 1 || ! -s "$1/static.json" ]]; then echo "sweep.sh -c OUTDIR: OUTDIR with static.json expected" >&2; exit 2; fi
   OUT=$(cd "$1" && pwd)
 else
-if [[ $# -ne 4 ]]; then sed -n '2,56p' "$0" >&2; exit 2; fi
+if [[ $# -ne 4 ]]; then sed -n '2,58p' "$0" >&2; exit 2; fi
 OPTS=$1 E1=$2 VPSPEC=$3 OUT=$4
 [[ -x "$BIN" ]] || { echo "sweep.sh: no snapoff binary at $BIN (-b or \$SNAPOFF)" >&2; exit 1; }
 [[ -f "$OPTS" ]] || { echo "sweep.sh: no options file $OPTS" >&2; exit 1; }
@@ -143,7 +147,7 @@ for vp in $(printf '%s\n' $VPS | sort -g); do
   [[ -n "$STATE" ]] && args+=(-static_state "$STATE")
   reqs=$(IFS=,; echo "${req[*]:--}")
   # shellcheck disable=SC2086
-  printf 'vp_%s\tok\t%s\t%s\n' "$vp" "$reqs" "$(q "$BIN" "${args[@]}" $EXTRA)" >> "$OUT/points.pull"
+  printf 'vp_%s\tok\t%s\t%s\n' "$vp" "$reqs" "$(q "$BIN" "${args[@]}" $EXTRA $PEXTRA)" >> "$OUT/points.pull"
 done
 if [[ -n "$STATE" && ! -s "$STATE" && $JOBS -gt 1 ]]; then
   # the fastest point still to run goes first, alone: it solves and saves the force-free state
