@@ -263,10 +263,11 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
  * rtol = EPS^(3/2) (1e-3, 3.2e-5, 1e-6 for EPS = 1e-2, 1e-3, 1e-4) and
  * atol = rtol gc (the default). Measured at R0 = 1, E1/E0 = 100,
  * v_p = 1e-3 ... 10, the error in F_p and W is at most 0.33 EPS, 0.18 EPS
- * and 0.51 EPS there. rtol = EPS/10 would also meet EPS, but with the error
+ * and 0.53 EPS there. rtol = EPS/10 would also meet EPS, but with the error
  * of rtol 1e-5 ... 1e-7 stalling at 2e-5 - 8e-5 (v_p = 1e-2 ... 1) the run at
  * EPS/10 of -pull_error_estimate would not be more accurate than the run it
- * checks. Below EPS = 1e-4 that stall is the error: the rule is not offered
+ * checks. Below EPS = 1e-4 that stall (the kink of the cohesive law at
+ * g = gc, docs/convergence.md 7.1) is the error: the rule is not offered
  * there. The tolerances it chooses must not be given too. */
 static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
 {
