@@ -149,7 +149,8 @@ snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lea
 # 1e-3, 1e-4 at v_p = 1e-3 and 1 (~31 s CPU) is long, two rungs of it (~11 s) are fast
 snapoff_integration_test(pull_accuracy pull_accuracy.sh LABELS pull fast TIMEOUT 300 ARGS 1:1e-3 1e-3:1e-2)
 snapoff_integration_test(pull_accuracy_ladder pull_accuracy.sh LABELS pull long TIMEOUT 1800 ARGS 1e-3:1e-2 1e-3:1e-3 1e-3:1e-4 1:1e-2 1:1e-3 1:1e-4)
-snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd 1e-10, measured identical; ida 2e-4, measured 1.8e-5); other scene refused
+snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd and ida 1e-10, steps and rows equal, measured identical); other scene refused
+snapoff_integration_test(pull_restart_ida pull_restart_ida.sh LABELS pull NP 2 TIMEOUT 600)  # issue 13 item 3: IDA restart step for step (-pull_stop_after_steps k): R0 = 1 at 2 points, R0 = 8 nystrom and woodbury, twice, 2 ranks: summary 1e-10 (measured identical), counts and rows equal
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)
