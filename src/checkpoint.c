@@ -3,6 +3,7 @@
  * 64-byte name, a uint64 byte count and the bytes; the first record is the
  * fingerprint, the last one is named "end" (a file cut short has none). */
 #include <snapoff/checkpoint.h>
+#include <snapoff/spectral.h>
 #include <snapoff/output.h>
 #include <stdio.h>
 #include <string.h>
@@ -102,6 +103,50 @@ PetscErrorCode SnapCheckpointBytes(SnapCheckpoint ck, const char name[], size_t 
   PetscCheck(r->n == (uint64_t)n, ck->comm, PETSC_ERR_USER, "option %s: record '%s' of '%s' has %llu bytes, this run needs %llu", ck->option, name,
              ck->path, (unsigned long long)r->n, (unsigned long long)n);
   if (n) PetscCall(PetscMemcpy(data, r->data, n));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCheckpointLocal(SnapCheckpoint ck, const char name[], size_t n, void *data)
+{
+  PetscMPIInt size, rank, mine;
+  long long   off = 0, tot = 0, ln = (long long)n;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(ck->comm, &size));
+  PetscCallMPI(MPI_Comm_rank(ck->comm, &rank));
+  PetscCallMPI(MPI_Exscan(&ln, &off, 1, MPI_LONG_LONG, MPI_SUM, ck->comm));
+  if (!rank) off = 0; /* MPI_Exscan leaves rank 0's result undefined */
+  PetscCallMPI(MPI_Allreduce(&ln, &tot, 1, MPI_LONG_LONG, MPI_SUM, ck->comm));
+  if (!ck->loading) {
+    char        *all = NULL;
+    PetscMPIInt *cnt = NULL, *dsp = NULL;
+    PetscCall(PetscMPIIntCast((PetscInt)n, &mine));
+    if (!rank) PetscCall(PetscMalloc3(PetscMax(tot, 1), &all, size, &cnt, size, &dsp));
+    PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, cnt, 1, MPI_INT, 0, ck->comm));
+    if (!rank) {
+      dsp[0] = 0;
+      for (PetscMPIInt r = 1; r < size; r++) dsp[r] = dsp[r - 1] + cnt[r - 1];
+    }
+    PetscCallMPI(MPI_Gatherv(data, mine, MPI_BYTE, all, cnt, dsp, MPI_BYTE, 0, ck->comm));
+    PetscCall(Add(ck, name, rank == 0 ? (size_t)tot : 0, all));
+    if (!rank) PetscCall(PetscFree3(all, cnt, dsp));
+  } else {
+    Record *r;
+    PetscCall(Find(ck, name, &r));
+    PetscCheck(r->n == (uint64_t)tot, ck->comm, PETSC_ERR_USER, "option %s: record '%s' of '%s' has %llu bytes, this run needs %lld", ck->option,
+               name, ck->path, (unsigned long long)r->n, tot);
+    if (n) PetscCall(PetscMemcpy(data, r->data + off, n));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapCheckpointModes(SnapCheckpoint ck, const char name[], SnapSpectral sp, PetscReal *data)
+{
+  const size_t n = (size_t)SnapSpectralNumModes(sp) * sizeof(PetscReal);
+
+  PetscFunctionBegin;
+  if (SnapSpectralDistributed(sp)) PetscCall(SnapCheckpointLocal(ck, name, n, data));
+  else PetscCall(SnapCheckpointBytes(ck, name, n, data));
   PetscFunctionReturn(0);
 }
 

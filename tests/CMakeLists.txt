@@ -153,7 +153,13 @@ snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integra
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
 snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
 snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lean_vec true = false: every summary value and CSV row identical
-snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd 1e-10, measured identical; ida 2e-4, measured 1.8e-5); other scene refused
+# issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
+# -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,
+# 1e-3, 1e-4 at v_p = 1e-3 and 1 (~31 s CPU) is long, two rungs of it (~11 s) are fast
+snapoff_integration_test(pull_accuracy pull_accuracy.sh LABELS pull fast TIMEOUT 300 ARGS 1:1e-3 1e-3:1e-2)
+snapoff_integration_test(pull_accuracy_ladder pull_accuracy.sh LABELS pull long TIMEOUT 1800 ARGS 1e-3:1e-2 1e-3:1e-3 1e-3:1e-4 1:1e-2 1:1e-3 1:1e-4)
+snapoff_integration_test(pull_checkpoint pull_checkpoint.sh LABELS pull TIMEOUT 300)  # SIGTERM/SIGINT: exit 128+sig, "interrupted", checkpoint; restart = uninterrupted (gfmd and ida 1e-10, steps and rows equal, measured identical); other scene refused
+snapoff_integration_test(pull_restart_ida pull_restart_ida.sh LABELS pull NP 2 TIMEOUT 600)  # issue 13 item 3: IDA restart step for step (-pull_stop_after_steps k): R0 = 1 at 2 points, R0 = 8 nystrom and woodbury, twice, 2 ranks: summary 1e-10 (measured identical), counts and rows equal
 
 # --- robustness matrix (issue 3): R0 = 1, E1/E0 in {10,100,1000}, vp in {1e-3..10}, ida and ts (~5 min on 2 cores)
 add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TARGET_FILE:snapoff> -o ${CMAKE_BINARY_DIR}/matrix --no-docs --strict)
@@ -171,3 +177,11 @@ snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 360
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %
 snapoff_integration_test(extremes extremes.sh LABELS long NP 2 TIMEOUT 3600)  # E1/E0 1e4, vp 1e-4/100, rtol 1e-2/1e-10: implicit separate, explicit separate or stop with the stability message
 snapoff_integration_test(regression_tol_reference regression_tol.sh LABELS pull long TIMEOUT 1800 ARGS ida reference)  # re-runs the stored reference (IDA 1e-12) and its TSBDF5 check to 1e-8
+
+# --- issue 14 item 4: HDF5 snapshots (-pull_snapshots_format hdf5) and their XDMF index
+# snapoff_h5check: reads them back with PetscViewerHDF5 + VecLoad (tests/tools/snapoff_h5check.c)
+add_executable(snapoff_h5check ${CMAKE_CURRENT_SOURCE_DIR}/tools/snapoff_h5check.c)
+target_compile_options(snapoff_h5check PRIVATE ${SNAPOFF_WARN})
+target_link_libraries(snapoff_h5check PRIVATE snapoffcore)
+# round trip: snap.h5 read back on 1 and 2 ranks = the CSV snapshots, the -output rows, the summary; snap.xmf well-formed with existing datasets; written on 2 ranks = 1; atomic (refusals, SIGTERM)
+snapoff_integration_test(pull_hdf5 pull_hdf5.sh LABELS pull mpi NP 2 TIMEOUT 600 ARGS $<TARGET_FILE:snapoff_h5check>)

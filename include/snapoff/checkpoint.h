@@ -15,6 +15,7 @@
 #include <petscvec.h>
 
 typedef struct _p_SnapCheckpoint *SnapCheckpoint;
+struct _p_SnapSpectral; /* include/snapoff/spectral.h */
 
 PetscErrorCode SnapCheckpointCreate(MPI_Comm comm, SnapCheckpoint *ck);
 /* Reads FILE (the option naming it, for messages) and checks its
@@ -23,6 +24,15 @@ PetscErrorCode SnapCheckpointRead(MPI_Comm comm, const char option[], const char
 PetscBool      SnapCheckpointLoading(SnapCheckpoint ck);
 PetscErrorCode SnapCheckpointBytes(SnapCheckpoint ck, const char name[], size_t n, void *data);
 PetscErrorCode SnapCheckpointVec(SnapCheckpoint ck, const char name[], Vec v);
+/* A per-rank array (n bytes on this rank, different on each rank: the local
+ * modes of a distributed 2-D spectral operator), stored as the ranks' parts
+ * in rank order (gathered to rank 0) and given back to each rank (the same
+ * number of ranks: the fingerprint). */
+PetscErrorCode SnapCheckpointLocal(SnapCheckpoint ck, const char name[], size_t n, void *data);
+/* A multiplier array of the spectral operator sp (SnapSpectralNumModes
+ * values): SnapCheckpointBytes when every rank holds every mode (1-D,
+ * replicated 2-D), else SnapCheckpointLocal. */
+PetscErrorCode SnapCheckpointModes(SnapCheckpoint ck, const char name[], struct _p_SnapSpectral *sp, PetscReal *data);
 /* Writes the records and the fingerprint fp to path atomically; the records
  * are then dropped (the checkpoint can be filled again). */
 PetscErrorCode SnapCheckpointWrite(SnapCheckpoint ck, const char option[], const char path[], const char fp[]);

@@ -104,10 +104,12 @@ struct _p_SnapObsCtx {
   /* shared by observers: the force maximum so far (events -> progress), the
    * states at the candidates (events -> snapshots; NULL without snapshots) */
   PetscReal Fmax;
+  PetscReal W; /* work so far (force -> the error estimate of -pull_error_estimate) */
   Vec       Ymax, Yrup;
   PetscReal t_Ymax, t_Yrup;
-  PetscReal wall_start;  /* wall clock at the start of the pull [s] */
-  PetscBool interrupted; /* stopped by a signal: the finish calls write no new files (snapshots) */
+  PetscInt  n_Ymax, n_Yrup; /* the accepted step they lie in (0: the initial state) */
+  PetscReal wall_start;     /* wall clock at the start of the pull [s] */
+  PetscBool interrupted;    /* stopped by a signal: the finish calls write no new files (snapshots) */
   /* loaded state and scratch (pull) */
   Vec        Y, Yd, Y0, Yd0, u, ud, gd, V;
   PetscReal *gfull, *gdfull; /* gathered cut (Nside values) of g and dg/dt: the crack tips */
@@ -159,6 +161,6 @@ PetscErrorCode SnapObserverCreate_Rupture(SnapObserver);    /* event: final rupt
 PetscErrorCode SnapObserverCreate_Separation(SnapObserver); /* event: complete separation; gmin */
 PetscErrorCode SnapObserverCreate_Steps(SnapObserver);      /* step size and order (pull); Newton count (static) */
 PetscErrorCode SnapObserverCreate_Energy(SnapObserver);     /* energies, dissipation, balance */
-PetscErrorCode SnapObserverCreate_Snapshots(SnapObserver);  /* field snapshots at t = 0, F max, rupture */
+PetscErrorCode SnapObserverCreate_Snapshots(SnapObserver);  /* field snapshots at t = 0, F max, rupture, every N steps */
 PetscErrorCode SnapObserverCreate_Progress(SnapObserver);   /* progress lines on stderr */
 PetscErrorCode SnapObserverCreate_Rows(SnapObserver);       /* the CSV rows */

@@ -23,31 +23,77 @@
 #include <snapoff/static.h>
 #include <snapoff/integrator.h>
 #include <snapoff/observer.h>
+#include <snapoff/snapshot.h>
 #include <snapoff/checkpoint.h>
 #include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include "pull_impl.h"
 #include <stdio.h>
 #include <string.h>
 #include <signal.h>
 #include <time.h>
+
+/* -pull_snapshots, -pull_snapshots_format, -pull_snapshot_every: known
+ * formats, each once; a series only with a writer that holds one; every
+ * file's folder writable; the format's own refusals. */
+static PetscErrorCode CheckSnapshotOptions(MPI_Comm comm, const SnapPullParams *p)
+{
+  PetscBool series = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscCheck(p->snapshot_every >= 0, comm, PETSC_ERR_USER,
+             "option -pull_snapshot_every: value %" PetscInt_FMT " is not allowed; must be >= 0 (0 = none)", p->snapshot_every);
+  for (PetscInt k = 0; k < p->nsnapshot_formats; k++) {
+    SnapSnapshotWriter w;
+    PetscCall(SnapSnapshotWriterCreate("-pull_snapshots_format", p->snapshot_formats[k], p->snapshots, &w));
+    for (PetscInt j = 0; j < k; j++) {
+      PetscBool same;
+      PetscCall(PetscStrcmp(p->snapshot_formats[j], p->snapshot_formats[k], &same));
+      PetscCheck(!same, comm, PETSC_ERR_USER, "option -pull_snapshots_format: format '%s' is given twice", p->snapshot_formats[k]);
+    }
+    if (w->series) series = PETSC_TRUE;
+    if (p->snapshots[0]) {
+      for (PetscInt i = 0; i < SNAP_SNAPSHOT_MAXPATHS; i++) {
+        char path[PETSC_MAX_PATH_LEN + 16];
+        PetscCall(w->ops.path(p->snapshots, i, path, sizeof(path)));
+        if (path[0]) PetscCall(SnapCheckWritable("-pull_snapshots", path));
+      }
+      if (w->ops.check) PetscCall(w->ops.check(comm, p->snapshots));
+    }
+    PetscCall(SnapSnapshotWriterDestroy(&w));
+  }
+  if (p->snapshot_every > 0) {
+    PetscCheck(p->snapshots[0], comm, PETSC_ERR_USER, "option -pull_snapshot_every: needs -pull_snapshots PREFIX (and -pull_snapshots_format hdf5)");
+    PetscCheck(series, comm, PETSC_ERR_USER,
+               "option -pull_snapshot_every: none of the -pull_snapshots_format formats holds a series of snapshots; add hdf5 (e.g. "
+               "-pull_snapshots_format csv,hdf5)");
+  }
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p)
 {
   char types[256];
 
   PetscFunctionBegin;
-  p->eta                 = -1;
-  p->output_dd           = 0;
-  p->dmax                = 0;
-  p->max_steps           = 1000000;
-  p->progress            = 5;
-  p->energy              = PETSC_TRUE;
-  p->snapshots[0]        = 0;
+  p->eta               = -1;
+  p->output_dd         = 0;
+  p->dmax              = 0;
+  p->max_steps         = 1000000;
+  p->progress          = 5;
+  p->energy            = PETSC_TRUE;
+  p->snapshots[0]      = 0;
+  p->nsnapshot_formats = 1;
+  p->snapshot_every    = 0;
+  PetscCall(PetscStrncpy(p->snapshot_formats[0], "csv", sizeof(p->snapshot_formats[0])));
   p->checkpoint[0]       = 0;
   p->restart[0]          = 0;
   p->checkpoint_interval = 600;
+  p->stop_after          = 0;
   p->step_timing         = PETSC_FALSE;
+  p->accuracy            = 0;
+  p->error_estimate      = PETSC_FALSE;
   PetscCall(PetscStrncpy(p->integrator, scene->integrator, sizeof(p->integrator)));
   PetscCall(SnapIntegratorTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Dynamic pull-off (-mode pull)", NULL);
@@ -71,9 +117,35 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                        "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
                        NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots",
-                               "Write the fields x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve at t = 0, at the force maximum and at final "
-                               "rupture to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv",
+                               "Write the fields at t = 0, at the force maximum and at final rupture (and every -pull_snapshot_every steps) to files "
+                               "named PREFIX...: with -pull_snapshots_format csv (the default) x, u, g, sigma_int, sigma_el, sigma_el_inst, sigma_ve "
+                               "to PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv; with hdf5 PREFIX.h5 and PREFIX.xmf",
                                NULL, p->snapshots, p->snapshots, sizeof(p->snapshots), NULL));
+  {
+    char     *fmt[SNAP_SNAPSHOT_MAXFORMATS], help[1024], formats[256];
+    PetscInt  nf = SNAP_SNAPSHOT_MAXFORMATS;
+    PetscBool set;
+    PetscCall(SnapSnapshotWriterTypes(formats, sizeof(formats)));
+    snprintf(help, sizeof(help),
+             "Formats of the -pull_snapshots files, a comma-separated list of %s (default csv): csv = PREFIX_t0.csv, PREFIX_tmax.csv, PREFIX_rup.csv "
+             "(the line; "
+             "2-D: the cut y = 0); hdf5 = PREFIX.h5, u, g, V'(g) and the internal variables on the whole interface, written in parallel, "
+             "and its XDMF index PREFIX.xmf (ParaView)",
+             formats);
+    PetscCall(PetscOptionsStringArray("-pull_snapshots_format", help, NULL, fmt, &nf, &set));
+    if (set) {
+      PetscCheck(nf > 0, comm, PETSC_ERR_USER, "option -pull_snapshots_format: give one or more of %s", formats);
+      p->nsnapshot_formats = 0;
+      for (PetscInt k = 0; k < nf; k++) {
+        PetscCall(PetscStrncpy(p->snapshot_formats[p->nsnapshot_formats++], fmt[k], sizeof(p->snapshot_formats[0])));
+        PetscCall(PetscFree(fmt[k]));
+      }
+    }
+  }
+  PetscCall(PetscOptionsInt("-pull_snapshot_every",
+                            "With -pull_snapshots and a format that holds a series (hdf5): also a snapshot at the end of every N-th accepted time "
+                            "step [accepted steps]; 0: none",
+                            NULL, p->snapshot_every, &p->snapshot_every, NULL));
   PetscCall(PetscOptionsString("-pull_checkpoint",
                                "Checkpoint FILE: the state after an accepted step and every observer's accumulators, written atomically every "
                                "-pull_checkpoint_interval seconds and on SIGTERM/SIGINT (continue with -pull_restart FILE)",
@@ -82,10 +154,23 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              p->checkpoint_interval, &p->checkpoint_interval, NULL));
   PetscCall(PetscOptionsString("-pull_restart", "Continue the pull from the checkpoint FILE written by -pull_checkpoint for the same scene", NULL,
                                p->restart, p->restart, sizeof(p->restart), NULL));
+  PetscCall(PetscOptionsInt("-pull_stop_after_steps",
+                            "Stop after this many accepted steps of the pull (counted from its start, also in a restarted run) as on SIGTERM: "
+                            "checkpoint, summary with \"status\": \"interrupted\", exit status 143; needs -pull_checkpoint (tests of "
+                            "restarts at a chosen step); 0: never",
+                            NULL, p->stop_after, &p->stop_after, NULL));
   PetscCall(PetscOptionsBool("-pull_step_timing",
                              "Add the CPU time of the stepping loop to the summary: steps_cpu_s and observe_cpu_s [s], cpu_us_per_step and "
                              "cpu_us_per_later_step (without the first step) [us], observe_share (timings: they change from run to run)",
                              NULL, p->step_timing, &p->step_timing, NULL));
+  PetscCall(PetscOptionsReal("-pull_accuracy",
+                             "Relative accuracy wanted in F_p and W [dimensionless], 1e-4 to 0.1: the integrator's tolerances are chosen from it by "
+                             "the rule of docs/convergence.md (-integrator ida); 0: the integrator's own tolerance options",
+                             NULL, p->accuracy, &p->accuracy, NULL));
+  PetscCall(PetscOptionsBool("-pull_error_estimate",
+                             "With -pull_accuracy EPS: estimate the relative errors of F_p and W (summary Fp_err_est, W_err_est [dimensionless]) "
+                             "by a second pull at EPS/10 from the same force-free state; takes 2.5-15x the pull's steps",
+                             NULL, p->error_estimate, &p->error_estimate, NULL));
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -100,17 +185,20 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCheck(p->progress >= 0, comm, PETSC_ERR_USER, "option -pull_progress: value %g is not allowed; must be >= 0", (double)p->progress);
   PetscCheck(p->checkpoint_interval >= 0, comm, PETSC_ERR_USER, "option -pull_checkpoint_interval: value %g is not allowed; must be >= 0 [s]",
              (double)p->checkpoint_interval);
+  PetscCheck(p->accuracy == 0 || (p->accuracy >= 1e-4 && p->accuracy <= 0.1), comm, PETSC_ERR_USER,
+             "option -pull_accuracy: value %g is not allowed; must be 0 (unset) or in [1e-4, 0.1], the range the tolerance rule is calibrated for "
+             "(docs/convergence.md)",
+             (double)p->accuracy);
+  PetscCheck(!p->error_estimate || p->accuracy > 0, comm, PETSC_ERR_USER,
+             "option -pull_error_estimate: needs -pull_accuracy EPS (the second pull runs at EPS/10)");
+  PetscCheck(!p->error_estimate || !(p->checkpoint[0] || p->restart[0]), comm, PETSC_ERR_USER, "option -pull_error_estimate: not supported with %s",
+             p->restart[0] ? "-pull_restart" : "-pull_checkpoint");
+  PetscCheck(p->stop_after >= 0, comm, PETSC_ERR_USER, "option -pull_stop_after_steps: value %" PetscInt_FMT " is not allowed; must be >= 0",
+             p->stop_after);
+  PetscCheck(!p->stop_after || p->checkpoint[0], comm, PETSC_ERR_USER,
+             "option -pull_stop_after_steps: needs -pull_checkpoint FILE (the stop writes the checkpoint)");
   if (p->checkpoint[0]) PetscCall(SnapCheckWritable("-pull_checkpoint", p->checkpoint));
-  if (p->snapshots[0]) {
-    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
-    for (PetscInt k = 0; k < 3; k++) {
-      char path[PETSC_MAX_PATH_LEN + 16];
-      PetscCheck(strlen(p->snapshots) + strlen(suffix[k]) < sizeof(path), comm, PETSC_ERR_USER, "option -pull_snapshots: value '%s' is too long",
-                 p->snapshots);
-      snprintf(path, sizeof(path), "%s%s", p->snapshots, suffix[k]);
-      PetscCall(SnapCheckWritable("-pull_snapshots", path));
-    }
-  }
+  PetscCall(CheckSnapshotOptions(comm, p));
   PetscFunctionReturn(0);
 }
 
@@ -146,15 +234,23 @@ static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParam
                m->rheo->time_option, (double)m->rheo->time_value[i], (double)tr, i + 1, (double)tl);
   }
   {
-    static const char *suffix[3] = {"_t0.csv", "_tmax.csv", "_rup.csv"};
-    char               snap[3][PETSC_MAX_PATH_LEN + 16];
-    const char *opts[7]  = {"-summary", "-output", "-static_state", "-pull_checkpoint", "-pull_snapshots", "-pull_snapshots", "-pull_snapshots"};
-    const char *paths[7] = {scene->summary, scene->output, sp->state, pp->checkpoint, "", "", ""};
-    for (PetscInt k = 0; k < 3 && pp->snapshots[0]; k++) {
-      snprintf(snap[k], sizeof(snap[k]), "%s%s", pp->snapshots, suffix[k]);
-      paths[4 + k] = snap[k];
+    enum { NMAX = 4 + SNAP_SNAPSHOT_MAXFORMATS * SNAP_SNAPSHOT_MAXPATHS };
+    char        snap[SNAP_SNAPSHOT_MAXFORMATS * SNAP_SNAPSHOT_MAXPATHS][PETSC_MAX_PATH_LEN + 16];
+    const char *opts[NMAX]  = {"-summary", "-output", "-static_state", "-pull_checkpoint"};
+    const char *paths[NMAX] = {scene->summary, scene->output, sp->state, pp->checkpoint};
+    PetscInt    n = 4, ns = 0;
+    for (PetscInt k = 0; k < pp->nsnapshot_formats && pp->snapshots[0]; k++) {
+      SnapSnapshotWriter w;
+      PetscCall(SnapSnapshotWriterCreate("-pull_snapshots_format", pp->snapshot_formats[k], pp->snapshots, &w));
+      for (PetscInt i = 0; i < SNAP_SNAPSHOT_MAXPATHS; i++) {
+        PetscCall(w->ops.path(pp->snapshots, i, snap[ns], sizeof(snap[ns])));
+        if (!snap[ns][0]) continue;
+        opts[n]    = "-pull_snapshots";
+        paths[n++] = snap[ns++];
+      }
+      PetscCall(SnapSnapshotWriterDestroy(&w));
     }
-    PetscCall(SnapCheckDistinctOutputs(7, opts, paths));
+    PetscCall(SnapCheckDistinctOutputs(n, opts, paths));
     if (pp->restart[0]) { /* the restart file may be the checkpoint file (continued), not another output */
       const char *ro[4] = {"-summary", "-output", "-static_state", "-pull_restart"}, *rp[4] = {scene->summary, scene->output, sp->state, pp->restart};
       PetscCall(SnapCheckDistinctOutputs(4, ro, rp));
@@ -178,7 +274,7 @@ typedef struct {
 } PullRun;
 
 /* CPU time of the stepping loop of this process (not checkpointed): all of it
- * and the part spent observing (ObserveStep), with the steps it took. */
+ * and the part spent observing (SnapPullObserveStep), with the steps it took. */
 typedef struct {
   PetscReal loop_cpu, obs_cpu;
   PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
@@ -217,8 +313,8 @@ static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECount
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, PetscReal wall_static, PetscReal wall,
-                              const char *failure, int signal)
+static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRun *run, const PullTimes *pt, const SnapPullEstimate *est,
+                              PetscReal wall_static, PetscReal wall, const char *failure, int signal)
 {
   SnapSummary         s;
   SnapIntegratorStats is;
@@ -257,11 +353,13 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "vp", scene->vp));
   PetscCall(SnapSummaryReal(s, "reg_eta", SnapDAEEta(c->dae)));
   PetscCall(SnapSummaryReal(s, "rtol", c->in->rtol));
+  if (c->pp->accuracy > 0) PetscCall(SnapSummaryReal(s, "accuracy_requested", c->pp->accuracy));
   PetscCall(SnapSummaryReal(s, "z0", run->z0));
   PetscCall(SnapSummaryReal(s, "ic_residual_rms", run->ic_rms));
   PetscCall(SnapSummaryReal(s, "Fp_static_theory", Fth));
   /* the observables, in the observers' order */
   PetscCall(SnapObserversFinish(c, s));
+  if (c->pp->error_estimate && !failure && !signal) PetscCall(SnapPullEstimateSummary(est, c->Fmax, c->W, s));
   /* the solver's counters */
   PetscCall(SnapSummaryInt(s, "steps", is.steps));
   PetscCall(SnapSummaryInt(s, "rejected_steps", is.err_test_fails + is.conv_fails));
@@ -338,7 +436,7 @@ static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal b, Pet
  * integration interval [t_prev, tend], then each observer's step call. */
 static PetscLogEvent SNAP_Observe = 0;
 
-static PetscErrorCode ObserveStep(SnapObsCtx c)
+PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
 {
   PetscFunctionBegin;
   if (!SNAP_Observe) PetscCall(PetscLogEventRegister("SnapObserve", PETSC_VIEWER_CLASSID, &SNAP_Observe));
@@ -387,6 +485,7 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
        (double)m->rheo->d[i], (double)m->rheo->a);
   FP("dgamma = %.17g\ngc = %.17g\nvp = %.17g\nreg_eta = %.17g\nrtol = %.17g\n", (double)scene->dgamma, (double)m->czm->gc, (double)scene->vp,
      (double)eta, (double)in->rtol);
+  FP("pull_accuracy = %.17g\n", (double)pp->accuracy);
   FP("pull_dmax = %.17g\npull_output_dd = %.17g\npull_energy = %d\noutput = %s\nsnapshots = %s\nranks = %d\n", (double)dmax, (double)pp->output_dd,
      (int)pp->energy, scene->output[0] ? "yes" : "no", pp->snapshots[0] ? "yes" : "no", (int)size);
 #undef FP
@@ -394,8 +493,36 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapPullObsCtxAlloc(SnapObsCtx c)
+{
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(c->Y0, &c->Y));
+  PetscCall(VecDuplicate(c->Y0, &c->Yd));
+  PetscCall(SnapModelCreateVec(c->m, &c->u));
+  PetscCall(SnapModelCreateVec(c->m, &c->ud));
+  PetscCall(SnapModelCreateVec(c->m, &c->gd));
+  PetscCall(SnapModelCreateVec(c->m, &c->V));
+  PetscCall(PetscMalloc2(c->m->Nside, &c->gfull, c->m->Nside, &c->gdfull)); /* the cut of the crack tips */
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree2(c->gfull, c->gdfull));
+  PetscCall(VecDestroy(&c->Y));
+  PetscCall(VecDestroy(&c->Yd));
+  PetscCall(VecDestroy(&c->u));
+  PetscCall(VecDestroy(&c->ud));
+  PetscCall(VecDestroy(&c->gd));
+  PetscCall(VecDestroy(&c->V));
+  PetscCall(VecDestroy(&c->Ymax));
+  PetscCall(VecDestroy(&c->Yrup));
+  PetscFunctionReturn(0);
+}
+
 /* Writes the checkpoint: the driver's state, the initial state, the
- * integrator's and every observer's. */
+ * integrator's, the DAE's (its preconditioner) and every observer's. */
 static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[])
 {
   SnapCheckpoint ck;
@@ -417,6 +544,7 @@ static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[
   PetscCall(SnapCheckpointVec(ck, "pull.Y0", c->Y0));
   PetscCall(SnapCheckpointVec(ck, "pull.Yd0", c->Yd0));
   PetscCall(SnapIntegratorCheckpoint(c->in, ck));
+  PetscCall(SnapDAECheckpoint(c->dae, ck));
   PetscCall(SnapObserversCheckpoint(c, ck));
   PetscCall(SnapCheckpointWrite(ck, "-pull_checkpoint", c->pp->checkpoint, fp));
   PetscCall(SnapCheckpointDestroy(&ck));
@@ -436,6 +564,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PullRun              run;
   PullTimes            pt = {0, 0, 0, 0};
   DriverState          ds;
+  SnapPullEstimate     est;
   SnapCheckpoint       ckin = NULL;
   Vec                  u0, Y0, Yd0;
   PetscReal            eta, dmax, Fth, bth;
@@ -457,6 +586,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   PetscCall(SnapPullParamsFromOptions(PETSC_COMM_WORLD, scene, &pp));
   PetscCall(SnapStaticParamsFromOptions(PETSC_COMM_WORLD, &sp));
   PetscCall(SnapIntegratorCreate(pp.integrator, &in));
+  if (pp.accuracy > 0) PetscCall(SnapIntegratorSetAccuracy(in, pp.accuracy));
   PetscCheck(!(pp.checkpoint[0] || pp.restart[0]) || SnapIntegratorCanCheckpoint(in), PETSC_COMM_WORLD, PETSC_ERR_USER,
              "option %s: not supported with -integrator %s (use ida or gfmd)", pp.restart[0] ? "-pull_restart" : "-pull_checkpoint", in->type);
   PetscCall(SnapModelCreate(scene, &m));
@@ -497,7 +627,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     PetscCall(SnapCheckpointVec(ckin, "pull.Yd0", Yd0));
   }
   PetscCall(SnapIntegratorSetUp(in, dae, 0.0, Y0, Yd0, dmax / scene->vp));
-  if (ckin) PetscCall(SnapIntegratorCheckpoint(in, ckin)); /* the state at the checkpoint */
+  if (ckin) { /* the state at the checkpoint: the integrator's, and the DAE's preconditioner */
+    PetscCall(SnapIntegratorCheckpoint(in, ckin));
+    PetscCall(SnapDAECheckpoint(dae, ckin));
+  }
 
   /* 3. the observers */
   PetscCall(PetscMemzero(c, sizeof(*c)));
@@ -512,13 +645,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   c->wall_start = (PetscReal)t1;
   c->Y0         = Y0;
   c->Yd0        = Yd0;
-  PetscCall(VecDuplicate(Y0, &c->Y));
-  PetscCall(VecDuplicate(Y0, &c->Yd));
-  PetscCall(SnapModelCreateVec(m, &c->u));
-  PetscCall(SnapModelCreateVec(m, &c->ud));
-  PetscCall(SnapModelCreateVec(m, &c->gd));
-  PetscCall(SnapModelCreateVec(m, &c->V));
-  PetscCall(PetscMalloc2(m->Nside, &c->gfull, m->Nside, &c->gdfull)); /* the cut of the crack tips */
+  PetscCall(SnapPullObsCtxAlloc(c));
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObserversColumns(c, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));
   if (!ckin) {
@@ -593,7 +720,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     c->n++;
     {
       const PetscReal o0 = ProcessCPU();
-      PetscCall(ObserveStep(c));
+      PetscCall(SnapPullObserveStep(c));
       pt.obs_cpu += ProcessCPU() - o0;
       if (pt.steps + c->n == 1) pt.first_cpu = ProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
     }
@@ -614,6 +741,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
       int            mine[2], all[2];
       if (pp.checkpoint[0]) PetscCall(PetscTime(&now));
       mine[0] = SnapOutputPendingSignal();
+      if (!mine[0] && pp.stop_after && c->n == pp.stop_after) mine[0] = SIGTERM; /* -pull_stop_after_steps: as if SIGTERM had come in this step */
       mine[1] = pp.checkpoint[0] && now - tck >= pp.checkpoint_interval;
       PetscCallMPI(MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
       sig = all[0];
@@ -628,10 +756,19 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   pt.steps += c->n;
   PetscCall(PetscLogStagePop());
   c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscMemzero(&est, sizeof(est)));
+  if (pp.error_estimate && !failed && !sig) {
+    /* the second pull: its transform pairs are not the run's (pairs_base),
+     * and it overwrote the model's loaded state (cur_id) */
+    const PetscReal pairs0 = SnapSpectralPairs(m->sp);
+    PetscCall(SnapPullErrorEstimate(scene, &pp, m, run.z0, eta, Y0, Yd0, dmax, &est));
+    run.pairs_base += SnapSpectralPairs(m->sp) - pairs0;
+    c->cur_id = -2;
+  }
   {
     PetscLogDouble t2;
     PetscCall(PetscTime(&t2));
-    PetscCall(Summary(scene, c, &run, &pt, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
+    PetscCall(Summary(scene, c, &run, &pt, &est, (PetscReal)(t1 - t0), (PetscReal)(t2 - t0), failed ? failure : NULL, sig));
   }
   /* the series last: the summary, written in one piece at the end, is the
    * output a full disk is most likely to stop; if it fails, the earlier CSV
@@ -647,15 +784,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   SnapOutputDeferSignals(PETSC_FALSE);
   PetscCall(SnapObserversDestroy(c));
   PetscCall(PetscFree(fp));
-  PetscCall(PetscFree2(c->gfull, c->gdfull));
-  PetscCall(VecDestroy(&c->Y));
-  PetscCall(VecDestroy(&c->Yd));
-  PetscCall(VecDestroy(&c->u));
-  PetscCall(VecDestroy(&c->ud));
-  PetscCall(VecDestroy(&c->gd));
-  PetscCall(VecDestroy(&c->V));
-  PetscCall(VecDestroy(&c->Ymax));
-  PetscCall(VecDestroy(&c->Yrup));
+  PetscCall(SnapPullObsCtxFree(c));
   PetscCall(VecDestroy(&Y0));
   PetscCall(VecDestroy(&Yd0));
   PetscCall(VecDestroy(&u0));

@@ -17,7 +17,12 @@
 #  3. the zone preconditioners, which gather only the zone (woodbury: the
 #     zone's kernel offsets; nystrom: the box values), on 2 ranks against 1:
 #     the same steps and numbers (1e-10).
-#  4. a second method: the replicated serial r2c_2d path
+#  4. exact restart on 2 ranks (the mode arrays of the DAE and of the
+#     preconditioners are local in 2-D: SnapCheckpointModes stores each
+#     rank's part): stopped after 400 steps (-pull_stop_after_steps),
+#     continued with -pull_restart, against the uninterrupted 2-rank run:
+#     every non-timing key identical (1e-10 asserted), default and woodbury.
+#  5. a second method: the replicated serial r2c_2d path
 #     (-spectral_distributed no) on 1 rank: F_p within 1e-6 and W within
 #     1e-4 relative (other rounding of the transform, so IDA takes other
 #     steps: the rtol-level scatter; measured 2e-14 and 3.4e-6).
@@ -52,7 +57,7 @@ for k in sys.argv[5].split():
 ok = a["status"] == b["status"] == "separated"
 fail |= not ok
 print(f"{'ok  ' if ok else 'FAIL'} {label} status {a['status']}, {b['status']}")
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s"}
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "program"}
 diff = [k for k in a if k not in timing and repr(a[k]) != repr(b.get(k))]
 print(f"     {label}: {len(diff)} of {len(a)} keys not bit-identical" + (f" ({', '.join(diff)})" if diff else ""))
 sys.exit(fail)
@@ -78,6 +83,17 @@ for pc in woodbury nystrom; do
   "$exe" "${args[@]}" "${extra[@]}" -summary P1.json
   "$mpiexec" "${oversub[@]}" -n 2 "$exe" "${args[@]}" "${extra[@]}" -summary P2.json
   compare P1.json P2.json 1e-10 "$same" "$counts pc_factorisations pc_fallbacks" "$pc 1 vs 2 ranks"
+done
+for pc in default woodbury; do
+  extra=()
+  if [ $pc = woodbury ]; then extra=(-contact_pc_type woodbury); fi
+  "$mpiexec" "${oversub[@]}" -n 2 "$exe" "${args[@]}" "${extra[@]}" -summary F.json
+  rc=0
+  "$mpiexec" "${oversub[@]}" -n 2 "$exe" "${args[@]}" "${extra[@]}" -pull_checkpoint ck.bin -pull_stop_after_steps 400 -summary S.json > /dev/null 2>&1 || rc=$?
+  if [ $rc -ne 143 ]; then echo "FAIL $pc: the stop after 400 steps exited with $rc, not 143"; fail=1; fi
+  "$mpiexec" "${oversub[@]}" -n 2 "$exe" "${args[@]}" "${extra[@]}" -pull_restart ck.bin -summary R.json
+  compare F.json R.json 1e-10 "$same" "$counts" "$pc 2 ranks: restart after 400 steps vs uninterrupted"
+  rm -f ck.bin
 done
 "$exe" "${args[@]}" -spectral_distributed no -summary R1.json
 python3 - <<'PY' || fail=1
