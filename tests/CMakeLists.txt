@@ -111,8 +111,9 @@ snapoff_integration_test(mpi mpi.sh LABELS mpi fast NP 2 TIMEOUT 600)
 # The sphere with the distributed 2-D transform on 1, 2 and 3 ranks (64^2):
 # bit-identical summaries and CSV rows (asserted to 1e-10), the zone
 # preconditioners on 2 ranks, and the replicated r2c_2d path as a second
-# method. 9 runs, 150 s wall at load 7 on 2 cores (the 3-rank run is
-# oversubscribed): in the default suite, not in the Sanitize stage's "fast".
+# method, exact restart on 2 ranks. 14 runs: 28 s wall at load 1, 150 s at
+# load 7 on 2 cores (the 3-rank run is oversubscribed): in the default
+# suite, not in the Sanitize stage's "fast".
 snapoff_integration_test(sphere_mpi sphere_mpi.sh LABELS mpi NP 2 TIMEOUT 900)
 
 # --- static solver tests (owned by the lead)

@@ -25,7 +25,8 @@
 #  5. a second method: the replicated serial r2c_2d path
 #     (-spectral_distributed no) on 1 rank: F_p within 1e-6 and W within
 #     1e-4 relative (other rounding of the transform, so IDA takes other
-#     steps: the rtol-level scatter; measured 2e-14 and 3.4e-6).
+#     steps: the rtol-level scatter; measured 2e-14 and 3.4e-6, and 1e-13
+#     and 1.3e-5 after the merge of session 7's IDA changes).
 # Usage: sphere_mpi.sh SNAPOFF_BINARY SOURCE_DIR   (MPIEXEC overrides mpiexec)
 set -euo pipefail
 exe=$1
