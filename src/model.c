@@ -14,6 +14,7 @@ PetscErrorCode SnapModelCreate(const SnapScene *scene, SnapModel *out)
   m->dx    = scene->dx;
   m->L     = scene->L;
   PetscCall(SnapGeometryCreate(scene->geometry, scene->R0, &m->geo));
+  PetscCall(SnapGeometrySetCell(m->geo, scene->L)); /* the theory values refer to this periodic cell */
   m->dim = m->geo->dim;
   PetscCall(SnapSpectralCreateDim(PETSC_COMM_WORLD, m->dim, m->Nside, m->L, &m->sp));
   m->N  = SnapSpectralN(m->sp);

@@ -66,19 +66,30 @@ static PetscErrorCode CheckFinite(MPI_Comm comm, const char *option, PetscReal v
  * indenter interact through the periodic elastic field and the contact may
  * span the whole cell (-L 0.5 at R0 = 1: F_p 0.444 instead of 0.250). The
  * paper's cylinders have L/a_0 = 8.6 (R0 = 1) ... 21 (R0 = 64), the sphere
- * scene 3.5. */
+ * scene 3.5. A type may set its own rule (ops.min_cell: the punches). */
 PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *s)
 {
   SnapGeometry geo;
-  PetscReal    a0;
+  PetscReal    a0, Lmin = 0;
   PetscInt     dim;
+  PetscBool    own;
 
   PetscFunctionBegin;
   PetscCall(SnapGeometryCreate(s->geometry, s->R0, &geo));
+  PetscCall(SnapGeometrySetCell(geo, s->L));
   PetscCall(geo->ops.zeroload_theory(geo, s->E0, s->dgamma, &a0));
+  own = geo->ops.min_cell ? PETSC_TRUE : PETSC_FALSE;
+  if (own) PetscCall(geo->ops.min_cell(geo, s->E0, s->dgamma, &Lmin));
   dim = geo->dim;
   PetscCall(SnapGeometryDestroy(&geo));
-  PetscCheck(3.0 * a0 <= s->L, comm, PETSC_ERR_USER,
+  /* flat punches (src/geometry/punch.c): the cell must keep the detachment
+   * after the maximum unstable under displacement control, as for an
+   * isolated punch: line L >= 24 rho0, circular L >= 8 rho0 */
+  PetscCheck(!own || Lmin <= s->L * (1 + 1e-12), comm, PETSC_ERR_USER,
+             "option %s: the cell L = %g is too small for -geometry %s with -rho0 %g: it needs L >= %g (the neighbouring punches of the periodic "
+             "cell must be far enough apart for the contact to snap off at the force maximum, as an isolated punch does; docs/punch.md)",
+             s->L_set ? "-L" : "-rho0", (double)s->L, s->geometry, (double)a0, (double)Lmin);
+  PetscCheck(own || 3.0 * a0 <= s->L, comm, PETSC_ERR_USER,
              "option %s: the cell L = %g is too small for the contact of -R0 %g, -dgamma %g, -E0 %g: its zero-load %s a_0 = %g needs L >= 3 a_0 = %g "
              "(the contact, 2 a_0, and at least a_0 of free surface between it and its periodic image)",
              s->L_set ? "-L" : "-R0", (double)s->L, (double)s->R0, (double)s->dgamma, (double)s->E0, dim == 1 ? "half-width" : "radius", (double)a0,

@@ -43,6 +43,7 @@ typedef struct {
 PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *scene);
 /* The cell holds the initial contact with room: L >= 3 a_0, a_0 the
  * continuum zero-load contact half-width (cylinder) or radius (sphere) at E0*
+ * (flat punches: their own rule, L >= 24 rho0 line, 8 rho0 circular)
  * (src/scene.c says why). Called by the modes that compute a contact (static,
  * pull), not by SnapSceneFromOptions: -mode theory has no cell. */
 PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *scene);

@@ -39,6 +39,7 @@ PetscErrorCode SnapGeometryGetCaps(const char type[], SnapGeometryCaps *caps)
   PetscCall(SnapGeometryCreate(type, 1.0, &g));
   caps->dim            = g->dim;
   caps->line_jkr_state = g->line_jkr_state;
+  caps->flat_face      = g->flat_face;
   PetscCall(SnapGeometryDestroy(&g));
   PetscFunctionReturn(0);
 }
@@ -57,7 +58,11 @@ PetscErrorCode SnapGeometryRegisterAll(void)
   SnapGeometryRegistered = PETSC_TRUE;
   PetscCall(SnapGeometryRegister("cylinder", SnapGeometryCreate_Cylinder));
   PetscCall(SnapGeometryRegister("sphere", SnapGeometryCreate_Sphere));
-  /* no type has options of its own yet (SnapGeometryRegisterOptions) */
+  PetscCall(SnapGeometryRegister("line_punch", SnapGeometryCreate_LinePunch));
+  PetscCall(SnapGeometryRegister("circular_punch", SnapGeometryCreate_CircularPunch));
+  /* the types with options of their own (cylinder and sphere have none) */
+  PetscCall(SnapGeometryRegisterOptions("line_punch", SnapGeometryOptions_LinePunch));
+  PetscCall(SnapGeometryRegisterOptions("circular_punch", SnapGeometryOptions_CircularPunch));
   PetscFunctionReturn(0);
 }
 
@@ -92,5 +97,26 @@ PetscErrorCode SnapGeometryDestroy(SnapGeometry *geo)
   if (!*geo) PetscFunctionReturn(0);
   if ((*geo)->ops.destroy) PetscCall((*geo)->ops.destroy(*geo));
   PetscCall(PetscFree(*geo));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapGeometrySetCell(SnapGeometry geo, PetscReal L)
+{
+  PetscFunctionBegin;
+  geo->L = L;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapGeometryDScale(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *dscale)
+{
+  PetscReal Fb, bb;
+
+  PetscFunctionBegin;
+  if (geo->ops.dmax_theory) {
+    PetscCall(geo->ops.dmax_theory(geo, E, dgamma, dscale));
+    if (!PetscIsInfOrNanReal(*dscale) && *dscale > 0) PetscFunctionReturn(0);
+  }
+  PetscCall(geo->ops.pulloff_theory(geo, E, dgamma, &Fb, &bb));
+  *dscale = 2.3 * bb * bb / geo->R0;
   PetscFunctionReturn(0);
 }

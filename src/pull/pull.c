@@ -27,6 +27,7 @@
 #include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include <snapoff/geometry_report.h>
 #include <stdio.h>
 #include <string.h>
 #include <signal.h>
@@ -60,7 +61,9 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
       NULL, p->eta, &p->eta, NULL));
   PetscCall(PetscOptionsReal("-pull_output_dd", "CSV row interval in pulled distance d [length]; 0: one row per accepted step", NULL, p->output_dd,
                              &p->output_dd, NULL));
-  PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc",
+  PetscCall(PetscOptionsReal("-pull_dmax",
+                             "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc (flat "
+                             "punches: 100 times the relaxed continuum pulled distance to F_p, + 20 gc)",
                              NULL, p->dmax, &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress,
@@ -260,6 +263,10 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "z0", run->z0));
   PetscCall(SnapSummaryReal(s, "ic_residual_rms", run->ic_rms));
   PetscCall(SnapSummaryReal(s, "Fp_static_theory", Fth));
+  /* flat punches: both adiabatic limits (v_p -> 0: E_relaxed, v_p -> inf: E_instant) and the face */
+  PetscCall(SnapGeometryReportFace(c->m, s));
+  PetscCall(SnapGeometryReportTheory(c->m->geo, c->m->rheo->E_relaxed, scene->dgamma, "_relaxed", s));
+  PetscCall(SnapGeometryReportTheory(c->m->geo, c->m->rheo->E_instant, scene->dgamma, "_instant", s));
   /* the observables, in the observers' order */
   PetscCall(SnapObserversFinish(c, s));
   /* the solver's counters */
@@ -465,7 +472,11 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
-  dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  {
+    PetscReal ds;
+    PetscCall(SnapGeometryDScale(m->geo, m->rheo->E_relaxed, scene->dgamma, &ds));
+    dmax = pp.dmax > 0 ? pp.dmax : 100.0 * ds + 20.0 * scene->gc;
+  }
   if (pp.checkpoint[0] || pp.restart[0]) {
     PetscCall(PetscMalloc1(fplen, &fp));
     PetscCall(Fingerprint(scene, &pp, m, in, eta, dmax, fp, fplen));

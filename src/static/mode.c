@@ -12,6 +12,7 @@
 #include <snapoff/checks.h>
 #include <snapoff/observer.h>
 #include <snapoff/geometry.h>
+#include <snapoff/geometry_report.h>
 
 /* A continuation point as an observed point. */
 static PetscErrorCode StaticPoint(void *ctx, PetscReal z, PetscReal z0, const SnapObservables *o, PetscInt newton)
@@ -57,7 +58,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   Vec                  u;
   PetscReal            z0 = 0, Fth, bth, s_used = 0, b_start = 0, z_start = 0;
   PetscBool            near;
-  SnapGeometryCaps     gcaps = {1, PETSC_FALSE};
+  SnapGeometryCaps     gcaps = {1, PETSC_FALSE, PETSC_FALSE};
   PetscInt             start_used;
   PetscLogDouble       t0, t1;
   PetscLogStage        stage;
@@ -150,6 +151,19 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryReal(sum, "Fp", r.Fp_envelope));
   PetscCall(SnapSummaryReal(sum, "Fp_theory", Fth));
   PetscCall(SnapSummaryReal(sum, "Fp_rel_dev", (r.Fp_envelope - Fth) / Fth));
+  PetscCall(SnapGeometryReportFace(m, sum)); /* flat punches: the face and the adiabatic d_max, W (docs/punch.md) */
+  if (m->geo->ops.dmax_theory) {
+    PetscReal dth, Wth;
+    PetscCall(m->geo->ops.dmax_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &dth));
+    PetscCall(m->geo->ops.work_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Wth));
+    if (!PetscIsInfOrNanReal(dth) && start_used == SNAP_STATIC_START_FORCEFREE) {
+      PetscCall(SnapSummaryReal(sum, "d_max_theory", dth));
+      PetscCall(SnapSummaryReal(sum, "d_max_rel_dev", (r.d_max - dth) / dth));
+      PetscCall(SnapSummaryReal(sum, "W_theory", Wth));
+      PetscCall(SnapSummaryReal(sum, "W_rel_dev", (r.W - Wth) / Wth));
+    }
+    PetscCall(SnapGeometryReportTheory(m->geo, m->rheo->E_relaxed, scene->dgamma, "_cell", sum));
+  }
   PetscCall(SnapSummaryReal(sum, "Fp_tooth", r.Fp_tooth));
   PetscCall(SnapSummaryReal(sum, "Fp_tooth_rel_dev", (r.Fp_tooth - Fth) / Fth));
   PetscCall(SnapSummaryReal(sum, "tooth_height", r.tooth_height));

@@ -49,7 +49,9 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->forcefree     = SNAP_STATIC_FORCEFREE_AUTO;
   p->ff_conforming = PETSC_FALSE;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
-  PetscCall(PetscOptionsReal("-static_dz", "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c)",
+  PetscCall(PetscOptionsReal("-static_dz",
+                             "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c; flat punches: "
+                             "the continuum pulled distance to F_p)",
                              NULL, p->dz, &p->dz, NULL));
   PetscCall(PetscOptionsReal("-static_ztol", "Tolerance in z of the located force maximum [length]; 0: 1e-6 d_scale", NULL, p->ztol, &p->ztol, NULL));
   PetscCall(PetscOptionsReal("-static_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 20 d_scale", NULL, p->dmax,
@@ -85,11 +87,13 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   }
   {
     const char *ff[] = {"auto", "load", "bracket"};
-    PetscCall(PetscOptionsEList("-static_forcefree",
-                                "How the force-free state is found: load (one solve under load control at F = 0 from the continuum JKR state, a "
-                                "minimum of the energy over the surface and the height together), bracket (displacement control, F(z) = 0 by "
-                                "bracketing and regula falsi), auto (load for the cylinder, bracket for the sphere: docs/numerics.md)",
-                                NULL, ff, 3, ff[p->forcefree], &p->forcefree, NULL));
+    PetscCall(
+        PetscOptionsEList("-static_forcefree",
+                          "How the force-free state is found: load (one solve under load control at F = 0 from the continuum JKR state, a "
+                          "minimum of the energy over the surface and the height together), bracket (displacement control, F(z) = 0 by "
+                          "bracketing and regula falsi), auto (load for the cylinder, bracket for the sphere: docs/numerics.md; the flat punches' "
+                          "state is exact, u = 0 at z = 0, and needs no search: docs/punch.md)",
+                          NULL, ff, 3, ff[p->forcefree], &p->forcefree, NULL));
   }
   PetscCall(PetscOptionsBool("-static_forcefree_conforming",
                              "load: start from the surface conforming to the tip over the zero-load half-width even for the cylinder, whose "
@@ -646,6 +650,21 @@ static PetscErrorCode ForceFreeSolve(SnapStatic st, Vec u, PetscReal *z0)
   PetscBool load = st->p.forcefree == SNAP_STATIC_FORCEFREE_LOAD ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBegin;
+  if (st->m->geo->flat_face) {
+    /* flat punch: the undeformed surface touching the face, u = 0 at z = 0,
+     * is the force-free equilibrium exactly (g = 0 on the face, V'(0) = 0;
+     * g = wall height >= gc outside); the solve only confirms it (zero
+     * residual, no iteration) */
+    PetscCheck(st->p.forcefree == SNAP_STATIC_FORCEFREE_AUTO, PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "option -static_forcefree: load and bracket search the force-free state of a curved tip; the state of -geometry %s is exact "
+               "(u = 0 at z = 0): use auto",
+               st->m->scene.geometry);
+    PetscCall(VecSet(u, 0.0));
+    PetscCall(SnapStaticSolve(st, 0.0, u, &ok));
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: the flat punch's undeformed state is not an equilibrium");
+    *z0 = 0.0;
+    PetscFunctionReturn(0);
+  }
   if (st->p.forcefree == SNAP_STATIC_FORCEFREE_AUTO) load = JKRStart(st);
   if (load) {
     PetscCall(ForceFreeLoadControl(st, u, z0, &ok));
@@ -930,23 +949,47 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
   PetscFunctionReturn(0);
 }
 
+/* First two steps of a flat punch's pull from its undeformed start (before
+ * the secant predictor has two states): lift the face
+ * points' displacement with the punch (mean removed), so that the face's gaps
+ * stay where they were. Without it, a step dz beyond g_c/2 (at small g_c)
+ * starts Newton with every face point past the cohesive stress peak, where
+ * it fails and the minimiser slides to the separated state (measured: g_c =
+ * 0.0044, dz = 0.73 g_c, "F_p" found after one step). */
+static PetscErrorCode FacePredictor(SnapStatic st, PetscReal dz, Vec u)
+{
+  SnapModel          m = st->m;
+  const PetscScalar *ha;
+  PetscScalar       *ua, mean;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  PetscCall(VecGetArray(u, &ua));
+  for (PetscInt i = 0; i < m->nlocal; i++)
+    if (PetscRealPart(ha[i]) == 0.0) ua[i] += dz;
+  PetscCall(VecRestoreArray(u, &ua));
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecSum(u, &mean));
+  PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapStaticMonitor *monitor, SnapStaticResult *res)
 {
   SnapModel       m = st->m;
   SnapObservables o;
-  PetscReal       Fb, bb, dscale, dz, ztol, dmax, z, F, Fprev, Fprev2 = -PETSC_MAX_REAL, zprev, zprev2 = z0, bestF = -PETSC_MAX_REAL;
-  PetscReal       ba = 0, bbk = 0, bc = 0, Fbk = 0, W = 0;
+  PetscReal       dscale, dz, ztol, dmax, z, F, Fprev, Fprev2 = -PETSC_MAX_REAL, zprev, zprev2 = z0, bestF = -PETSC_MAX_REAL;
+  PetscReal       ba = 0, bbk = 0, bc = 0, Fbk = 0, W = 0, W_ba = 0, F_ba = 0;
   Vec             uold, uold2, ua, ub, ux, du;
-  PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE;
+  PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc;
   PetscInt        snaps0;
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(res, sizeof(*res)));
-  PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bb));
-  dscale = 2.3 * bb * bb / m->scene.R0;
-  dz     = st->p.dz > 0 ? st->p.dz : dscale / 40.0;
-  ztol   = st->p.ztol > 0 ? st->p.ztol : 1e-6 * dscale;
-  dmax   = st->p.dmax > 0 ? st->p.dmax : 20.0 * dscale;
+  PetscCall(SnapGeometryDScale(m->geo, st->E, m->scene.dgamma, &dscale));
+  dz   = st->p.dz > 0 ? st->p.dz : dscale / 40.0;
+  ztol = st->p.ztol > 0 ? st->p.ztol : 1e-6 * dscale;
+  dmax = st->p.dmax > 0 ? st->p.dmax : 20.0 * dscale;
   PetscCall(VecDuplicate(u, &uold));
   PetscCall(VecDuplicate(u, &uold2));
   PetscCall(VecDuplicate(u, &ua));
@@ -968,7 +1011,8 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     PetscCall(VecWAXPY(du, -1.0, uold2, uold));
     PetscCall(VecCopy(uold, uold2));
     PetscCall(VecCopy(u, uold));
-    if (res->steps > 0) PetscCall(VecAXPY(u, 1.0, du));
+    if (res->steps > 1 || (res->steps == 1 && !m->geo->flat_face)) PetscCall(VecAXPY(u, 1.0, du));
+    else if (m->geo->flat_face) PetscCall(FacePredictor(st, dz, u)); /* steps 0, 1: the secant has no history yet (du = 0 at step 1) */
     z += dz;
     PetscCall(SnapStaticSolve(st, z, u, &ok));
     if (!ok) { /* the predictor may have overshot a snap: restart from the last state */
@@ -988,6 +1032,8 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
       bbk   = zprev;
       bc    = z;
       Fbk   = Fprev;
+      W_ba  = W - 0.5 * (F + Fprev) * dz - 0.5 * (Fprev + Fprev2) * dz; /* the work up to ba */
+      F_ba  = Fprev2;
       PetscCall(VecCopy(uold2, ua));
       PetscCall(VecCopy(uold, ub));
       have = PETSC_TRUE;
@@ -1007,6 +1053,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
              "static solver: not separated after %" PetscInt_FMT " steps (-static_maxsteps)", res->steps);
   res->separated = o.separated;
   res->d_sep     = z - z0;
+  o_sep_at_bc    = (o.separated && have && bc == z) ? PETSC_TRUE : PETSC_FALSE;
   if (near && (!have || ba <= z0 || bestF <= res->F_start)) {
     /* the highest sampled maximum is the start itself: F did not rise */
     res->start_past_max = PETSC_TRUE;
@@ -1017,7 +1064,23 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
   PetscCall(GoldenMax(st, ba, bbk, bc, Fbk, ua, ub, ux, ztol, &res->z_at_Fp, &res->Fp_tooth));
   PetscCall(SnapModelObserve(m, res->z_at_Fp, ub, &o));
-  {
+  if (m->geo->flat_face) {
+    /* flat punch: the maximum is the fold where the contact snaps off (no
+     * lattice hops before it: the contact keeps its size), so F_p is the
+     * highest equilibrium located above, and beyond the fold F = 0 at once.
+     * The trapezoid sum of the continuation would cut the last step's corner
+     * (up to F_p dz/2, 1/80 of W at the default step); W is instead the work
+     * up to ba plus the trapezoids ba -> bb -> fold, then nothing: the snap
+     * does no work under displacement control. */
+    res->Fp_envelope  = res->Fp_tooth;
+    res->z_envelope   = res->z_at_Fp;
+    res->tooth_height = 0;
+    if (o_sep_at_bc) { /* separated right after the bracket: the fold is the snap-off */
+      const PetscReal zf = res->z_at_Fp;
+      if (zf >= bbk) W = W_ba + 0.5 * (F_ba + Fbk) * (bbk - ba) + 0.5 * (Fbk + res->Fp_tooth) * (zf - bbk);
+      else W = W_ba + 0.5 * (F_ba + res->Fp_tooth) * (zf - ba);
+    }
+  } else {
     /* fine-scan window: centred on the tooth top, half-width d_scale/40 (about
      * ten teeth at R0 = 1) whatever the continuation step, so that the
      * parabola sees the same stretch of F(z) for any -static_dz; reached by

@@ -10,6 +10,7 @@
 #include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include <snapoff/geometry_report.h>
 #include <stdio.h>
 #include <string.h>
 #include <math.h>
@@ -193,6 +194,22 @@ PetscErrorCode SnapModeRun_Theory(const SnapScene *scene)
   PetscCall(SnapSummaryReal(o, "dgamma", scene->dgamma));
   PetscCall(SnapSummaryReal(o, "Fp0_cylinder", Fp0));
   PetscCall(SnapSummaryReal(o, "b_c_cylinder", bc));
+  {
+    /* a geometry with adiabatic closed forms beyond F_p (the flat punches):
+     * both limits, v_p -> 0 (relaxed modulus) and v_p -> inf (instantaneous),
+     * in the scene's periodic cell and for an isolated punch */
+    SnapGeometry geo;
+    PetscCall(SnapGeometryCreate(scene->geometry, scene->R0, &geo));
+    PetscCall(SnapGeometrySetCell(geo, scene->L));
+    if (geo->flat_face) {
+      PetscCall(SnapSummaryString(o, "geometry", scene->geometry));
+      PetscCall(SnapSummaryReal(o, "rho0", SnapGeometryPunchSize(geo)));
+      PetscCall(SnapSummaryReal(o, "L", scene->L));
+      PetscCall(SnapGeometryReportTheory(geo, rh->E_relaxed, scene->dgamma, "_relaxed", o));
+      PetscCall(SnapGeometryReportTheory(geo, rh->E_instant, scene->dgamma, "_instant", o));
+    }
+    PetscCall(SnapGeometryDestroy(&geo));
+  }
   PetscCall(SnapSummaryReal(o, "G_plateau", Gpl));
   PetscCall(SnapSummaryReal(o, "Fp_ratio_plateau", PetscPowReal(Gpl, 2.0 / 3.0)));
   PetscCall(SnapSummaryInt(o, "n_v", p->nv));

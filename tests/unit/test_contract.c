@@ -34,11 +34,19 @@
  *  - capabilities: IsStandardSolid <=> at most one internal variable;
  *    the relaxation times tau_i/(-d_i) are > 0.
  * Geometries (include/snapoff/geometry.h), R0 = 1 and 8:
- *  - h(0) = 0, h(-x) = h(x), h increasing in |x|, h''(0) = 1/R0 (central
- *    difference; R0 is the tip's radius of curvature by definition);
+ *  - h(0) = 0, h(-x) = h(x), h increasing in |x| (flat punches: non-
+ *    decreasing), h''(0) = 1/R0 for curved tips (central difference; R0 is
+ *    the tip's radius of curvature by definition);
  *  - pull-off theory finite and > 0, zero-load size a_0 > the size at
  *    pull-off (the contact shrinks while it is pulled, JKR), and
- *    SnapGeometryGetCaps agrees with the object.
+ *    SnapGeometryGetCaps agrees with the object;
+ *  - flat punches (flat_face): h = 0 on the face up to rho0 and >= 100 rho0
+ *    outside (no cohesion off the face), a_0 = the size at pull-off = rho0,
+ *    dmax_theory, work_theory and min_cell present, W = F_p d_max/2 (linear
+ *    branch) independent of E* (the supplement's two equal limits), and
+ *    with no cell the circular punch's closed forms (Kendall):
+ *    F_p = sqrt(8 pi E* dgamma rho0^3), d = F_p/(2 rho0 E*), W = 2 dgamma
+ *    pi rho0^2, the line punch's F_p = sqrt(2 pi E* dgamma rho0).
  * Integrators (include/snapoff/integrator.h): each type is created from the
  * default options and reports its capabilities (set by the constructor, not
  * the registry's "unset" marker), has every operation, an adaptive type has
@@ -258,10 +266,42 @@ static PetscErrorCode CheckGeometry(const char *type, PetscReal R0)
   SNAP_CHECK(hh[0] == 0, "geometry %s: h(0) = %g", type, (double)hh[0]);
   for (int k = 1; k < 7; k += 2) {
     SNAP_CHECK(hh[k] == hh[k + 1], "geometry %s: h(%g) = %g != h(%g) = %g", type, (double)x[k], (double)hh[k], (double)x[k + 1], (double)hh[k + 1]);
-    SNAP_CHECK(hh[k] > prev, "geometry %s: h increasing in |x| (h(%g) = %g)", type, (double)x[k], (double)hh[k]);
+    if (geo->flat_face) SNAP_CHECK(hh[k] >= prev, "geometry %s: h non-decreasing in |x| (h(%g) = %g)", type, (double)x[k], (double)hh[k]);
+    else SNAP_CHECK(hh[k] > prev, "geometry %s: h increasing in |x| (h(%g) = %g)", type, (double)x[k], (double)hh[k]);
     prev = hh[k];
   }
-  {
+  if (geo->flat_face) {
+    const PetscReal rho0  = SnapGeometryPunchSize(geo);
+    PetscReal       xf[4] = {0.5 * rho0, rho0, 1.001 * rho0, 3 * rho0}, hf[4], F1, F2, b1, b2, d1, d2, W1, W2, Lmin;
+    SNAP_CHECK(rho0 > 0, "geometry %s: rho0 = %g", type, (double)rho0);
+    PetscCall(geo->ops.height(geo, 4, xf, hf));
+    SNAP_CHECK(hf[0] == 0 && hf[1] == 0 && hf[2] >= 100 * rho0 && hf[3] >= 100 * rho0, "geometry %s: face h = 0 up to rho0, wall >= 100 rho0 outside",
+               type);
+    SNAP_CHECK(geo->ops.dmax_theory && geo->ops.work_theory && geo->ops.min_cell, "geometry %s: punch theory operations", type);
+    PetscCall(geo->ops.min_cell(geo, 1.0, 0.01, &Lmin));
+    SNAP_CHECK(Lmin >= 8 * rho0, "geometry %s: min_cell %g >= 8 rho0", type, (double)Lmin);
+    PetscCall(SnapGeometrySetCell(geo, Lmin));
+    PetscCall(geo->ops.pulloff_theory(geo, 1.0, 0.01, &F1, &b1));
+    PetscCall(geo->ops.dmax_theory(geo, 1.0, 0.01, &d1));
+    PetscCall(geo->ops.work_theory(geo, 1.0, 0.01, &W1));
+    PetscCall(geo->ops.pulloff_theory(geo, 100.0, 0.01, &F2, &b2));
+    PetscCall(geo->ops.dmax_theory(geo, 100.0, 0.01, &d2));
+    PetscCall(geo->ops.work_theory(geo, 100.0, 0.01, &W2));
+    SNAP_CHECK(b1 == rho0 && b2 == rho0, "geometry %s: size at pull-off = rho0", type);
+    SNAP_CHECK_CLOSE(W1, 0.5 * F1 * d1, 1e-14, 0, "geometry %s: W = F_p d/2", type);
+    SNAP_CHECK_CLOSE(W2, W1, 1e-12, 0, "geometry %s: W independent of E* (v_p -> 0 and -> inf limits equal)", type);
+    SNAP_CHECK_CLOSE(F2, 10.0 * F1, 1e-12, 0, "geometry %s: F_p ~ sqrt(E*)", type);
+    SNAP_CHECK_CLOSE(d2, 0.1 * d1, 1e-12, 0, "geometry %s: d_max ~ 1/sqrt(E*)", type);
+    PetscCall(SnapGeometrySetCell(geo, 0.0));
+    PetscCall(geo->ops.pulloff_theory(geo, 2.0, 0.01, &F1, &b1));
+    if (geo->dim == 2) {
+      PetscCall(geo->ops.dmax_theory(geo, 2.0, 0.01, &d1));
+      PetscCall(geo->ops.work_theory(geo, 2.0, 0.01, &W1));
+      SNAP_CHECK_CLOSE(F1, PetscSqrtReal(8 * PETSC_PI * 2.0 * 0.01 * rho0 * rho0 * rho0), 1e-14, 0, "geometry %s: Kendall F_p", type);
+      SNAP_CHECK_CLOSE(d1, F1 / (2 * rho0 * 2.0), 1e-14, 0, "geometry %s: d = F/(2 rho0 E*)", type);
+      SNAP_CHECK_CLOSE(W1, 2 * 0.01 * PETSC_PI * rho0 * rho0, 1e-14, 0, "geometry %s: W = 2 dgamma pi rho0^2", type);
+    } else SNAP_CHECK_CLOSE(F1, PetscSqrtReal(2 * PETSC_PI * 2.0 * 0.01 * rho0), 1e-14, 0, "geometry %s: line punch F_p", type);
+  } else {
     PetscReal xs[3] = {-d, 0, d}, hs[3];
     PetscCall(geo->ops.height(geo, 3, xs, hs));
     SNAP_CHECK_CLOSE((hs[0] - 2 * hs[1] + hs[2]) / (d * d), 1.0 / R0, 1e-6, 0, "geometry %s: h''(0) = 1/R0", type);
@@ -270,9 +310,13 @@ static PetscErrorCode CheckGeometry(const char *type, PetscReal R0)
   PetscCall(geo->ops.zeroload_theory(geo, 1.0, 0.01, &a0));
   SNAP_CHECK(Fp > 0 && !PetscIsInfOrNanReal(Fp) && b > 0 && !PetscIsInfOrNanReal(b), "geometry %s: pull-off theory F_p %g, size %g", type, (double)Fp,
              (double)b);
-  SNAP_CHECK(a0 > b && !PetscIsInfOrNanReal(a0), "geometry %s: zero-load size %g must exceed the size at pull-off %g", type, (double)a0, (double)b);
+  if (geo->flat_face) SNAP_CHECK(a0 == b, "geometry %s: zero-load size %g = size at pull-off %g (flat punch)", type, (double)a0, (double)b);
+  else
+    SNAP_CHECK(a0 > b && !PetscIsInfOrNanReal(a0), "geometry %s: zero-load size %g must exceed the size at pull-off %g", type, (double)a0, (double)b);
   PetscCall(SnapGeometryGetCaps(type, &caps));
-  SNAP_CHECK(caps.dim == geo->dim && caps.line_jkr_state == geo->line_jkr_state, "geometry %s: GetCaps agrees with the object", type);
+  SNAP_CHECK(caps.dim == geo->dim && caps.line_jkr_state == geo->line_jkr_state && caps.flat_face == geo->flat_face,
+             "geometry %s: GetCaps agrees with the object", type);
+  SNAP_CHECK(!(geo->flat_face && geo->line_jkr_state), "geometry %s: a flat punch has no line-contact JKR state", type);
   SNAP_CHECK(!geo->line_jkr_state || geo->dim == 1, "geometry %s: the line-contact JKR state needs dim 1", type);
   PetscCall(SnapGeometryDestroy(&geo));
   PetscFunctionReturn(0);
