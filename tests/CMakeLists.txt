@@ -122,6 +122,11 @@ snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 
 snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001 -dx 0.00048828125 -static_start near_max -static_start_b 1.04 -static_dz 0.004 -static_stop_drop 0.001 -static_fine_n 16 -static_newton_stall 3)
 snapoff_integration_test(static_nearmax static_nearmax.sh LABELS static TIMEOUT 600 ARGS 1)       # near_max start = full continuation within h/4 (h the tooth height), R0 = 1
 snapoff_integration_test(static_nearmax_R8 static_nearmax.sh LABELS static long TIMEOUT 3600 ARGS 8)
+# Flat punches (docs/punch.md): -mode theory against the closed forms; the
+# line punch's static F_p, d_max, W against the periodic-cell continuum at two
+# lattice-rule grids (deviation ~ l_cz/rho0, falls ~4x, Richardson within
+# 0.3 %); exact force-free start; refusals. About 10 s CPU.
+snapoff_integration_test(punch_static punch_static.sh LABELS static TIMEOUT 600)
 # Order of convergence of F_p(0) in dx (gc fixed): convergence study 1/256..1/1024.
 snapoff_integration_test(static_convergence static_convergence.sh LABELS static TIMEOUT 900)
 

@@ -111,7 +111,8 @@ typedef struct {
   PetscReal tooth_height;                     /* range of the fine scan's residuals about the parabola */
   PetscReal z_at_Fp, d_max, b_at_Fp, w_at_Fp; /* at the tooth top */
   PetscReal z0, d_sep;                        /* force-free height, pulled distance at separation */
-  PetscReal W;                                /* work of separation: integral of F dd to separation (trapezoid) */
+  PetscReal W;                                /* work of separation: integral of F dd to separation (trapezoid; flat punches: to the fold) */
+  PetscReal z_fold;                           /* flat punches: height of the snap-off (end of the branch past the maximum); 0 otherwise */
   PetscInt  steps, newton_its, krylov_its, snaps;
   PetscBool separated;
   PetscBool start_past_max; /* near_max: F did not rise after the start (the start may lie past the maximum) */

@@ -156,6 +156,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
     PetscReal dth, Wth;
     PetscCall(m->geo->ops.dmax_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &dth));
     PetscCall(m->geo->ops.work_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Wth));
+    if (r.z_fold > 0) PetscCall(SnapSummaryReal(sum, "d_fold", r.z_fold - z0)); /* the snap-off: end of the branch past F_p */
     if (!PetscIsInfOrNanReal(dth) && start_used == SNAP_STATIC_START_FORCEFREE) {
       PetscCall(SnapSummaryReal(sum, "d_max_theory", dth));
       PetscCall(SnapSummaryReal(sum, "d_max_rel_dev", (r.d_max - dth) / dth));

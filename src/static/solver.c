@@ -949,6 +949,32 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
   PetscFunctionReturn(0);
 }
 
+/* The fold past a flat punch's maximum (see the caller): u holds the state
+ * at za (on the branch, force Fa), zb is past the fold; adds the work along
+ * the branch from za to the fold to *W and returns the fold's height. */
+static PetscErrorCode FoldWork(SnapStatic st, PetscReal za, PetscReal zb, PetscReal Fa, Vec u, Vec ux, PetscReal ztol, PetscReal *W, PetscReal *zfold)
+{
+  PetscReal zl = za, Fl = Fa, zr = zb, Fx;
+  PetscBool ok;
+
+  PetscFunctionBegin;
+  while (zr - zl > ztol) {
+    const PetscReal x = 0.5 * (zl + zr);
+    PetscCall(VecCopy(u, ux));
+    PetscCall(SnapStaticSolve(st, x, ux, &ok));
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while locating the snap-off", (double)x);
+    PetscCall(SnapModelForce(st->m, x, ux, &Fx));
+    if (Fx >= 0.5 * Fa) { /* still on the branch */
+      *W += 0.5 * (Fl + Fx) * (x - zl);
+      zl = x;
+      Fl = Fx;
+      PetscCall(VecCopy(ux, u));
+    } else zr = x;
+  }
+  *zfold = zl;
+  PetscFunctionReturn(0);
+}
+
 /* First two steps of a flat punch's pull from its undeformed start (before
  * the secant predictor has two states): lift the face
  * points' displacement with the punch (mean removed), so that the face's gaps
@@ -1075,10 +1101,17 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     res->Fp_envelope  = res->Fp_tooth;
     res->z_envelope   = res->z_at_Fp;
     res->tooth_height = 0;
-    if (o_sep_at_bc) { /* separated right after the bracket: the fold is the snap-off */
-      const PetscReal zf = res->z_at_Fp;
-      if (zf >= bbk) W = W_ba + 0.5 * (F_ba + Fbk) * (bbk - ba) + 0.5 * (Fbk + res->Fp_tooth) * (zf - bbk);
-      else W = W_ba + 0.5 * (F_ba + res->Fp_tooth) * (zf - ba);
+    if (o_sep_at_bc) { /* separated right after the bracket: the snap-off lies in (z_at_Fp, bc) */
+      const PetscReal zm = res->z_at_Fp;
+      if (zm >= bbk) W = W_ba + 0.5 * (F_ba + Fbk) * (bbk - ba) + 0.5 * (Fbk + res->Fp_tooth) * (zm - bbk);
+      else W = W_ba + 0.5 * (F_ba + res->Fp_tooth) * (zm - ba);
+      /* With a cohesive zone that is not small against rho0 the branch goes
+       * on past the maximum, falling, to the fold (measured: line punch at
+       * E* = 10, l_cz/rho0 = 0.8: 1.7 % of d_max, 2.6 % of W). Bisection
+       * for the fold, each trial continued from the last state still on the
+       * branch (F >= F_p/2; beyond the fold the solve lands on the separated
+       * state, F = 0), and the work along the accepted, increasing points. */
+      PetscCall(FoldWork(st, zm, bc, res->Fp_tooth, ub, ux, ztol, &W, &res->z_fold));
     }
   } else {
     /* fine-scan window: centred on the tooth top, half-width d_scale/40 (about
