@@ -14,7 +14,7 @@ hand). Every option can also be given in an options file
 options override the file. Units are in brackets: stress in E0*, time in tau,
 length in R0 (spec section 1). Each line reads `-option <default : current>:
 meaning [unit]`. Each component configures itself: the scene, the
-geometry (`-geometry`; its types have no options of their own today), the
+geometry (`-geometry`; the flat punches have `-rho0`, docs/punch.md), the
 cohesive law (`-czm`: `-dgamma`, `-gc`, `-gc_lattice_rule`), the rheology
 (`-rheology`; `prony` has `-prony_E`, `-prony_tau`), the integrators
 (`-integrator`: `-ida_*`, `-tsi_*`, `-gfmd_*`) and the modes each have their own

@@ -162,6 +162,7 @@ snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 
 snapoff_integration_test(gridrun gridrun.sh)  # scripts/gridrun.py on stand-in commands: -j bound, finished rule, timeout, SIGTERM
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU
 snapoff_integration_test(sphere_pull sphere_pull.sh LABELS pull TIMEOUT 600)         # sphere pull 128^2/256^2: separates, energy balance, a_0 vs JKR, JKR < Fp <= sigma_c A, grid agreement (~30 s CPU)
+snapoff_integration_test(punch_pull punch_pull.sh LABELS pull TIMEOUT 600)          # line punch W(v_p) limits: v_p 1e-6 / 1e3 vs elastic E0 / E1 pulls, elastic pull vs static, W(0.03) >= 2x both (~8 s CPU)
 snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 3600)   # sphere v_p scan: exponents of the Fp, W excess in the 'roughly sqrt' band [0.35, 0.75]
 # --- issue 4: adaptive-tolerance regression (stored reference tests/regression/pull_R1_vp0.1.ref) and the extremes
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %

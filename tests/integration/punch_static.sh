@@ -23,10 +23,11 @@
 #     the closed form (measured -0.08 %); d_max within 1 % (A) and 0.2 % (B);
 #     W, the work up to the snap, within 6 % (A) and 1.5 % (B), extrapolated
 #     within 0.5 %.
-#  3. the start is the exact force-free state: z0 = 0, F_start = 0 (no
-#     search), the contact at F_p is the whole face (w_at_Fp within 2 dx of
-#     2 rho0: the crack starts only at the maximum) and the pull-off is one
-#     snap (d_sep = d_max: separated right after the fold).
+#  3. the start is the exact force-free state: z0 = 0 (no search); at F_p
+#     the contact is the whole face but for the cohesive zones at its edges
+#     (the g = g_c/2 tips lie within l_cz/2 of the edges: measured 4.5 dx =
+#     0.35 l_cz at both grids; the crack starts only at the maximum) and the
+#     pull-off is one snap (separated within one continuation step).
 #  4. refusals, before anything is written: a cell below the punch rule
 #     (line L < 24 rho0), -static_forcefree load with a punch, -rho0 <= 0,
 #     -rho0 given to the cylinder (unused option).
@@ -90,7 +91,9 @@ for n, s, tF, td, tW in (("A", A, 0.06, 0.01, 0.06), ("B", B, 0.016, 0.002, 0.01
     check(abs(dW) <= tW, f"{n}: W = {s['W_static']:.8g}, theory {s['W_theory']:.8g}, rel. dev. {dW:+.4g} (tol {tW})")
     check(s["face_area"] == 2 * s["rho0"], f"{n}: face_area {s['face_area']:.12g} = 2 rho0 (rho0/dx a half-integer)")
     check(s["z0"] == 0 and s.get("F_start", 0) == 0, f"{n}: force-free start z0 = {s['z0']}")
-    check(abs(s["w_at_Fp"] - 2 * s["rho0"]) <= 2 * s["dx"], f"{n}: contact width at F_p {s['w_at_Fp']:.6g} = 2 rho0 within 2 dx")
+    lcz = 4 * s["E0"] * s["gc"] ** 2 / (math.pi ** 2 * s["dgamma"])
+    inset = (2 * s["rho0"] - s["w_at_Fp"]) / 2
+    check(0 <= inset <= lcz / 2, f"{n}: the g = g_c/2 tips at F_p lie {inset:.4g} inside the face edges, within the cohesive zone (<= l_cz/2 = {lcz / 2:.4g})")
     check(s["d_sep"] >= s["d_max"] and s["d_sep"] - s["d_max"] <= s["d_max"] / 40 * 1.0001,
           f"{n}: separated within one step after the maximum (d_sep {s['d_sep']:.6g}, d_max {s['d_max']:.6g})")
 ratio = A["Fp_rel_dev"] / B["Fp_rel_dev"]
