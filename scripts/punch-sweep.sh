@@ -10,17 +10,17 @@
 #   -n        tabulate and plot only, run nothing
 #   -b PATH   snapoff binary (default: $SNAPOFF, else build/snapoff)
 #   -d DIR    sweep folder (default sweeps/punch, ignored by git)
-#   -s LIST   scenes: line (options/punch-line.opts, 1-D, N = 32768, ~10-60 s
+#   -s LIST   scenes: line (options/punch-line.opts, 1-D, N = 16384, ~30-90 s
 #             CPU per point) and/or circular (options/punch-circular.opts,
 #             128 x 128, ~10-40 s per point); default "line circular"
-#   -v LIST   pull-off velocities (default 1e-6 1e-5 1e-4 1e-3 1e-2 0.03 0.1 0.3 1 3 10 100 1000)
+#   -v LIST   pull-off velocities (default 1e-6 1e-5 1e-4 1e-3 1e-2 0.1 1 10 100 1000)
 # One simulation at a time (the machine is shared). Needs python3 and
 # gnuplot (scripts/install-deps.sh --figures).
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(dirname "$HERE")
 RUN=1 BIN=${SNAPOFF:-$ROOT/build/snapoff} SW=$ROOT/sweeps/punch SCENES="line circular"
-VPS="1e-6 1e-5 1e-4 1e-3 1e-2 0.03 0.1 0.3 1 3 10 100 1000"
+VPS="1e-6 1e-5 1e-4 1e-3 1e-2 0.1 1 10 100 1000"
 while getopts "nb:d:s:v:h" o; do
   case $o in
     n) RUN=0 ;;

@@ -1112,6 +1112,13 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
        * branch (F >= F_p/2; beyond the fold the solve lands on the separated
        * state, F = 0), and the work along the accepted, increasing points. */
       PetscCall(FoldWork(st, zm, bc, res->Fp_tooth, ub, ux, ztol, &W, &res->z_fold));
+    } else if (res->separated) {
+      /* the branch fell over several steps after the maximum (a zone not
+       * small against rho0): replace the last step's trapezoid, from the last
+       * state on the branch (uold, at zprev2 with force Fprev2) to the
+       * separated one, by the work up to the fold */
+      W -= 0.5 * Fprev2 * dz;
+      PetscCall(FoldWork(st, zprev2, z, Fprev2, uold, ux, ztol, &W, &res->z_fold));
     }
   } else {
     /* fine-scan window: centred on the tooth top, half-width d_scale/40 (about
