@@ -11,8 +11,10 @@
  * no cohesion on the side walls or beyond, as for a punch whose sides are
  * perpendicular to the surface. H is finite (not inf) so that every field
  * written (gap, energies) stays finite; its value does not enter any result
- * as long as H > g_c + max(u - z) outside the face (checked: the outside
- * never comes within H/2 of the surface in the runs of docs/punch.md).
+ * as long as H > g_c + max(u - z) outside the face; u - z there is below
+ * the face's own u - z = -g_face <= 0 for a punch under tension, and the
+ * wall of 1000 rho0 leaves a margin of orders of magnitude over g_c in every
+ * scene of docs/punch.md.
  * The discrete face is the set of grid points inside it; a point stands for
  * its cell, so the line punch's face is exactly [-rho0, rho0] when rho0/dx
  * is a half-integer (docs/punch.md; the summaries give the discrete face

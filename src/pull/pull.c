@@ -387,6 +387,7 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
   FP("geometry = %s\nczm = %s\nrheology = %s\nintegrator = %s\n", scene->geometry, scene->czm, scene->rheology, in->type);
   FP("N = %" PetscInt_FMT "\ndim = %" PetscInt_FMT "\nL = %.17g\ndx = %.17g\nR0 = %.17g\n", m->N, m->dim, (double)scene->L, (double)scene->dx,
      (double)scene->R0);
+  if (m->geo->flat_face) FP("rho0 = %.17g\n", (double)SnapGeometryPunchSize(m->geo)); /* the punch size (curved tips: R0 above) */
   FP("E_relaxed = %.17g\nE_instant = %.17g\ninternal variables = %" PetscInt_FMT "\n", (double)m->rheo->E_relaxed, (double)m->rheo->E_instant,
      m->rheo->m);
   for (PetscInt i = 0; i < m->rheo->m; i++)

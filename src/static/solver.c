@@ -1110,15 +1110,18 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
        * E* = 10, l_cz/rho0 = 0.8: 1.7 % of d_max, 2.6 % of W). Bisection
        * for the fold, each trial continued from the last state still on the
        * branch (F >= F_p/2; beyond the fold the solve lands on the separated
-       * state, F = 0), and the work along the accepted, increasing points. */
-      PetscCall(FoldWork(st, zm, bc, res->Fp_tooth, ub, ux, ztol, &W, &res->z_fold));
+       * state, F = 0), and the work along the accepted, increasing points. The
+       * fold is located to 1e-3 of the bracket (each trial past it is a snap
+       * to the separated state, costly in 2-D); the work it misses is below
+       * F_p 1e-3 dz, 3e-5 W at the default step. */
+      PetscCall(FoldWork(st, zm, bc, res->Fp_tooth, ub, ux, PetscMax(ztol, 1e-3 * (bc - zm)), &W, &res->z_fold));
     } else if (res->separated) {
       /* the branch fell over several steps after the maximum (a zone not
        * small against rho0): replace the last step's trapezoid, from the last
        * state on the branch (uold, at zprev2 with force Fprev2) to the
        * separated one, by the work up to the fold */
       W -= 0.5 * Fprev2 * dz;
-      PetscCall(FoldWork(st, zprev2, z, Fprev2, uold, ux, ztol, &W, &res->z_fold));
+      PetscCall(FoldWork(st, zprev2, z, Fprev2, uold, ux, PetscMax(ztol, 1e-3 * dz), &W, &res->z_fold));
     }
   } else {
     /* fine-scan window: centred on the tooth top, half-width d_scale/40 (about
