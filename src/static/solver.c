@@ -1094,8 +1094,8 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     /* flat punch: the maximum is the fold where the contact snaps off (no
      * lattice hops before it: the contact keeps its size), so F_p is the
      * highest equilibrium located above, and beyond the fold F = 0 at once.
-     * The trapezoid sum of the continuation would cut the last step's corner
-     * (up to F_p dz/2, 1/80 of W at the default step); W is instead the work
+     * The trapezoid sum of the continuation would add a triangle over the
+     * last step (up to F_p dz/2, W/40 at the default step); W is instead the work
      * up to ba plus the trapezoids ba -> bb -> fold, then nothing: the snap
      * does no work under displacement control. */
     res->Fp_envelope  = res->Fp_tooth;
