@@ -15,7 +15,7 @@ typedef struct {
   PetscReal L;   /* periodic cell length [length] */
   PetscReal dx;  /* grid spacing [length] */
   PetscInt  N;   /* number of grid points per side, L/dx (2-D interface: N^2 points in all) */
-  PetscInt  dim; /* interface dimension of the geometry: 1 (line contact) or 2 (sphere) */
+  PetscInt  dim; /* interface dimension of the geometry: 1 (line contact, line punch) or 2 (sphere, circular punch) */
   /* rheology (contact moduli, i.e. E/(1-nu^2)) */
   PetscReal E0;  /* relaxed modulus [stress] */
   PetscReal E1;  /* instantaneous modulus [stress] */

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Flat punches (-geometry line_punch, circular_punch; docs/punch.md): the
 # relaxed quasi-static pull-off (-mode static) against the closed forms of
-# src/geometry/punch.c, and the theory hooks in -mode theory. About 10 s CPU.
+# src/geometry/punch.c, and the theory hooks in -mode theory. About 15 s CPU.
 # Where the expected numbers and tolerances come from:
 #  1. -mode theory: the line punch's periodic-cell P_p = sqrt(2 E* dgamma L
 #     tan(pi rho0/L)), d = P_p (2/(pi E*)) ln(1/sin(pi rho0/L)), W = P_p d/2
@@ -31,6 +31,10 @@
 #  4. refusals, before anything is written: a cell below the punch rule
 #     (line L < 24 rho0), -static_forcefree load with a punch, -rho0 <= 0,
 #     -rho0 given to the cylinder (unused option).
+#  5. circular punch at 128^2 and 256^2: F_p below the closed form, the
+#     deviation falling >= 1.4x per halving of dx (measured 1.61x; -37 % and
+#     -23 %: these grids are pre-asymptotic, docs/punch.md section 3), the
+#     discrete face within 1 % of pi rho0^2.
 # Usage: punch_static.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1
@@ -41,6 +45,8 @@ cd "$tmp"
 "$exe" -mode theory -geometry circular_punch -rho0 0.125 -L 1 -E1 100 -summary TC.json -quiet
 "$exe" -mode static -geometry line_punch -L 4 -dx 0.0009765625 -rho0 0.10009765625 -summary A.json -quiet
 "$exe" -mode static -geometry line_punch -L 4 -dx 0.000244140625 -rho0 0.0999755859375 -gc_lattice_rule -summary B.json -quiet
+"$exe" -mode static -geometry circular_punch -rho0 0.125 -L 1 -dx 0.0078125 -gc_lattice_rule -summary C1.json -quiet
+"$exe" -mode static -geometry circular_punch -rho0 0.125 -L 1 -dx 0.00390625 -gc_lattice_rule -summary C2.json -quiet
 refuse() { # name, then the arguments: must fail with one line naming the option, and write nothing
   local name=$1 opt=$2
   shift 2
@@ -103,5 +109,15 @@ for k, kth, tol in (("Fp", "Fp_theory", 0.003), ("W_static", "W_theory", 0.005))
     ra, rb = A[k] / A[kth], B[k] / B[kth]
     ext = rb + (rb - ra) / 3 - 1
     check(abs(ext) <= tol, f"{k}: Richardson extrapolation in g_c^2: rel. dev. {ext:+.4g} (tol {tol})")
+# 5. circular punch, 2-D, 128^2 and 256^2 (rho0 = 16 and 32 dx, L = 8 rho0):
+# far from the closed form on these grids (zone l_cz/rho0 = 0.8, 0.4), but
+# converging toward it (docs/punch.md section 3: -37 %, -23 %, -13 %, -7.4 %
+# at 128^2 ... 1024^2)
+C1, C2 = json.load(open("C1.json")), json.load(open("C2.json"))
+for n, s in (("C1", C1), ("C2", C2)):
+    check(s["z0"] == 0 and s["Fp"] < s["Fp_theory"] and abs(s["face_area"] / s["face_area_nominal"] - 1) <= 0.01,
+          f"{n}: z0 = 0, F_p {s['Fp']:.6g} < periodic closed form {s['Fp_theory']:.6g}, face_area/pi rho0^2 - 1 = {s['face_area'] / s['face_area_nominal'] - 1:+.3g} (tol 1 %)")
+r = C1["Fp_rel_dev"] / C2["Fp_rel_dev"]
+check(r >= 1.4, f"circular F_p deviation {C1['Fp_rel_dev']:+.4g} (128^2) -> {C2['Fp_rel_dev']:+.4g} (256^2): falls {r:.3g}x (>= 1.4; measured 1.61)")
 sys.exit(1 if fail else 0)
 PY
