@@ -132,6 +132,11 @@ snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 
 snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001 -dx 0.00048828125 -static_start near_max -static_start_b 1.04 -static_dz 0.004 -static_stop_drop 0.001 -static_fine_n 16 -static_newton_stall 3)
 snapoff_integration_test(static_nearmax static_nearmax.sh LABELS static TIMEOUT 600 ARGS 1)       # near_max start = full continuation within h/4 (h the tooth height), R0 = 1
 snapoff_integration_test(static_nearmax_R8 static_nearmax.sh LABELS static long TIMEOUT 3600 ARGS 8)
+# Flat punches (docs/punch.md): -mode theory against the closed forms; the
+# line punch's static F_p, d_max, W against the periodic-cell continuum at two
+# lattice-rule grids (deviation ~ l_cz/rho0, falls ~4x, Richardson within
+# 0.3 %); exact force-free start; refusals. About 10 s CPU.
+snapoff_integration_test(punch_static punch_static.sh LABELS static TIMEOUT 600)
 # Order of convergence of F_p(0) in dx (gc fixed): convergence study 1/256..1/1024.
 snapoff_integration_test(static_convergence static_convergence.sh LABELS static TIMEOUT 900)
 
@@ -173,6 +178,7 @@ snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 
 snapoff_integration_test(gridrun gridrun.sh)  # scripts/gridrun.py on stand-in commands: -j bound, finished rule, timeout, SIGTERM
 snapoff_integration_test(pull_gfmd_agree pull_gfmd_agree.sh LABELS pull long TIMEOUT 1800)  # GFMD vs IDA 1e-8 within 1e-3 on Fp, W at vp 1e-2, 0.1, 1 (cylinder-R1); ~3 min CPU
 snapoff_integration_test(sphere_pull sphere_pull.sh LABELS pull TIMEOUT 600)         # sphere pull 128^2/256^2: separates, energy balance, a_0 vs JKR, JKR < Fp <= sigma_c A, grid agreement (~30 s CPU)
+snapoff_integration_test(punch_pull punch_pull.sh LABELS pull TIMEOUT 600)          # line punch W(v_p) limits: v_p 1e-6 / 1e3 vs elastic E0 / E1 pulls, elastic pull vs static, W(0.03) >= 2x both (~8 s CPU)
 snapoff_integration_test(sphere_scan sphere_scan.sh LABELS pull long TIMEOUT 3600)   # sphere v_p scan: exponents of the Fp, W excess in the 'roughly sqrt' band [0.35, 0.75]
 # --- issue 4: adaptive-tolerance regression (stored reference tests/regression/pull_R1_vp0.1.ref) and the extremes
 snapoff_integration_test(regression_tol regression_tol.sh LABELS pull regression TIMEOUT 600)  # IDA, TS at rtol 1e-3/1e-5/1e-7: err <= C rtol, shrinking; counts within +10 %

@@ -15,7 +15,7 @@ typedef struct {
   PetscReal L;   /* periodic cell length [length] */
   PetscReal dx;  /* grid spacing [length] */
   PetscInt  N;   /* number of grid points per side, L/dx (2-D interface: N^2 points in all) */
-  PetscInt  dim; /* interface dimension of the geometry: 1 (line contact) or 2 (sphere) */
+  PetscInt  dim; /* interface dimension of the geometry: 1 (line contact, line punch) or 2 (sphere, circular punch) */
   /* rheology (contact moduli, i.e. E/(1-nu^2)) */
   PetscReal E0;  /* relaxed modulus [stress] */
   PetscReal E1;  /* instantaneous modulus [stress] */
@@ -43,6 +43,7 @@ typedef struct {
 PetscErrorCode SnapSceneFromOptions(MPI_Comm comm, SnapScene *scene);
 /* The cell holds the initial contact with room: L >= 3 a_0, a_0 the
  * continuum zero-load contact half-width (cylinder) or radius (sphere) at E0*
+ * (flat punches: their own rule, L >= 24 rho0 line, 8 rho0 circular)
  * (src/scene.c says why). Called by the modes that compute a contact (static,
  * pull), not by SnapSceneFromOptions: -mode theory has no cell. */
 PetscErrorCode SnapSceneCheckRoom(MPI_Comm comm, const SnapScene *scene);

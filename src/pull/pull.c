@@ -28,6 +28,7 @@
 #include <snapoff/output.h>
 #include <snapoff/version.h>
 #include <snapoff/checks.h>
+#include <snapoff/geometry_report.h>
 #include "pull_impl.h"
 #include <stdio.h>
 #include <string.h>
@@ -106,7 +107,9 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
       NULL, p->eta, &p->eta, NULL));
   PetscCall(PetscOptionsReal("-pull_output_dd", "CSV row interval in pulled distance d [length]; 0: one row per accepted step", NULL, p->output_dd,
                              &p->output_dd, NULL));
-  PetscCall(PetscOptionsReal("-pull_dmax", "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc",
+  PetscCall(PetscOptionsReal("-pull_dmax",
+                             "Stop with an error if not separated after this pulled distance [length]; 0: 100 * 2.3 b_c^2/R0 + 20 gc (flat "
+                             "punches: 100 times the relaxed continuum pulled distance to F_p, + 20 gc)",
                              NULL, p->dmax, &p->dmax, NULL));
   PetscCall(PetscOptionsInt("-pull_max_steps", "Accepted time steps at most", NULL, p->max_steps, &p->max_steps, NULL));
   PetscCall(PetscOptionsReal("-pull_progress", "Seconds between progress lines on stderr (0: none; -quiet also silences them) [s]", NULL, p->progress,
@@ -357,6 +360,10 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "z0", run->z0));
   PetscCall(SnapSummaryReal(s, "ic_residual_rms", run->ic_rms));
   PetscCall(SnapSummaryReal(s, "Fp_static_theory", Fth));
+  /* flat punches: both adiabatic limits (v_p -> 0: E_relaxed, v_p -> inf: E_instant) and the face */
+  PetscCall(SnapGeometryReportFace(c->m, s));
+  PetscCall(SnapGeometryReportTheory(c->m->geo, c->m->rheo->E_relaxed, scene->dgamma, "_relaxed", s));
+  PetscCall(SnapGeometryReportTheory(c->m->geo, c->m->rheo->E_instant, scene->dgamma, "_instant", s));
   /* the observables, in the observers' order */
   PetscCall(SnapObserversFinish(c, s));
   if (c->pp->error_estimate && !failure && !signal) PetscCall(SnapPullEstimateSummary(est, c->Fmax, c->W, s));
@@ -478,6 +485,7 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
   FP("geometry = %s\nczm = %s\nrheology = %s\nintegrator = %s\n", scene->geometry, scene->czm, scene->rheology, in->type);
   FP("N = %" PetscInt_FMT "\ndim = %" PetscInt_FMT "\nL = %.17g\ndx = %.17g\nR0 = %.17g\n", m->N, m->dim, (double)scene->L, (double)scene->dx,
      (double)scene->R0);
+  if (m->geo->flat_face) FP("rho0 = %.17g\n", (double)SnapGeometryPunchSize(m->geo)); /* the punch size (curved tips: R0 above) */
   FP("E_relaxed = %.17g\nE_instant = %.17g\ninternal variables = %" PetscInt_FMT "\n", (double)m->rheo->E_relaxed, (double)m->rheo->E_instant,
      m->rheo->m);
   for (PetscInt i = 0; i < m->rheo->m; i++)
@@ -595,7 +603,11 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   if (pp.eta >= 0) eta = pp.eta;
   else eta = 1e-4 * m->k0 * SnapModelPhysicalTimeScale(m, scene->vp);
   PetscCall(m->geo->ops.pulloff_theory(m->geo, m->rheo->E_relaxed, scene->dgamma, &Fth, &bth));
-  dmax = pp.dmax > 0 ? pp.dmax : 100.0 * 2.3 * bth * bth / scene->R0 + 20.0 * scene->gc;
+  {
+    PetscReal ds;
+    PetscCall(SnapGeometryDScale(m->geo, m->rheo->E_relaxed, scene->dgamma, &ds));
+    dmax = pp.dmax > 0 ? pp.dmax : 100.0 * ds + 20.0 * scene->gc;
+  }
   if (pp.checkpoint[0] || pp.restart[0]) {
     PetscCall(PetscMalloc1(fplen, &fp));
     PetscCall(Fingerprint(scene, &pp, m, in, eta, dmax, fp, fplen));
