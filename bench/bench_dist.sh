@@ -29,7 +29,7 @@ mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 export XDG_CACHE_HOME=${XDG_CACHE_HOME:-$out/cache} # FFTW wisdom of these runs
 mpiexec=${MPIEXEC:-mpiexec}
-command -v /usr/bin/time > /dev/null || { echo "bench_dist.sh: needs GNU time (/usr/bin/time)" >&2; exit 2; }
+command -v /usr/bin/time > /dev/null || { echo "bench_dist.sh: needs GNU time (/usr/bin/time: apt-get install time)" >&2; exit 2; }
 echo "n,P,cpu_s,wall_s,steps,steps_cpu_s,cpu_ms_per_step,fft_pairs,krylov,maxrss_rank_MB,load"
 for n in $ns; do
   dx=$(python3 -c "print(0.5 / $n)")

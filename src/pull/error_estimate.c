@@ -13,14 +13,6 @@
 #include <snapoff/spectral.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
-
-static PetscReal CPUNow(void)
-{
-  struct timespec ts;
-  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
-  return (PetscReal)ts.tv_sec + 1e-9 * (PetscReal)ts.tv_nsec;
-}
 
 PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParams *pp, SnapModel m, PetscReal z0, PetscReal eta, Vec Y0, Vec Yd0,
                                      PetscReal dmax, SnapPullEstimate *est)
@@ -33,7 +25,7 @@ PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParam
   SnapObsCtx           c = &cx;
   SnapObsPoint         p0;
   SnapIntegratorStats  is;
-  const PetscReal      cpu0 = CPUNow(), pairs0 = SnapSpectralPairs(m->sp);
+  const PetscReal      cpu0 = SnapPullProcessCPU(), pairs0 = SnapSpectralPairs(m->sp);
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(est, sizeof(*est)));
@@ -103,7 +95,7 @@ PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParam
   PetscCall(SnapIntegratorGetStats(in, &is));
   est->steps = (PetscInt)is.steps;
   est->pairs = SnapSpectralPairs(m->sp) - pairs0;
-  est->cpu   = CPUNow() - cpu0;
+  est->cpu   = SnapPullProcessCPU() - cpu0;
   PetscCall(SnapObserversDestroy(c));
   PetscCall(SnapPullObsCtxFree(c));
   PetscCall(SnapIntegratorDestroy(&in));

@@ -284,9 +284,7 @@ typedef struct {
   PetscInt  steps;
 } PullTimes;
 
-/* CPU seconds of this process (both user and system), cheap enough to read
- * twice per step (~0.3 us) */
-static PetscReal ProcessCPU(void)
+PetscReal SnapPullProcessCPU(void)
 {
   struct timespec ts;
   if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts)) return 0;
@@ -714,7 +712,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   if (pp.checkpoint[0]) SnapOutputDeferSignals(PETSC_TRUE);
   PetscCall(PetscTime(&tck));
   pt.steps    = -c->n;
-  pt.loop_cpu = -ProcessCPU();
+  pt.loop_cpu = -SnapPullProcessCPU();
   for (;;) {
     if (c->n >= pp.max_steps) {
       snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n,
@@ -731,10 +729,10 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
     c->n++;
     {
-      const PetscReal o0 = ProcessCPU();
+      const PetscReal o0 = SnapPullProcessCPU();
       PetscCall(SnapPullObserveStep(c));
-      pt.obs_cpu += ProcessCPU() - o0;
-      if (pt.steps + c->n == 1) pt.first_cpu = ProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
+      pt.obs_cpu += SnapPullProcessCPU() - o0;
+      if (pt.steps + c->n == 1) pt.first_cpu = SnapPullProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
     }
     c->t_prev = c->si.t;
     if (c->separated) break;
@@ -764,7 +762,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
     }
     if (sig) break;
   }
-  pt.loop_cpu += ProcessCPU();
+  pt.loop_cpu += SnapPullProcessCPU();
   pt.steps += c->n;
   PetscCall(PetscLogStagePop());
   c->interrupted = sig ? PETSC_TRUE : PETSC_FALSE;

@@ -4,6 +4,10 @@
 #include <snapoff/pull.h>
 #include <snapoff/observer.h>
 
+/* CPU seconds of this process (user and system, all threads), cheap enough
+ * to read twice per step (~0.3 us). */
+PetscReal SnapPullProcessCPU(void);
+
 /* The scratch of an observer context (ctx->m, ctx->Y0 set before), and its release. */
 PetscErrorCode SnapPullObsCtxAlloc(SnapObsCtx c);
 PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c);
