@@ -147,6 +147,7 @@ snapoff_unit_test(test_theory)     # Persson-Brener I(omega), q_c(v), G/G0, q0 f
 snapoff_unit_test(test_contact)      # contact operator: woodbury exact (1 GMRES iteration) in 1-D and 2-D, SPD surrogate, reuse, fallback, residual
 snapoff_unit_test(test_contact NP 2) # the same on 2 ranks (replicated zone solve)
 snapoff_unit_test(test_relaxation)  # one mode under step strain through the DAE residual/stress: sigma(t) vs closed-form E(t) (maxwell, kelvin, prony) to 1e-6
+snapoff_unit_test(test_quadrature)  # corrected trapezoid rule of the step integrals (-pull_quadrature hermite): exact for cubics, -h^5/720 f'''' for t^4, 4th order composite (analytic)
 snapoff_unit_test(test_dae)   # DAE: residual on one mode, J v vs central difference, P^-1 J v = v for uniform V'', FFT counts
 snapoff_integration_test(pull_output pull_output.sh)                        # CSV/summary contract, failure path
 snapoff_integration_test(pull_forms pull_forms.sh LABELS pull TIMEOUT 600)  # sls_kelvin = sls_maxwell to 1e-6
@@ -158,6 +159,7 @@ snapoff_integration_test(options_doc options_doc.sh)  # docs/options.md == snapo
 snapoff_integration_test(pull_ts pull_ts.sh LABELS pull TIMEOUT 600)  # -integrator ts (bdf, arkimex l2) vs ida: Fp, W to 1e-4 / 1e-3
 snapoff_integration_test(pull_monotone pull_monotone.sh LABELS pull TIMEOUT 900)  # F_p(v_p) rises from F_p(0), stays below sigma_c w
 snapoff_integration_test(pull_energy pull_energy.sh LABELS pull TIMEOUT 600)  # W = dE_el + dE_int + E_diss within 5e-7 W (measured 1.9e-8; maxwell, kelvin); snapshots
+snapoff_integration_test(pull_quadrature pull_quadrature.sh LABELS pull TIMEOUT 300)  # -pull_quadrature hermite against gauss3 on the same steps: W 1e-5, E_diss 1e-4 (measured 3e-7, 2e-6), balance; gfmd + hermite refused
 snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lean_vec true = false: every summary value and CSV row identical
 # issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
 # -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,

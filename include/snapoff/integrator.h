@@ -62,6 +62,9 @@ typedef struct {
   PetscBool adaptive;      /* step size chosen by a local error test (else a fixed -X_dt) */
   PetscInt  max_internal;  /* most internal variables of the rheology it integrates; -1: any */
   PetscBool petsc_solvers; /* uses PETSc solver objects (then ops.solver_help lists their options) */
+  PetscInt  dense_order;   /* highest time derivative ops.interpolate gives (ida: 2, zero where the step's
+                              polynomial has a lower degree; gfmd, ts: 1); the pull's end-point quadrature
+                              of the dissipation needs 2 (-pull_quadrature) */
 } SnapIntegratorCaps;
 
 struct _p_SnapIntegrator {

@@ -9,9 +9,11 @@
  *   setup   its CSV columns (they depend on the mode) and whether it is active
  *           in this run (an inactive one is never called again);
  *   point   every state the driver evaluates: the initial state (INIT), the
- *           end of each accepted step (END), the 3-point Gauss-Legendre nodes
- *           of the step's integration interval [t_prev, tend] (GAUSS, with
- *           their weight), the rows of -pull_output_dd (ROW), and in static
+ *           end of each accepted step (END), with -pull_quadrature gauss3 the
+ *           3-point Gauss-Legendre nodes of the step's integration interval
+ *           [t_prev, tend] (GAUSS, with their weight; hermite: none, the
+ *           integrals come from the step ends and ctx->qend), the rows of
+ *           -pull_output_dd (ROW), and in static
  *           mode each continuation point (STATIC);
  *   step    after all points of a step: searches inside the step (the force
  *           maximum), rows, progress lines (pull only);
@@ -48,11 +50,12 @@ typedef struct {
   PetscReal     weight; /* GAUSS: quadrature weight times the interval length [time] */
   PetscBool     separated;
   /* on request */
-  PetscBool have_tips, have_energy, have_diss;
+  PetscBool have_tips, have_energy, have_diss, have_ddiss;
   PetscBool contact;
   PetscReal xl, xr, w, v, area; /* crack tips, width, crack speed, contact area */
   PetscReal E_el, E_int;        /* stored elastic and interfacial energy [stress*length^2] */
   PetscReal Pvisc, Preg;        /* dissipation rates of the rheology and of the dashpot eta */
+  PetscReal dPvisc, dPreg;      /* their time derivatives (end-point quadrature, -pull_quadrature hermite) */
   PetscReal newton_total;       /* static: Newton iterations so far */
 } SnapObsPoint;
 
@@ -99,6 +102,13 @@ struct _p_SnapObsCtx {
   SnapStepInfo si;
   PetscReal    t_prev, tend;
   PetscBool    separated; /* separated (in this step or before) */
+  /* The quadrature of the integrals over a step (W, E_diss; -pull_quadrature):
+   * hermite: the corrected trapezoid rule on the ends of [t_prev, tend],
+   *   h/2 (f_0 + f_1) + h^2/12 (f'_0 - f'_1), with qend the point at tend
+   *   (the END point, or the separation time); no GAUSS points;
+   * gauss3: the 3 GAUSS points of [t_prev, tend]. */
+  PetscBool    hermite;
+  SnapObsPoint qend;
   PetscReal    t_sep;
   SnapObsPoint end; /* the state at si.t */
   /* shared by observers: the force maximum so far (events -> progress), the
@@ -112,6 +122,7 @@ struct _p_SnapObsCtx {
   PetscBool interrupted;    /* stopped by a signal: the finish calls write no new files (snapshots) */
   /* loaded state and scratch (pull) */
   Vec        Y, Yd, Y0, Yd0, u, ud, gd, V;
+  Vec        Ydd;            /* second time derivative of the dense output (hermite quadrature of the dissipation) */
   PetscReal *gfull, *gdfull; /* gathered cut (Nside values) of g and dg/dt: the crack tips */
   PetscInt   cur_id, next_id;
   /* the observers */
@@ -145,6 +156,16 @@ PetscErrorCode SnapObsEvalInitial(SnapObsCtx ctx, SnapObsPoint *p);
 PetscErrorCode SnapObsTips(SnapObsCtx ctx, SnapObsPoint *p);
 PetscErrorCode SnapObsEnergy(SnapObsCtx ctx, SnapObsPoint *p);
 PetscErrorCode SnapObsDissipation(SnapObsCtx ctx, SnapObsPoint *p);
+/* The time derivatives of the dissipation rates at p (dPvisc, dPreg): the
+ * dense output's second derivative at p->t, m FFT pairs; pull only, not at
+ * the initial point (no dense output before the first step). */
+PetscErrorCode SnapObsDissipationDerivative(SnapObsCtx ctx, SnapObsPoint *p);
+/* The corrected trapezoid rule on [a, b] of f with f_a, f'_a, f_b, f'_b:
+ * h/2 (f_a + f_b) + h^2/12 (f'_a - f'_b), h = b - a; exact for cubics. */
+static inline PetscReal SnapObsHermite(PetscReal h, PetscReal fa, PetscReal dfa, PetscReal fb, PetscReal dfb)
+{
+  return 0.5 * h * (fa + fb) + h * h / 12.0 * (dfa - dfb);
+}
 /* Loads the state (Y, Yd) as p's (p->t must be its time); p gets a new id. */
 PetscErrorCode SnapObsLoadState(SnapObsCtx ctx, Vec Y, Vec Yd, SnapObsPoint *p);
 /* Makes p's state the loaded one (ctx->Y, ctx->Yd, the model's g, s, c). */

@@ -26,7 +26,17 @@ typedef struct {
   PetscBool step_timing;                    /* CPU time of the stepping loop and of the observation in the summary */
   PetscReal accuracy;                       /* relative accuracy wanted in F_p and W; 0: the integrator's own tolerances */
   PetscBool error_estimate;                 /* estimate the errors of F_p and W by a second pull at accuracy/10 */
+  PetscInt  quadrature;                     /* SNAP_PULL_QUAD_*: the rule of the integrals over a step (W, E_diss) */
 } SnapPullParams;
+
+/* -pull_quadrature: auto (hermite where the integrator's dense output has a
+ * second derivative, else gauss3), hermite (corrected trapezoid rule on the
+ * step ends), gauss3 (3-point Gauss-Legendre on the dense output). */
+enum { SNAP_PULL_QUAD_AUTO = 0, SNAP_PULL_QUAD_HERMITE = 1, SNAP_PULL_QUAD_GAUSS3 = 2 };
+struct _p_SnapIntegrator;
+/* Whether the run integrates by the hermite rule (refuses hermite with the
+ * energies where the integrator has no second derivative). */
+PetscErrorCode SnapPullQuadratureHermite(const SnapPullParams *p, struct _p_SnapIntegrator *in, PetscBool *hermite);
 
 PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, SnapPullParams *p);
 /* Reads the option blocks of the pull mode and of every integrator (for -help). */

@@ -622,6 +622,41 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *vis
   PetscFunctionReturn(0);
 }
 
+/* Time derivatives of the dissipation rates, from the state's first and
+ * second time derivatives: d/dt (mu tau <w', K w'>) = 2 mu tau <w', K w''>
+ * by polarisation, (q(w' + w'') - q(w' - w''))/2 (two half pairs per
+ * internal variable), and d/dt (eta |u'|^2) = 2 eta <u', u''>. For the
+ * end-point (corrected trapezoid) quadrature of the dissipation
+ * (src/observe/energy.c). S and T are scratch here (no residual is being
+ * evaluated while the observers run). */
+PetscErrorCode SnapDAEDissipationRateDerivative(SnapDAE d, Vec Ydot, Vec Yddot, PetscReal *dvisc, PetscReal *dreg)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  PetscReal    dv = 0, qp, qm;
+  PetscScalar  uu = 0;
+
+  PetscFunctionBegin;
+  PetscCall(BlocksGetRead(d, Ydot, &d->B));
+  PetscCall(BlocksGetRead(d, Yddot, &d->C));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscReal C, mu;
+    ArmEnergyCoefficients(rh, i, &C, &mu);
+    if (mu == 0) continue;
+    PetscCall(VecWAXPY(d->S, 1.0, d->C.b[1 + i], d->B.b[1 + i]));
+    PetscCall(VecWAXPY(d->T, -1.0, d->C.b[1 + i], d->B.b[1 + i]));
+    PetscCall(SnapSpectralQuadForm(m->sp, d->kmult, d->S, &qp));
+    PetscCall(SnapSpectralQuadForm(m->sp, d->kmult, d->T, &qm));
+    dv += 0.5 * mu * rh->tau[i] * (qp - qm);
+  }
+  if (d->eta > 0) PetscCall(VecDot(d->B.b[0], d->C.b[0], &uu));
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->B));
+  *dvisc = m->dA * dv;
+  *dreg  = 2.0 * m->dA * d->eta * PetscRealPart(uu);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapDAEStress(SnapDAE d, Vec Y, Vec sigma)
 {
   PetscFunctionBegin;

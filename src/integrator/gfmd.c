@@ -480,6 +480,7 @@ PetscErrorCode SnapIntegratorCreate_GFMD(SnapIntegrator in)
   in->caps.adaptive      = PETSC_FALSE;
   in->caps.max_internal  = 1; /* SnapRheologyIsStandardSolid, checked at set-up */
   in->caps.petsc_solvers = PETSC_FALSE;
+  in->caps.dense_order   = 1;
   in->data               = d;
   in->rtol               = 0;
   in->ops.setup          = SetUp_GFMD;

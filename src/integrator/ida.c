@@ -228,6 +228,14 @@ static PetscErrorCode Interpolate_IDA(SnapIntegrator in, PetscReal t, PetscInt k
 
   PetscFunctionBegin;
   d->errmsg[0] = 0;
+  if (k >= 2) { /* IDAGetDky refuses k above the order of the last step: that derivative of its polynomial is 0 */
+    int kused = 0;
+    SnapIDACall(IDAGetLastOrder(d->mem, &kused));
+    if (k > kused) {
+      PetscCall(VecSet(out, 0.0));
+      PetscFunctionReturn(0);
+    }
+  }
   PetscCall(VecGetLocalSize(out, &nout));
   PetscCall(VecGetLocalSize(d->dkyv, &nown));
   if (nout == nown) { /* straight into out: the wrapper points at it for this call (no copy) */
@@ -653,6 +661,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   in->caps.adaptive      = PETSC_TRUE;
   in->caps.max_internal  = -1;
   in->caps.petsc_solvers = PETSC_FALSE; /* SUNDIALS IDA with its own SPGMR; -ida_* are snapoff's options */
+  in->caps.dense_order   = 2;
   in->data               = d;
   in->rtol               = d->rtol;
   in->ops.setup          = SetUp_IDA;

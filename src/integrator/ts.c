@@ -562,6 +562,7 @@ PetscErrorCode SnapIntegratorCreate_TS(SnapIntegrator in)
   in->caps.adaptive      = PETSC_TRUE;
   in->caps.max_internal  = -1;
   in->caps.petsc_solvers = PETSC_TRUE;
+  in->caps.dense_order   = 1;
   in->data               = d;
   in->rtol               = 1e-6;
   in->ops.setup          = SetUp_TS;

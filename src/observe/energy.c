@@ -1,14 +1,18 @@
 /* Observer "energy" (spec section 6, include/snapoff/dae.h): stored elastic
  * energy E_el and interfacial energy E_int at a point, the dissipation of the
  * rheology and of the regularisation dashpot integrated over every step by
- * the 3-point Gauss rule of W; the balance
+ * the rule of W (-pull_quadrature: hermite, the corrected trapezoid rule on
+ * the step ends with the rates' exact time derivatives; gauss3, 3-point
+ * Gauss-Legendre on the dense output); the balance
  *   W = (E_el - E_el(0)) + (E_int - E_int(0)) + E_diss
  * closes up to the integration and quadrature error. -pull_energy false
  * switches it off.
  *
- * Cost per accepted step: m/2 FFT pairs (one forward transform per internal
- * variable, SnapSpectralQuadForm) at each of the 3 Gauss nodes (the
- * dissipation rates; m internal variables), and 1 + m pairs for E_el only
+ * Cost per accepted step: hermite, 3m/2 FFT pairs at the step end (the
+ * rates, m/2, and their derivatives, m, from the dense output's second
+ * derivative: one more interpolation of the state); gauss3, m/2 FFT pairs
+ * (one forward transform per internal variable, SnapSpectralQuadForm) at
+ * each of the 3 Gauss nodes; m internal variables. 1 + m pairs for E_el only
  * where a CSV row prints it; the final E_el once at the end. (Before the
  * observers, E_el was computed at every step end whether printed or not.)
  * Columns: E_el, E_int, E_diss, W (static: E_el, E_int of the relaxed solid).
@@ -21,8 +25,15 @@ typedef struct {
   PetscReal W, Dvisc, Dreg;
 } Acc;
 
+/* hermite: the integrands and their time derivatives at one time */
+typedef struct {
+  PetscReal t, F, dF, Pv, dPv, Pr, dPr;
+  PetscBool ok;
+} QVal;
+
 typedef struct {
   Acc          acc, before, step; /* from 0 to the end of the last step (or separation); at its start; this step's Gauss sums */
+  QVal         start, next;       /* hermite: at the start of the current step; at its quadrature end */
   SnapObsPoint first, fin;
   Vec          Yfin, Ydfin; /* the state at fin (its energies are computed at the end) */
 } EnergyData;
@@ -72,6 +83,44 @@ static PetscErrorCode Integrals(SnapObsCtx c, PetscReal a, PetscReal b, Acc *ia)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode QAt(SnapObsCtx c, SnapObsPoint *p, QVal *q)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapObsDissipation(c, p));
+  PetscCall(SnapObsDissipationDerivative(c, p));
+  q->t   = p->t;
+  q->F   = p->F;
+  q->dF  = p->dFdt;
+  q->Pv  = p->Pvisc;
+  q->dPv = p->dPvisc;
+  q->Pr  = p->Preg;
+  q->dPr = p->dPreg;
+  q->ok  = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+static void QInt(const QVal *a, const QVal *b, PetscReal vp, Acc *ia)
+{
+  const PetscReal h = b->t - a->t;
+  ia->W             = vp * SnapObsHermite(h, a->F, a->dF, b->F, b->dF);
+  ia->Dvisc         = SnapObsHermite(h, a->Pv, a->dPv, b->Pv, b->dPv);
+  ia->Dreg          = SnapObsHermite(h, a->Pr, a->dPr, b->Pr, b->dPr);
+}
+
+/* hermite: the start values of the first step come from its own dense output
+ * (the initial point has no second derivative); later steps start where the
+ * last one ended. */
+static PetscErrorCode EnsureStart(SnapObsCtx c, EnergyData *e)
+{
+  SnapObsPoint p;
+
+  PetscFunctionBegin;
+  if (e->start.ok) PetscFunctionReturn(0);
+  PetscCall(SnapObsEval(c, c->t_prev, SNAP_POINT_OTHER, &p));
+  PetscCall(QAt(c, &p, &e->start));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode SaveFin(SnapObsCtx ctx, EnergyData *e, SnapObsPoint *p)
 {
   PetscFunctionBegin;
@@ -96,6 +145,7 @@ static PetscErrorCode Point_Energy(SnapObserver o, SnapObsCtx ctx, SnapObsPoint 
   case SNAP_POINT_END:
     e->before = e->acc;
     e->step.W = e->step.Dvisc = e->step.Dreg = 0;
+    e->start                                 = e->next;
     /* the state at the step end, in case it is the last one (O(N) copies) */
     PetscCall(SaveFin(ctx, e, p));
     break;
@@ -117,7 +167,13 @@ static PetscErrorCode Step_Energy(SnapObserver o, SnapObsCtx ctx)
   const PetscReal a = ctx->t_prev, b = ctx->tend;
 
   PetscFunctionBegin;
-  if (b > a) {
+  if (b > a && ctx->hermite) {
+    Acc ia;
+    PetscCall(EnsureStart(ctx, e));
+    PetscCall(QAt(ctx, &ctx->qend, &e->next));
+    QInt(&e->start, &e->next, ctx->vp, &ia);
+    AccAdd(&e->acc, &ia);
+  } else if (b > a) {
     Acc ia = e->step;
     ia.W *= ctx->vp * (b - a);
     ia.Dvisc *= b - a;
@@ -151,13 +207,22 @@ static PetscErrorCode Fill_Energy(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *
   case SNAP_POINT_END: /* past a separation inside the step: the rest of the step too */
     cum = e->acc;
     if (ctx->tend < ctx->si.t) {
-      PetscCall(Integrals(ctx, ctx->tend, ctx->si.t, &ia));
+      if (ctx->hermite) {
+        QVal q;
+        PetscCall(QAt(ctx, p, &q));
+        QInt(&e->next, &q, ctx->vp, &ia);
+      } else PetscCall(Integrals(ctx, ctx->tend, ctx->si.t, &ia));
       AccAdd(&cum, &ia);
     }
     break;
   default: /* a row inside the step */
     cum = e->before;
-    PetscCall(Integrals(ctx, ctx->t_prev, p->t, &ia));
+    if (ctx->hermite) {
+      QVal q;
+      PetscCall(EnsureStart(ctx, e));
+      PetscCall(QAt(ctx, p, &q));
+      QInt(&e->start, &q, ctx->vp, &ia);
+    } else PetscCall(Integrals(ctx, ctx->t_prev, p->t, &ia));
     AccAdd(&cum, &ia);
     break;
   }
@@ -203,6 +268,7 @@ static PetscErrorCode Checkpoint_Energy(SnapObserver o, SnapObsCtx ctx, SnapChec
   PetscFunctionBegin;
   (void)ctx;
   PetscCall(SnapCheckpointBytes(ck, "observer.energy.acc", sizeof(Acc), &e->acc));
+  PetscCall(SnapCheckpointBytes(ck, "observer.energy.next", sizeof(QVal), &e->next));
   PetscCall(SnapCheckpointBytes(ck, "observer.energy.first", sizeof(SnapObsPoint), &e->first));
   PetscCall(SnapCheckpointBytes(ck, "observer.energy.fin", sizeof(SnapObsPoint), &e->fin));
   PetscCall(SnapCheckpointVec(ck, "observer.energy.Yfin", e->Yfin));

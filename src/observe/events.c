@@ -1,12 +1,24 @@
 /* Events of a pull-off: three observers.
  *
  * "fmax": the force maximum F_p. Candidates are the step ends; where dF/dt
- *   changes sign inside a step (and the step reaches within 2 % of the best
- *   maximum so far), a golden-section search on the interpolated F(t) of that
- *   step. Summary: Fp, t_max, d_max, the tips, width and crack speed there,
+ *   changes sign inside a step, the step reaches within 2 % of the best
+ *   maximum so far and the cubic Hermite interpolant of F on the step (F and
+ *   the exact dF/dt at its ends) rises above the best maximum less a margin
+ *   (5 % of the step's variation of F), a golden-section search on the
+ *   interpolated F(t) of that step, to 1e-5 of the step. At v_p = 1e-3 F(t)
+ *   ripples near its maximum (the tips' lattice hops): a search in every
+ *   ripple cost 4300 dense-output evaluations, 1.5 per step. F(t) inside a
+ *   step is not unimodal (a point crossing g_c is a kink, a lattice hop a
+ *   dip): a root search on dF/dt, tried, converged to the lower of two
+ *   maxima of one step (F_p 3e-5 low at v_p = 0.1); the golden section
+ *   finds the higher there. Summary: Fp, t_max, d_max, the tips, width and crack speed there,
  *   sigma_c w (sphere: the contact radius and area there too).
  * "rupture": final rupture, the most negative dF/dd at the step ends and the
- *   Gauss nodes, dF/dt = dx sum V''(g) (vp - du/dt) (exact, no differencing).
+ *   Gauss nodes (-pull_quadrature gauss3), or at the step ends and, where the
+ *   cubic Hermite interpolant of F(t) on a step (F and dF/dt at its ends)
+ *   has its steepest descent inside the step and steeper than the best so
+ *   far, at that time (hermite: one evaluation in the few steps of the final
+ *   rupture), dF/dt = dx sum V''(g) (vp - du/dt) (exact, no differencing).
  *   Column dF_dd. Summary: t_rup, d_rup, dFdd_rup, F_rup.
  * "separation": complete separation (every g >= gc, F = 0 exactly), found by
  *   the driver (it ends the run) by bisection on gmin(t) >= gc inside the
@@ -66,7 +78,7 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
 static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsPoint *best)
 {
   const PetscReal gr = 0.6180339887498949;
-  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), tol = 1e-7 * (b - a);
+  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), tol = 1e-5 * (b - a);
   SnapObsPoint    r1, r2;
 
   PetscFunctionBegin;
@@ -91,6 +103,32 @@ static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsP
   PetscFunctionReturn(0);
 }
 
+/* The largest value of the cubic Hermite interpolant of F on a step of size h. */
+static PetscReal CubicMax(PetscReal h, PetscReal F0, PetscReal dF0, PetscReal F1, PetscReal dF1)
+{
+  const PetscReal G0 = dF0 * h, G1 = dF1 * h, D = F0 - F1;
+  /* p'(s) = (6 s^2 - 6 s) D + (3 s^2 - 4 s + 1) G0 + (3 s^2 - 2 s) G1 = qa s^2 + qb s + qc */
+  const PetscReal qa = 6 * D + 3 * (G0 + G1), qb = -6 * D - 4 * G0 - 2 * G1, qc = G0;
+  PetscReal       best = PetscMax(F0, F1), roots[2];
+  PetscInt        nr   = 0;
+
+  if (qa != 0) {
+    const PetscReal disc = qb * qb - 4 * qa * qc;
+    if (disc >= 0) {
+      roots[nr++] = (-qb + PetscSqrtReal(disc)) / (2 * qa);
+      roots[nr++] = (-qb - PetscSqrtReal(disc)) / (2 * qa);
+    }
+  } else if (qb != 0) roots[nr++] = -qc / qb;
+  for (PetscInt k = 0; k < nr; k++) {
+    const PetscReal s = roots[k];
+    if (s > 0 && s < 1) {
+      const PetscReal h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s), h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+      best = PetscMax(best, h00 * F0 + h10 * G0 + h01 * F1 + h11 * G1);
+    }
+  }
+  return best;
+}
+
 static PetscErrorCode Step_FMax(SnapObserver o, SnapObsCtx ctx)
 {
   FMaxData     *d = (FMaxData *)o->data;
@@ -98,9 +136,13 @@ static PetscErrorCode Step_FMax(SnapObserver o, SnapObsCtx ctx)
 
   PetscFunctionBegin;
   if (d->dFdt_prev > 0 && e->dFdt <= 0 && PetscMax(d->F_prev, e->F) >= 0.98 * d->max.F) {
-    SnapObsPoint best;
-    PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, &best));
-    PetscCall(MaxCandidate(ctx, d, &best, PETSC_FALSE));
+    const PetscReal h      = ctx->si.t - ctx->t_prev;
+    const PetscReal margin = 0.05 * (PetscAbsReal(e->F - d->F_prev) + h * (PetscAbsReal(d->dFdt_prev) + PetscAbsReal(e->dFdt)));
+    if (CubicMax(h, d->F_prev, d->dFdt_prev, e->F, e->dFdt) >= d->max.F - margin) {
+      SnapObsPoint best;
+      PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, &best));
+      PetscCall(MaxCandidate(ctx, d, &best, PETSC_FALSE));
+    }
   }
   d->dFdt_prev = e->dFdt;
   d->F_prev    = e->F;
@@ -165,6 +207,7 @@ PetscErrorCode SnapObserverCreate_FMax(SnapObserver o)
 typedef struct {
   SnapObsPoint rup;
   PetscReal    dFdd;
+  PetscReal    F0, dF0; /* hermite: F, dF/dt at the start of the next step */
 } RuptureData;
 
 static PetscErrorCode SetUp_Rupture(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
@@ -176,13 +219,56 @@ static PetscErrorCode SetUp_Rupture(SnapObserver o, SnapObsCtx ctx, PetscBool *a
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode RuptureCandidate(SnapObsCtx ctx, RuptureData *d, SnapObsPoint *p, PetscBool init);
+
 static PetscErrorCode Point_Rupture(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p)
 {
   RuptureData *d    = (RuptureData *)o->data;
   PetscBool    init = p->kind == SNAP_POINT_INIT ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBegin;
+  if (init) {
+    d->F0  = p->F;
+    d->dF0 = p->dFdt;
+  }
   if (!init && p->kind != SNAP_POINT_END && p->kind != SNAP_POINT_GAUSS) PetscFunctionReturn(0);
+  PetscCall(RuptureCandidate(ctx, d, p, init));
+  PetscFunctionReturn(0);
+}
+
+/* hermite: the steepest descent of the step's cubic Hermite interpolant of F
+ * (s in (0, 1), p''(s) = 0, p''' > 0), evaluated only where it would be a
+ * new candidate; the exact dF/dt there decides. */
+static PetscErrorCode Step_Rupture(SnapObserver o, SnapObsCtx ctx)
+{
+  RuptureData    *d = (RuptureData *)o->data;
+  const PetscReal h = ctx->tend - ctx->t_prev;
+
+  PetscFunctionBegin;
+  if (!ctx->hermite) PetscFunctionReturn(0);
+  if (h > 0) {
+    const PetscReal F0 = d->F0, G0 = d->dF0 * h, F1 = ctx->qend.F, G1 = ctx->qend.dFdt * h;
+    const PetscReal A = 12.0 * (F0 - F1) + 6.0 * (G0 + G1), B = -6.0 * (F0 - F1) - 4.0 * G0 - 2.0 * G1;
+    if (A > 0) {
+      const PetscReal sm = -B / A;
+      if (sm > 0 && sm < 1) {
+        const PetscReal slope = ((6 * sm * sm - 6 * sm) * (F0 - F1) + (3 * sm * sm - 4 * sm + 1) * G0 + (3 * sm * sm - 2 * sm) * G1) / h;
+        if (slope / ctx->vp < d->dFdd) {
+          SnapObsPoint p;
+          PetscCall(SnapObsEval(ctx, ctx->t_prev + sm * h, SNAP_POINT_OTHER, &p));
+          PetscCall(RuptureCandidate(ctx, d, &p, PETSC_FALSE));
+        }
+      }
+    }
+  }
+  d->F0  = ctx->qend.F;
+  d->dF0 = ctx->qend.dFdt;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode RuptureCandidate(SnapObsCtx ctx, RuptureData *d, SnapObsPoint *p, PetscBool init)
+{
+  PetscFunctionBegin;
   if (!init && !(p->dFdt / ctx->vp < d->dFdd)) PetscFunctionReturn(0);
   d->dFdd = p->dFdt / ctx->vp;
   d->rup  = *p;
@@ -237,6 +323,7 @@ PetscErrorCode SnapObserverCreate_Rupture(SnapObserver o)
   o->data           = d;
   o->ops.setup      = SetUp_Rupture;
   o->ops.point      = Point_Rupture;
+  o->ops.step       = Step_Rupture;
   o->ops.fill       = Fill_Rupture;
   o->ops.finish     = Finish_Rupture;
   o->ops.checkpoint = Checkpoint_Rupture;

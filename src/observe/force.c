@@ -1,8 +1,10 @@
 /* Observer "force": force and pulled distance (spec section 6).
  * Columns: t, d, z, F (static: d, z, F). Summary: W = vp int F dt over
- * [0, t_end] (3-point Gauss-Legendre on the dense output of every step, the
- * separation step only up to the separation time), and the last state
- * reached (t_last, d_last, F_last). */
+ * [0, t_end] (each step by the rule of -pull_quadrature: hermite, the
+ * corrected trapezoid rule on F and the exact dF/dt at the step's ends;
+ * gauss3, 3-point Gauss-Legendre on the dense output; the separation step
+ * only up to the separation time), and the last state reached (t_last,
+ * d_last, F_last). */
 #include <snapoff/observer.h>
 #include <snapoff/checkpoint.h>
 
@@ -10,6 +12,7 @@ typedef struct {
   PetscReal    W;     /* work from t = 0 to the end of the last step (or separation) */
   PetscReal    Wstep; /* sum of the Gauss weights times F in the current step */
   SnapObsPoint last;
+  PetscReal    F0, dF0; /* hermite: F and dF/dt at the start of the next step */
 } ForceData;
 
 static PetscErrorCode SetUp_Force(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
@@ -31,6 +34,10 @@ static PetscErrorCode Point_Force(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *
   (void)ctx;
   switch (p->kind) {
   case SNAP_POINT_INIT:
+    f->F0   = p->F;
+    f->dF0  = p->dFdt;
+    f->last = *p;
+    break;
   case SNAP_POINT_STATIC:
     f->last = *p;
     break;
@@ -51,7 +58,12 @@ static PetscErrorCode Step_Force(SnapObserver o, SnapObsCtx ctx)
   ForceData *f = (ForceData *)o->data;
 
   PetscFunctionBegin;
-  if (ctx->tend > ctx->t_prev) f->W += f->Wstep * (ctx->vp * (ctx->tend - ctx->t_prev)); /* the grouping of the pre-observer code: bit-identical W */
+  if (ctx->tend > ctx->t_prev && ctx->hermite) {
+    f->W += ctx->vp * SnapObsHermite(ctx->tend - ctx->t_prev, f->F0, f->dF0, ctx->qend.F, ctx->qend.dFdt);
+    f->F0  = ctx->qend.F;
+    f->dF0 = ctx->qend.dFdt;
+  } else if (ctx->tend > ctx->t_prev)
+    f->W += f->Wstep * (ctx->vp * (ctx->tend - ctx->t_prev)); /* the grouping of the pre-observer code: bit-identical W */
   f->last = ctx->end;
   ctx->W  = f->W;
   PetscFunctionReturn(0);

@@ -325,6 +325,19 @@ PetscErrorCode SnapObsEnergy(SnapObsCtx c, SnapObsPoint *r)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapObsDissipationDerivative(SnapObsCtx c, SnapObsPoint *r)
+{
+  PetscFunctionBegin;
+  if (r->have_ddiss) PetscFunctionReturn(0);
+  PetscCheck(c->mode == SNAP_OBS_PULL && r->kind != SNAP_POINT_INIT, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+             "dissipation derivative requested without a dense output");
+  PetscCall(SnapObsLoad(c, r));
+  PetscCall(SnapIntegratorInterpolate(c->in, r->t, 2, c->Ydd));
+  PetscCall(SnapDAEDissipationRateDerivative(c->dae, c->Yd, c->Ydd, &r->dPvisc, &r->dPreg));
+  r->have_ddiss = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapObsDissipation(SnapObsCtx c, SnapObsPoint *r)
 {
   PetscFunctionBegin;

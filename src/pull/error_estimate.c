@@ -58,6 +58,7 @@ PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParam
   c->z0    = z0;
   c->Y0    = Y0;
   c->Yd0   = Yd0;
+  PetscCall(SnapPullQuadratureHermite(&p, in, &c->hermite));
   PetscCall(SnapPullObsCtxAlloc(c));
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObsEvalInitial(c, &p0));

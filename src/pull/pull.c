@@ -8,9 +8,10 @@
  *    separation time by bisection on gmin(t) >= gc inside the step).
  * 3. Every accepted step [t_prev, t] is handed to the registered observers
  *    (include/snapoff/observer.h, src/observe/, docs/observers.md) on the
- *    integrator's dense output: its end point, the 3 Gauss-Legendre nodes of
- *    [t_prev, tend] (tend the separation time in the separation step), then
- *    each observer's step call. What is observed (force and distance, W,
+ *    integrator's dense output: its end point, with -pull_quadrature gauss3
+ *    the 3 Gauss-Legendre nodes of [t_prev, tend] (tend the separation time
+ *    in the separation step; hermite: only the point at tend, the observers
+ *    integrate from the step ends), then each observer's step call. What is observed (force and distance, W,
  *    crack tips, the events F maximum / rupture / separation, energies, CSV
  *    rows, snapshots, progress) lives in the observers; the summary is this
  *    driver's header (scene, z0), the observers' keys in their order, then the
@@ -84,6 +85,7 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   p->max_steps         = 1000000;
   p->progress          = 5;
   p->energy            = PETSC_TRUE;
+  p->quadrature        = SNAP_PULL_QUAD_AUTO;
   p->snapshots[0]      = 0;
   p->nsnapshot_formats = 1;
   p->snapshot_every    = 0;
@@ -117,7 +119,8 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
   PetscCall(
       PetscOptionsBool("-pull_energy",
                        "Energies (stored elastic, interfacial, dissipated) in the CSV and summary, and the energy balance; costs 3m/2 FFT pairs "
-                       "per accepted step (the dissipation at the Gauss nodes; m internal variables) and 1 + m per CSV row",
+                       "per accepted step (the dissipation rates and, -pull_quadrature hermite, their time derivatives at the step end; gauss3: "
+                       "the rates at the 3 Gauss nodes; m internal variables) and 1 + m per CSV row",
                        NULL, p->energy, &p->energy, NULL));
   PetscCall(PetscOptionsString("-pull_snapshots",
                                "Write the fields at t = 0, at the force maximum and at final rupture (and every -pull_snapshot_every steps) to files "
@@ -174,6 +177,17 @@ PetscErrorCode SnapPullParamsFromOptions(MPI_Comm comm, const SnapScene *scene, 
                              "With -pull_accuracy EPS: estimate the relative errors of F_p and W (summary Fp_err_est, W_err_est [dimensionless]) "
                              "by a second pull at EPS/10 from the same force-free state; takes 2.5-15x the pull's steps",
                              NULL, p->error_estimate, &p->error_estimate, NULL));
+  {
+    static const char *quads[] = {"auto", "hermite", "gauss3"};
+    PetscCall(PetscOptionsEList(
+        "-pull_quadrature",
+        "Rule of the integrals over each accepted step (W = vp int F dt, the dissipation E_diss): hermite, the corrected trapezoid rule on the "
+        "step ends h/2 (f0 + f1) + h^2/12 (f0' - f1') with the exact time derivatives (dF/dt from the cohesive curvature; the dissipation rates' "
+        "from the dense output's second derivative: needs -integrator ida with -pull_energy), no evaluation inside the step; gauss3, the 3-point "
+        "Gauss-Legendre rule on the dense output (3 evaluations of the whole state per step; the rule of sessions before 8); auto: hermite "
+        "where the integrator's dense output has a second derivative (ida), else gauss3",
+        NULL, quads, 3, quads[p->quadrature], &p->quadrature, NULL));
+  }
   PetscOptionsEnd();
   {
     PetscBool set;
@@ -335,6 +349,7 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   if (failure) PetscCall(SnapSummaryString(s, "failure", failure));
   if (signal) PetscCall(SnapSummaryString(s, "interrupted_by", signal == SIGTERM ? "SIGTERM" : (signal == SIGINT ? "SIGINT" : "signal")));
   PetscCall(SnapSummaryString(s, "integrator", c->in->type));
+  PetscCall(SnapSummaryString(s, "quadrature", c->hermite ? "hermite" : "gauss3"));
   PetscCall(SnapSummaryString(s, "geometry", scene->geometry));
   PetscCall(SnapSummaryString(s, "czm", scene->czm));
   PetscCall(SnapSummaryString(s, "rheology", scene->rheology));
@@ -420,6 +435,26 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapPullQuadratureHermite(const SnapPullParams *p, SnapIntegrator in, PetscBool *hermite)
+{
+  PetscFunctionBegin;
+  switch (p->quadrature) {
+  case SNAP_PULL_QUAD_HERMITE:
+    PetscCheck(!p->energy || in->caps.dense_order >= 2, PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "-pull_quadrature hermite: the dissipation's end-point rule needs the second time derivative of the dense output, which "
+               "-integrator %s does not give; use -pull_quadrature gauss3 (or auto), or -pull_energy false",
+               in->type);
+    *hermite = PETSC_TRUE;
+    break;
+  case SNAP_PULL_QUAD_GAUSS3:
+    *hermite = PETSC_FALSE;
+    break;
+  default:
+    *hermite = in->caps.dense_order >= 2 ? PETSC_TRUE : PETSC_FALSE;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* Separation time inside [a, b] (separated at b, not at a): bisection on gmin(t) >= gc. */
 static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal b, PetscReal *ts)
 {
@@ -438,7 +473,8 @@ static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal b, Pet
 
 /* One accepted step [t_prev, si.t] through the observers: the end point,
  * the separation time if it separated in the step, the Gauss nodes of the
- * integration interval [t_prev, tend], then each observer's step call. */
+ * integration interval [t_prev, tend] (gauss3) or its right end qend
+ * (hermite), then each observer's step call. */
 static PetscLogEvent SNAP_Observe = 0;
 
 PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
@@ -454,7 +490,10 @@ PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
     c->separated = PETSC_TRUE;
     c->tend      = c->t_sep;
   }
-  if (c->tend > c->t_prev) {
+  if (c->tend > c->t_prev && c->hermite) { /* the quadrature's right end: no points inside the step */
+    if (c->tend < c->si.t) PetscCall(SnapObsEval(c, c->tend, SNAP_POINT_OTHER, &c->qend));
+    else c->qend = c->end;
+  } else if (c->tend > c->t_prev) {
     for (PetscInt k = 0; k < 3; k++) {
       SnapObsPoint p;
       PetscCall(SnapObsEval(c, c->t_prev + SnapObsGaussX[k] * (c->tend - c->t_prev), SNAP_POINT_GAUSS, &p));
@@ -491,7 +530,7 @@ static PetscErrorCode Fingerprint(const SnapScene *scene, const SnapPullParams *
        (double)m->rheo->d[i], (double)m->rheo->a);
   FP("dgamma = %.17g\ngc = %.17g\nvp = %.17g\nreg_eta = %.17g\nrtol = %.17g\n", (double)scene->dgamma, (double)m->czm->gc, (double)scene->vp,
      (double)eta, (double)in->rtol);
-  FP("pull_accuracy = %.17g\n", (double)pp->accuracy);
+  FP("pull_accuracy = %.17g\npull_quadrature = %d\n", (double)pp->accuracy, (int)pp->quadrature);
   FP("pull_dmax = %.17g\npull_output_dd = %.17g\npull_energy = %d\noutput = %s\nsnapshots = %s\nranks = %d\n", (double)dmax, (double)pp->output_dd,
      (int)pp->energy, scene->output[0] ? "yes" : "no", pp->snapshots[0] ? "yes" : "no", (int)size);
 #undef FP
@@ -504,6 +543,7 @@ PetscErrorCode SnapPullObsCtxAlloc(SnapObsCtx c)
   PetscFunctionBegin;
   PetscCall(VecDuplicate(c->Y0, &c->Y));
   PetscCall(VecDuplicate(c->Y0, &c->Yd));
+  if (c->hermite && c->pp->energy) PetscCall(VecDuplicate(c->Y0, &c->Ydd));
   PetscCall(SnapModelCreateVec(c->m, &c->u));
   PetscCall(SnapModelCreateVec(c->m, &c->ud));
   PetscCall(SnapModelCreateVec(c->m, &c->gd));
@@ -518,6 +558,7 @@ PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c)
   PetscCall(PetscFree2(c->gfull, c->gdfull));
   PetscCall(VecDestroy(&c->Y));
   PetscCall(VecDestroy(&c->Yd));
+  PetscCall(VecDestroy(&c->Ydd));
   PetscCall(VecDestroy(&c->u));
   PetscCall(VecDestroy(&c->ud));
   PetscCall(VecDestroy(&c->gd));
@@ -655,6 +696,7 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
   c->wall_start = (PetscReal)t1;
   c->Y0         = Y0;
   c->Yd0        = Yd0;
+  PetscCall(SnapPullQuadratureHermite(&pp, in, &c->hermite));
   PetscCall(SnapPullObsCtxAlloc(c));
   PetscCall(SnapObserversSetUp(c));
   PetscCall(SnapObserversColumns(c, SNAP_OBS_MAX * SNAP_OBS_MAXCOL, cols, &ncol));

@@ -215,6 +215,35 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
     SNAP_CHECK_CLOSE(err / nrm, 0.0, 0.0, 1e-10, "%s eta=%g: P^-1 J v = v with %s, relative error", rheo, (double)eta,
                      pass == 0 ? "V'' = 0" : "uniform V'' > 0");
   }
+  /* 4. the dissipation rates' time derivative (the end-point quadrature of
+   * E_diss, -pull_quadrature hermite): the rates are quadratic in Ydot, so
+   * the central difference of P along Ydot + s Yddot is exact up to
+   * rounding: dP/ds(0) = SnapDAEDissipationRateDerivative(Ydot, Yddot).
+   * Yddot has many modes (Bumpy), Ydot one (ModeYd). */
+  {
+    Vec       Ydd, Yds;
+    PetscReal Pv[2], Pr[2], dPv, dPr, h = 1e-3, fdv, fdr, sc_v, sc_r;
+    PetscCall(VecDuplicate(Y, &Ydd));
+    PetscCall(VecDuplicate(Y, &Yds));
+    PetscCall(FillState(m, nb, Yd, ModeYd, sc.L));
+    PetscCall(FillState(m, nb, Ydd, Bumpy, sc.L));
+    for (PetscInt k = 0; k < 2; k++) {
+      PetscCall(VecWAXPY(Yds, k == 0 ? h : -h, Ydd, Yd));
+      PetscCall(SnapDAEDissipationRate(dae, Y, Yds, &Pv[k], &Pr[k]));
+    }
+    PetscCall(SnapDAEDissipationRateDerivative(dae, Yd, Ydd, &dPv, &dPr));
+    fdv  = (Pv[0] - Pv[1]) / (2 * h);
+    fdr  = (Pr[0] - Pr[1]) / (2 * h);
+    sc_v = PetscAbsReal(Pv[0]) + PetscAbsReal(Pv[1]);
+    sc_r = PetscAbsReal(Pr[0]) + PetscAbsReal(Pr[1]);
+    SNAP_CHECK(rh->m == 0 || PetscAbsReal(dPv) > 1e-3 * sc_v, "%s: dissipation derivative test degenerate (dPvisc %g, Pvisc ~ %g)", rheo, (double)dPv,
+               (double)sc_v);
+    SNAP_CHECK_CLOSE(dPv, fdv, 1e-7, 1e-12 * sc_v / h, "%s eta=%g: d/dt D_visc against the central difference", rheo, (double)eta);
+    SNAP_CHECK_CLOSE(dPr, fdr, 1e-7, 1e-12 * sc_r / h, "%s eta=%g: d/dt D_reg against the central difference", rheo, (double)eta);
+    SNAP_CHECK(eta == 0 || PetscAbsReal(dPr) > 0, "%s eta=%g: d/dt D_reg = 0", rheo, (double)eta);
+    PetscCall(VecDestroy(&Ydd));
+    PetscCall(VecDestroy(&Yds));
+  }
   PetscCall(VecDestroy(&Y));
   PetscCall(VecDestroy(&Yd));
   PetscCall(VecDestroy(&F));
