@@ -64,27 +64,10 @@ PetscErrorCode SnapPullErrorEstimate(const SnapScene *scene, const SnapPullParam
   PetscCall(SnapObsEvalInitial(c, &p0));
   c->end = p0;
   PetscCall(SnapObserversPoint(c, &p0));
-  for (;;) {
-    if (c->n >= p.max_steps) {
-      snprintf(est->failure, sizeof(est->failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps)", c->n);
-      break;
-    }
-    PetscCall(SnapIntegratorStep(in, &c->si));
-    if (c->si.failed) {
-      snprintf(est->failure, sizeof(est->failure), "integrator %s cannot proceed at t = %.10g: %s", in->type, (double)c->end.t, c->si.reason);
-      break;
-    }
-    c->n++;
-    PetscCall(SnapPullObserveStep(c));
-    c->t_prev = c->si.t;
-    if (c->separated) {
-      est->done = PETSC_TRUE;
-      break;
-    }
-    if (c->end.d >= dmax * (1 - 1e-12)) {
-      snprintf(est->failure, sizeof(est->failure), "not separated after pulling d = %g (-pull_dmax)", (double)c->end.d);
-      break;
-    }
+  {
+    PetscBool failed;
+    PetscCall(SnapPullStepLoop(c, p.max_steps, dmax, NULL, NULL, NULL, est->failure, sizeof(est->failure), &failed));
+    est->done = (!failed && c->separated) ? PETSC_TRUE : PETSC_FALSE;
   }
   est->Fp = c->Fmax;
   est->W  = c->W;

@@ -292,11 +292,7 @@ typedef struct {
 
 /* CPU time of the stepping loop of this process (not checkpointed): all of it
  * and the part spent observing (SnapPullObserveStep), with the steps it took. */
-typedef struct {
-  PetscReal loop_cpu, obs_cpu;
-  PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
-  PetscInt  steps;
-} PullTimes;
+typedef SnapPullTimes PullTimes;
 
 PetscReal SnapPullProcessCPU(void)
 {
@@ -506,6 +502,47 @@ PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapPullStepLoop(SnapObsCtx c, PetscInt max_steps, PetscReal dmax, SnapPullTimes *pt, SnapPullAfterStep hook, void *hctx,
+                                char failure[], size_t len, PetscBool *failed)
+{
+  PetscFunctionBegin;
+  *failed = PETSC_FALSE;
+  for (;;) {
+    PetscBool stop = PETSC_FALSE;
+    if (c->n >= max_steps) {
+      snprintf(failure, len, "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n, (double)c->end.t,
+               (double)c->end.d, (double)c->end.F);
+      *failed = PETSC_TRUE;
+      break;
+    }
+    PetscCall(SnapIntegratorStep(c->in, &c->si));
+    if (c->si.failed) {
+      snprintf(failure, len, "integrator %s cannot proceed at t = %.10g, d = %.10g, F = %.10g: %s", c->in->type, (double)c->end.t, (double)c->end.d,
+               (double)c->end.F, c->si.reason);
+      *failed = PETSC_TRUE;
+      break;
+    }
+    c->n++;
+    if (pt) {
+      const PetscReal o0 = SnapPullProcessCPU();
+      PetscCall(SnapPullObserveStep(c));
+      pt->obs_cpu += SnapPullProcessCPU() - o0;
+      if (pt->steps + c->n == 1) pt->first_cpu = SnapPullProcessCPU() + pt->loop_cpu; /* loop_cpu holds minus the start */
+    } else PetscCall(SnapPullObserveStep(c));
+    c->t_prev = c->si.t;
+    if (c->separated) break;
+    if (c->end.d >= dmax * (1 - 1e-12)) {
+      snprintf(failure, len, "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)c->end.d, (double)c->end.t,
+               (double)c->end.F);
+      *failed = PETSC_TRUE;
+      break;
+    }
+    if (hook) PetscCall(hook(c, hctx, &stop));
+    if (stop) break;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The scene's fingerprint in a checkpoint: every parameter the pull's
  * numbers depend on, one "name = value" line each (the first differing line
  * names the refusal of a restart file). Integrator options other than the
@@ -565,6 +602,44 @@ PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c)
   PetscCall(VecDestroy(&c->V));
   PetscCall(VecDestroy(&c->Ymax));
   PetscCall(VecDestroy(&c->Yrup));
+  PetscFunctionReturn(0);
+}
+
+/* The driver's hook after each step: signals, -pull_stop_after_steps and
+ * the periodic checkpoint. A signal on any rank stops every rank after this
+ * step; the checkpoint is due when any rank's clock says so: every rank takes
+ * the same decision (the writing is collective), and writing one changes
+ * nothing in the computation (docs/robustness.md section 10). */
+static PetscErrorCode WriteCheckpoint(SnapObsCtx c, PullRun *run, const char fp[]);
+
+typedef struct {
+  const SnapPullParams *pp;
+  SnapObsCtx            c;
+  PullRun              *run;
+  const char           *fp;
+  PetscLogDouble        tck; /* wall clock of the last checkpoint */
+  int                   sig; /* the signal that stopped the loop (0: none) */
+} AfterStepCtx;
+
+static PetscErrorCode AfterStep(SnapObsCtx c, void *ctx, PetscBool *stop)
+{
+  AfterStepCtx         *a   = (AfterStepCtx *)ctx;
+  const SnapPullParams *pp  = a->pp;
+  PetscLogDouble        now = 0;
+  int                   mine[2], all[2];
+
+  PetscFunctionBegin;
+  if (pp->checkpoint[0]) PetscCall(PetscTime(&now));
+  mine[0] = SnapOutputPendingSignal();
+  if (!mine[0] && pp->stop_after && c->n == pp->stop_after) mine[0] = SIGTERM; /* -pull_stop_after_steps: as if SIGTERM had come in this step */
+  mine[1] = pp->checkpoint[0] && now - a->tck >= pp->checkpoint_interval;
+  PetscCallMPI(MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+  a->sig = all[0];
+  if (pp->checkpoint[0] && (a->sig || all[1])) {
+    PetscCall(WriteCheckpoint(c, a->run, a->fp));
+    a->tck = now;
+  }
+  *stop = a->sig ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -753,56 +828,12 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
    * was (docs/robustness.md section 5). */
   if (pp.checkpoint[0]) SnapOutputDeferSignals(PETSC_TRUE);
   PetscCall(PetscTime(&tck));
-  pt.steps    = -c->n;
-  pt.loop_cpu = -SnapPullProcessCPU();
-  for (;;) {
-    if (c->n >= pp.max_steps) {
-      snprintf(failure, sizeof(failure), "not separated after %" PetscInt_FMT " steps (-pull_max_steps) at t = %g, d = %g, F = %g", c->n,
-               (double)c->end.t, (double)c->end.d, (double)c->end.F);
-      failed = PETSC_TRUE;
-      break;
-    }
-    PetscCall(SnapIntegratorStep(in, &c->si));
-    if (c->si.failed) {
-      snprintf(failure, sizeof(failure), "integrator %s cannot proceed at t = %.10g, d = %.10g, F = %.10g: %s", in->type, (double)c->end.t,
-               (double)c->end.d, (double)c->end.F, c->si.reason);
-      failed = PETSC_TRUE;
-      break;
-    }
-    c->n++;
-    {
-      const PetscReal o0 = SnapPullProcessCPU();
-      PetscCall(SnapPullObserveStep(c));
-      pt.obs_cpu += SnapPullProcessCPU() - o0;
-      if (pt.steps + c->n == 1) pt.first_cpu = SnapPullProcessCPU() + pt.loop_cpu; /* loop_cpu holds minus the start */
-    }
-    c->t_prev = c->si.t;
-    if (c->separated) break;
-    if (c->end.d >= dmax * (1 - 1e-12)) {
-      snprintf(failure, sizeof(failure), "not separated after pulling d = %g (-pull_dmax) at t = %g, F = %g", (double)c->end.d, (double)c->end.t,
-               (double)c->end.F);
-      failed = PETSC_TRUE;
-      break;
-    }
-    {
-      /* a signal on any rank stops every rank after this step; the
-       * checkpoint is due when any rank's clock says so: every rank takes
-       * the same decision (the writing is collective), and writing one
-       * changes nothing in the computation (docs/robustness.md section 10) */
-      PetscLogDouble now = 0;
-      int            mine[2], all[2];
-      if (pp.checkpoint[0]) PetscCall(PetscTime(&now));
-      mine[0] = SnapOutputPendingSignal();
-      if (!mine[0] && pp.stop_after && c->n == pp.stop_after) mine[0] = SIGTERM; /* -pull_stop_after_steps: as if SIGTERM had come in this step */
-      mine[1] = pp.checkpoint[0] && now - tck >= pp.checkpoint_interval;
-      PetscCallMPI(MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
-      sig = all[0];
-      if (pp.checkpoint[0] && (sig || all[1])) {
-        PetscCall(WriteCheckpoint(c, &run, fp));
-        tck = now;
-      }
-    }
-    if (sig) break;
+  {
+    AfterStepCtx as = {&pp, c, &run, fp, tck, 0};
+    pt.steps        = -c->n;
+    pt.loop_cpu     = -SnapPullProcessCPU();
+    PetscCall(SnapPullStepLoop(c, pp.max_steps, dmax, &pt, AfterStep, &as, failure, sizeof(failure), &failed));
+    sig = as.sig;
   }
   pt.loop_cpu += SnapPullProcessCPU();
   pt.steps += c->n;

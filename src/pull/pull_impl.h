@@ -15,6 +15,26 @@ PetscErrorCode SnapPullObsCtxFree(SnapObsCtx c);
  * separation time if it separated in the step, the Gauss nodes, the step calls). */
 PetscErrorCode SnapPullObserveStep(SnapObsCtx c);
 
+/* CPU time of the stepping loop and of the observation in it (-pull_step_timing). */
+typedef struct {
+  PetscReal loop_cpu, obs_cpu;
+  PetscReal first_cpu; /* the process's first step: IDA allocates and touches its Krylov basis there (maxl vectors) */
+  PetscInt  steps;
+} SnapPullTimes;
+
+/* Called after every observed step that neither separated nor failed; sets
+ * *stop to end the loop (the driver: a signal, -pull_stop_after_steps; it
+ * writes checkpoints here). */
+typedef PetscErrorCode (*SnapPullAfterStep)(SnapObsCtx c, void *ctx, PetscBool *stop);
+
+/* The stepping loop of the driver and of the error estimate: from the state
+ * of c (c->n steps taken) one accepted step at a time through the observers
+ * until separation (c->separated), -pull_max_steps, d >= dmax or an
+ * integrator failure (then *failed and the reason in failure[len]), or until
+ * the hook stops it. pt (may be NULL) accumulates the timings. */
+PetscErrorCode SnapPullStepLoop(SnapObsCtx c, PetscInt max_steps, PetscReal dmax, SnapPullTimes *pt, SnapPullAfterStep hook, void *hctx,
+                                char failure[], size_t len, PetscBool *failed);
+
 /* -pull_error_estimate: the second pull and what it gives. */
 typedef struct {
   PetscBool done;          /* the second pull separated */
