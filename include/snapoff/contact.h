@@ -62,6 +62,7 @@ typedef struct {
   PetscInt64 factorisations; /* woodbury: dense zone factorisations */
   PetscInt64 fallbacks;      /* woodbury: set-ups handed to fourier (zone too large) */
   PetscInt64 basis_builds;   /* nystrom: box bases built (rank FFT pairs each) */
+  PetscInt64 basis_rescales; /* nystrom: box bases rescaled instead (a(q) moved by a uniform factor: no transform) */
   PetscInt   rank;           /* nystrom: rank of the last basis */
   PetscInt   zone_last;      /* zone size of the last set-up [points] */
   PetscInt   zone_max;       /* largest zone seen [points] */

@@ -14,8 +14,9 @@
  *
  * Construction. B = the zone's bounding box (grid-aligned, with a margin),
  * W0 = products of cosines cos(pi k (i - i0 + 1/2)/n_B) on it with
- * |q_k| <= q* (q* the smallest |q| with a(q) >= kmax/eps), orthonormalised
- * (LAPACK geqrf/orgqr); U_B = G_BB W (r FFT pairs), S = W^T U_B (r x r).
+ * |q_k| <= q* (q* the smallest |q| with a(q) >= kmax/eps), normalised (the
+ * DCT-II basis: orthogonal already); U_B = G_BB W (r FFT pairs),
+ * S = W^T U_B (r x r).
  * Nystrom: G_BB ~ U_B S^-1 U_B^T, so G_ZZ ~ U S^-1 U^T with U the zone rows
  * of U_B, and by Woodbury once more
  *   (I + C U S^-1 U^T)^-1 = I - C U (S + U^T C U)^-1 U^T.
@@ -135,21 +136,19 @@ static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
 }
 
 /* Box basis for the zone box lo..hi and the multiplier ct->a: W, U_B, S. */
-static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
+/* The rank of the box basis for the current multiplier a(q): the box modes
+ * with a(q) < kmax/eps, eps raised until r <= rmax; kcap the largest mode
+ * per axis, qstar the threshold. */
+static PetscErrorCode BasisRank(SnapContact ct, Nystrom *ny, const PetscInt nax[2], PetscInt *rout, PetscInt kcap[2], PetscReal *qout)
 {
-  SnapModel        m = ct->m;
-  const PetscInt   d = m->dim, n = m->Nside;
+  SnapModel        m  = ct->m;
+  const PetscInt   d  = m->dim;
   const PetscReal *q  = SnapSpectralAbsQ(m->sp);
   const PetscReal  dx = m->dx, kmax = m->czm->kmax;
-  PetscInt         nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
   PetscReal        eps = ny->eps, qstar = 0;
-  PetscReal       *W;
-  PetscBLASInt     bn, br, lwork, info;
-  PetscReal       *tau, *work, wq;
+  PetscInt         r = 0;
 
   PetscFunctionBegin;
-  for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
-  nb = nax[0] * (d == 2 ? nax[1] : 1);
   /* rank: modes of the box with a(q) < kmax/eps; eps raised until r <= rmax */
   for (;;) {
     qstar = PETSC_MAX_REAL;
@@ -168,6 +167,25 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     if (r <= ny->rmax || eps > 1e6) break;
     eps *= 1.25;
   }
+  *rout = r;
+  *qout = qstar;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
+{
+  SnapModel       m = ct->m;
+  const PetscInt  d = m->dim, n = m->Nside;
+  const PetscReal dx     = m->dx;
+  PetscInt        nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
+  PetscReal       qstar = 0;
+  PetscReal      *W;
+  PetscBLASInt    bn, br;
+
+  PetscFunctionBegin;
+  for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
+  nb = nax[0] * (d == 2 ? nax[1] : 1);
+  PetscCall(BasisRank(ct, ny, nax, &r, kcap, &qstar));
   r = PetscMin(r, nb);
   /* (re)allocate */
   PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
@@ -202,17 +220,23 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   ny->r = r;
   PetscCall(PetscBLASIntCast(nb, &bn));
   PetscCall(PetscBLASIntCast(r, &br));
-  PetscCall(PetscMalloc1(r, &tau));
-  lwork = -1;
-  PetscCallBLAS("LAPACKgeqrf", LAPACKgeqrf_(&bn, &br, W, &bn, tau, &wq, &lwork, &info));
-  PetscCall(PetscBLASIntCast((PetscInt)wq + 1, &lwork));
-  PetscCall(PetscMalloc1(lwork, &work));
-  PetscCallBLAS("LAPACKgeqrf", LAPACKgeqrf_(&bn, &br, W, &bn, tau, work, &lwork, &info));
-  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK geqrf info %d", (int)info);
-  PetscCallBLAS("LAPACKorgqr", LAPACKorgqr_(&bn, &br, &br, W, &bn, tau, work, &lwork, &info));
-  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK orgqr info %d", (int)info);
-  PetscCall(PetscFree(work));
-  PetscCall(PetscFree(tau));
+  /* Orthonormal already up to the norms: the cosines cos(pi k (i + 1/2)/n),
+   * k = 0 .. n-1, are the DCT-II basis, mutually orthogonal over the n box
+   * points with sum cos^2 = n (k = 0) or n/2, and so are their products on a
+   * 2-D box (any subset of them). Until session 8 a Householder QR
+   * (geqrf/orgqr, 4 nb r^2 flops) did the same up to the signs of the
+   * columns, which U S^-1 U^T does not see. */
+  {
+    PetscInt col = 0;
+    for (PetscInt ky = 0; ky <= (d == 2 ? kcap[1] : 0) && col < r; ky++)
+      for (PetscInt kx = 0; kx <= kcap[0] && col < r; kx++) {
+        PetscReal nrm;
+        if (d == 2 && !InDisk(kx, ky, nax, dx, qstar)) continue;
+        nrm = PetscSqrtReal((kx == 0 ? 1.0 : 2.0) / nax[0]) * (d == 2 ? PetscSqrtReal((ky == 0 ? 1.0 : 2.0) / nax[1]) : 1.0);
+        for (PetscInt b = 0; b < nb; b++) W[b + col * nb] *= nrm;
+        col++;
+      }
+  }
   /* U_B = G_BB W: one FFT pair per column (K~^-1 of the zero-padded column) */
   for (PetscInt k = 0; k < ct->nm; k++) {
     ny->af[k]    = ct->a[k];
@@ -285,6 +309,52 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   PetscFunctionReturn(0);
 }
 
+/* a(q) moved by more than -contact_woodbury_aratio since the basis was
+ * built. In the pull's DAE a(q) = E_eff(alpha)|q|/2 + alpha eta moves with
+ * IDA's alpha = c_j, and where alpha eta << E_eff |q|/2 it moves by one
+ * factor rho on every mode q != 0 (measured at R0 = 64, v_p = 0.01: each of
+ * 43 rebuilds of a pull a uniform factor 0.25-4.6, spread < 1e-3). Then
+ * G_BB -> G_BB/rho exactly, so U_B = G_BB W and S = W^T U_B scale by 1/rho
+ * and the basis need not be rebuilt (r FFT pairs and n_B r^2 flops saved:
+ * at R0 = 64 r = 180, n_B = 17000); the reduced matrix is refactorised as
+ * after a rebuild. Rebuilt instead when the factor is not uniform to 1 %,
+ * or when the new a(q) asks for more basis functions than the box has. */
+static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild)
+{
+  SnapModel      m    = ct->m;
+  const PetscInt mean = SnapSpectralMeanMode(m->sp), d = m->dim;
+  PetscInt       nax[2] = {1, 1}, kcap[2], rn;
+  PetscReal      lo = PETSC_MAX_REAL, nhi = PETSC_MAX_REAL, rho, qstar;
+
+  PetscFunctionBegin;
+  *rebuild = PETSC_TRUE;
+  for (PetscInt k = 0; k < ct->nm; k++) {
+    if (k == mean || !(ny->af[k] > 0)) continue;
+    lo  = PetscMin(lo, ct->a[k] / ny->af[k]);
+    nhi = PetscMin(nhi, -ct->a[k] / ny->af[k]);
+  }
+  PetscCall(SnapSpectralModesMin(m->sp, &lo)); /* over every rank's modes: every rank decides alike */
+  PetscCall(SnapSpectralModesMin(m->sp, &nhi));
+  if (!(lo > 0 && -nhi <= 1.01 * lo)) PetscFunctionReturn(0);
+  for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
+  PetscCall(BasisRank(ct, ny, nax, &rn, kcap, &qstar));
+  if (PetscMin(rn, ny->nb) > ny->r) PetscFunctionReturn(0);
+  rho = PetscSqrtReal(-lo * nhi);
+  for (PetscInt k = 0; k < ny->nb * ny->r; k++) ny->UB[k] /= rho;
+  for (PetscInt k = 0; k < ny->r * ny->r; k++) ny->S[k] /= rho;
+  ny->delta /= rho; /* the SPD bound scales with G */
+  for (PetscInt k = 0; k < ct->nm; k++) {
+    ny->af[k]    = ct->a[k];
+    ny->afinv[k] = ct->ainv[k];
+    ny->kfinv[k] = ct->kinv[k];
+  }
+  PetscCall(SnapSpectralMeanValue(m->sp, ny->afinv, &ny->afinv0));
+  ny->factored = PETSC_FALSE;
+  ct->st.basis_rescales++;
+  *rebuild = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode SetUp_Nystrom(SnapContact ct)
 {
   Nystrom         *ny = (Nystrom *)ct->data;
@@ -335,7 +405,12 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   if (!ny->basis_valid) rebuild = PETSC_TRUE;
   for (PetscInt a = 0; a < d && !rebuild; a++)
     if (lo[a] < ny->lo[a] || hi[a] > ny->hi[a] || 2 * (hi[a] - lo[a] + 1) < ny->hi[a] - ny->lo[a] + 1) rebuild = PETSC_TRUE;
-  if (!rebuild) PetscCall(SnapContactMultiplierMoved(ct, ny->af, &rebuild));
+  if (!rebuild && ct->rebuild) rebuild = PETSC_TRUE;
+  if (!rebuild) {
+    PetscBool moved;
+    PetscCall(SnapContactMultiplierMoved(ct, ny->af, &moved));
+    if (moved) PetscCall(TryRescale(ct, ny, &rebuild));
+  }
   if (rebuild) {
     const PetscInt nside = d == 2 ? n : N;
     for (PetscInt a = 0; a < d; a++) { /* margin: a tenth of the width, at least 4 points, each side */

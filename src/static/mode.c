@@ -203,6 +203,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
     PetscCall(SnapSummaryInt(sum, "pc_factorisations", (PetscInt)cs.factorisations));
     PetscCall(SnapSummaryInt(sum, "pc_fallbacks", (PetscInt)cs.fallbacks));
     PetscCall(SnapSummaryInt(sum, "pc_basis_builds", (PetscInt)cs.basis_builds));
+    PetscCall(SnapSummaryInt(sum, "pc_basis_rescales", (PetscInt)cs.basis_rescales));
     PetscCall(SnapSummaryInt(sum, "pc_rank", cs.rank));
     PetscCall(SnapSummaryInt(sum, "zone_max", cs.zone_max));
   }
