@@ -452,17 +452,36 @@ PetscErrorCode SnapPullQuadratureHermite(const SnapPullParams *p, SnapIntegrator
   PetscFunctionReturn(0);
 }
 
-/* Separation time inside [a, b] (separated at b, not at a): bisection on gmin(t) >= gc. */
-static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal b, PetscReal *ts)
+/* Separation time inside [a, b] (separated at b, not at a): the root of
+ * f(t) = gmin(t) - gc, fa = f(a) < 0 <= fb = f(b), by the Illinois variant
+ * of regula falsi (always bracketed; superlinear where gmin(t) is smooth,
+ * and it is near the separation: one last point leaves the cohesive range),
+ * to 1e-14 of t as the bisection it replaces (session 8: 6-10 dense-output
+ * evaluations instead of ~47, 12 % of all evaluations of a pull at
+ * v_p = 0.1). */
+static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal fa, PetscReal b, PetscReal fb, PetscReal *ts)
 {
-  SnapObsPoint r;
+  const PetscReal gc   = c->m->czm->gc;
+  PetscInt        side = 0;
+  SnapObsPoint    r;
 
   PetscFunctionBegin;
-  for (PetscInt it = 0; it < 60 && b - a > 1e-14 * PetscMax(1.0, b); it++) {
-    const PetscReal x = 0.5 * (a + b);
+  for (PetscInt it = 0; it < 100 && b - a > 1e-14 * PetscMax(1.0, b); it++) {
+    PetscReal x = (fb - fa != 0) ? (a * fb - b * fa) / (fb - fa) : 0.5 * (a + b), fx;
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
     PetscCall(SnapObsEval(c, x, SNAP_POINT_OTHER, &r));
-    if (r.separated) b = x;
-    else a = x;
+    fx = r.gmin - gc;
+    if (r.separated) {
+      b  = x;
+      fb = fx;
+      if (side == 1) fa *= 0.5; /* Illinois: the end kept twice in a row is halved */
+      side = 1;
+    } else {
+      a  = x;
+      fa = fx;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    }
   }
   *ts = b;
   PetscFunctionReturn(0);
@@ -476,6 +495,8 @@ static PetscLogEvent SNAP_Observe = 0;
 
 PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
 {
+  const PetscReal gmin_prev = c->end.gmin; /* the last step's end: not separated */
+
   PetscFunctionBegin;
   if (!SNAP_Observe) PetscCall(PetscLogEventRegister("SnapObserve", PETSC_VIEWER_CLASSID, &SNAP_Observe));
   PetscCall(PetscLogEventBegin(SNAP_Observe, 0, 0, 0, 0));
@@ -483,7 +504,8 @@ PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
   PetscCall(SnapObserversPoint(c, &c->end));
   c->tend = c->si.t;
   if (c->end.separated && !c->separated) {
-    PetscCall(SeparationTime(c, c->t_prev, c->si.t, &c->t_sep));
+    const PetscReal gc = c->m->czm->gc;
+    PetscCall(SeparationTime(c, c->t_prev, PetscMin(gmin_prev - gc, 0.0), c->si.t, c->end.gmin - gc, &c->t_sep));
     c->separated = PETSC_TRUE;
     c->tend      = c->t_sep;
   }
