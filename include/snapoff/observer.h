@@ -109,6 +109,7 @@ struct _p_SnapObsCtx {
    * gauss3: the 3 GAUSS points of [t_prev, tend]. */
   PetscBool    hermite;
   SnapObsPoint qend;
+  SnapObsPoint start; /* the state at t_prev: the last step's END point (the INIT point before the first step) */
   PetscReal    t_sep;
   SnapObsPoint end; /* the state at si.t */
   /* shared by observers: the force maximum so far (events -> progress), the

@@ -67,7 +67,8 @@
 static const PetscReal Z_HALF = -3.900264920001956, Z_THREEHALF = 9.033621683100950; /* square-lattice Epstein zeta */
 
 typedef struct {
-  PetscReal rho0; /* half-width (line) or radius (circular) of the face [length] */
+  PetscReal rho0;        /* half-width (line) or radius (circular) of the face [length] */
+  PetscReal cell_factor; /* smallest cell L / rho0 with an unstable detachment (LINE_, CIRC_MIN_CELL) */
 } PunchData;
 
 static PetscErrorCode PunchOptions(MPI_Comm comm, const char *title, const char *help, PetscReal *rho0)
@@ -157,14 +158,7 @@ static PetscErrorCode LineDmax(SnapGeometry geo, PetscReal E, PetscReal dgamma, 
 /* Unstable detachment under displacement control needs, in the periodic row,
  * 2 cos^2 x < ln(1/sin x) at x = pi rho0/L (G(rho0) at fixed d must rise as
  * the contact shrinks), i.e. rho0/L < 0.0449; rho0/L <= 1/24 keeps it. */
-static PetscErrorCode LineMinCell(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *Lmin)
-{
-  PetscFunctionBegin;
-  (void)E;
-  (void)dgamma;
-  *Lmin = 24.0 * ((PunchData *)geo->data)->rho0;
-  PetscFunctionReturn(0);
-}
+#define LINE_MIN_CELL 24.0
 
 /* ---- circular punch */
 static PetscReal CircCompliance(PetscReal a, PetscReal L, PetscReal E)
@@ -199,16 +193,20 @@ static PetscErrorCode CircDmax(SnapGeometry geo, PetscReal E, PetscReal dgamma, 
 /* G at fixed d ~ 1/(a (1 + beta a)^2), beta = 2 Z(1/2)/(pi L) < 0: the
  * detachment is unstable for a < pi L/(6 |Z(1/2)|) = 0.134 L (to first
  * order); rho0/L <= 1/8 keeps it. */
-static PetscErrorCode CircMinCell(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *Lmin)
+#define CIRC_MIN_CELL 8.0
+
+/* ---- common */
+static PetscErrorCode PunchMinCell(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *Lmin)
 {
+  const PunchData *d = (PunchData *)geo->data;
+
   PetscFunctionBegin;
   (void)E;
   (void)dgamma;
-  *Lmin = 8.0 * ((PunchData *)geo->data)->rho0;
+  *Lmin = d->cell_factor * d->rho0;
   PetscFunctionReturn(0);
 }
 
-/* ---- common */
 static PetscErrorCode PunchWork(SnapGeometry geo, PetscReal E, PetscReal dgamma, PetscReal *W)
 {
   PetscReal Fp, b, d;
@@ -243,7 +241,8 @@ static PetscErrorCode PunchCreate(SnapGeometry geo, PetscInt dim)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&d));
-  d->rho0 = SNAP_PUNCH_RHO0_DEFAULT;
+  d->rho0        = SNAP_PUNCH_RHO0_DEFAULT;
+  d->cell_factor = dim == 1 ? LINE_MIN_CELL : CIRC_MIN_CELL;
   if (dim == 1) PetscCall(LineOptions(PETSC_COMM_WORLD, &d->rho0));
   else PetscCall(CircularOptions(PETSC_COMM_WORLD, &d->rho0));
   geo->data                = d;
@@ -253,7 +252,7 @@ static PetscErrorCode PunchCreate(SnapGeometry geo, PetscInt dim)
   geo->ops.pulloff_theory  = dim == 1 ? LinePulloff : CircPulloff;
   geo->ops.dmax_theory     = dim == 1 ? LineDmax : CircDmax;
   geo->ops.work_theory     = PunchWork;
-  geo->ops.min_cell        = dim == 1 ? LineMinCell : CircMinCell;
+  geo->ops.min_cell        = PunchMinCell;
   geo->ops.zeroload_theory = PunchZeroLoad;
   geo->ops.destroy         = PunchDestroy;
   PetscFunctionReturn(0);

@@ -21,8 +21,8 @@
  *   rupture), dF/dt = dx sum V''(g) (vp - du/dt) (exact, no differencing).
  *   Column dF_dd. Summary: t_rup, d_rup, dFdd_rup, F_rup.
  * "separation": complete separation (every g >= gc, F = 0 exactly), found by
- *   the driver (it ends the run) by bisection on gmin(t) >= gc inside the
- *   step. Column gmin. Summary: t_sep, d_sep.
+ *   the driver (it ends the run) by a bracketed root search on
+ *   gmin(t) - gc inside the step. Column gmin. Summary: t_sep, d_sep.
  * With -pull_snapshots, fmax and rupture copy the state of each new
  * candidate into ctx->Ymax, ctx->Yrup (for the "snapshots" observer). The
  * static continuation reports its maximum itself (src/static/solver.c:
@@ -34,7 +34,6 @@
 /* ------------------------------------------------------------------ fmax */
 typedef struct {
   SnapObsPoint max;
-  PetscReal    dFdt_prev, F_prev;
 } FMaxData;
 
 static PetscErrorCode SetUp_Pull(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
@@ -68,8 +67,6 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
   PetscFunctionBegin;
   if (p->kind == SNAP_POINT_INIT) {
     PetscCall(MaxCandidate(ctx, d, p, PETSC_TRUE));
-    d->dFdt_prev = p->dFdt;
-    d->F_prev    = p->F;
   } else if (p->kind == SNAP_POINT_END) PetscCall(MaxCandidate(ctx, d, p, PETSC_FALSE));
   PetscFunctionReturn(0);
 }
@@ -103,12 +100,30 @@ static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsP
   PetscFunctionReturn(0);
 }
 
+/* The cubic Hermite interpolant p(s) of F on a step of size h, s in [0, 1]
+ * (F and dF/dt at its ends; G = h dF/dt): its derivative
+ *   p'(s) = (6 s^2 - 6 s)(F0 - F1) + (3 s^2 - 4 s + 1) G0 + (3 s^2 - 2 s) G1
+ *         = qa s^2 + qb s + qc. */
+typedef struct {
+  PetscReal F0, G0, F1, G1, qa, qb, qc;
+} Cubic;
+
+static Cubic CubicOfStep(PetscReal h, PetscReal F0, PetscReal dF0, PetscReal F1, PetscReal dF1)
+{
+  Cubic           c = {F0, dF0 * h, F1, dF1 * h, 0, 0, 0};
+  const PetscReal D = F0 - F1;
+
+  c.qa = 6 * D + 3 * (c.G0 + c.G1);
+  c.qb = -6 * D - 4 * c.G0 - 2 * c.G1;
+  c.qc = c.G0;
+  return c;
+}
+
 /* The largest value of the cubic Hermite interpolant of F on a step of size h. */
 static PetscReal CubicMax(PetscReal h, PetscReal F0, PetscReal dF0, PetscReal F1, PetscReal dF1)
 {
-  const PetscReal G0 = dF0 * h, G1 = dF1 * h, D = F0 - F1;
-  /* p'(s) = (6 s^2 - 6 s) D + (3 s^2 - 4 s + 1) G0 + (3 s^2 - 2 s) G1 = qa s^2 + qb s + qc */
-  const PetscReal qa = 6 * D + 3 * (G0 + G1), qb = -6 * D - 4 * G0 - 2 * G1, qc = G0;
+  const Cubic     cu = CubicOfStep(h, F0, dF0, F1, dF1);
+  const PetscReal qa = cu.qa, qb = cu.qb, qc = cu.qc, G0 = cu.G0, G1 = cu.G1;
   PetscReal       best = PetscMax(F0, F1), roots[2];
   PetscInt        nr   = 0;
 
@@ -135,17 +150,15 @@ static PetscErrorCode Step_FMax(SnapObserver o, SnapObsCtx ctx)
   SnapObsPoint *e = &ctx->end;
 
   PetscFunctionBegin;
-  if (d->dFdt_prev > 0 && e->dFdt <= 0 && PetscMax(d->F_prev, e->F) >= 0.98 * d->max.F) {
+  if (ctx->start.dFdt > 0 && e->dFdt <= 0 && PetscMax(ctx->start.F, e->F) >= 0.98 * d->max.F) {
     const PetscReal h      = ctx->si.t - ctx->t_prev;
-    const PetscReal margin = 0.05 * (PetscAbsReal(e->F - d->F_prev) + h * (PetscAbsReal(d->dFdt_prev) + PetscAbsReal(e->dFdt)));
-    if (CubicMax(h, d->F_prev, d->dFdt_prev, e->F, e->dFdt) >= d->max.F - margin) {
+    const PetscReal margin = 0.05 * (PetscAbsReal(e->F - ctx->start.F) + h * (PetscAbsReal(ctx->start.dFdt) + PetscAbsReal(e->dFdt)));
+    if (CubicMax(h, ctx->start.F, ctx->start.dFdt, e->F, e->dFdt) >= d->max.F - margin) {
       SnapObsPoint best;
       PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, &best));
       PetscCall(MaxCandidate(ctx, d, &best, PETSC_FALSE));
     }
   }
-  d->dFdt_prev = e->dFdt;
-  d->F_prev    = e->F;
   PetscFunctionReturn(0);
 }
 
@@ -207,7 +220,6 @@ PetscErrorCode SnapObserverCreate_FMax(SnapObserver o)
 typedef struct {
   SnapObsPoint rup;
   PetscReal    dFdd;
-  PetscReal    F0, dF0; /* hermite: F, dF/dt at the start of the next step */
 } RuptureData;
 
 static PetscErrorCode SetUp_Rupture(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
@@ -227,10 +239,6 @@ static PetscErrorCode Point_Rupture(SnapObserver o, SnapObsCtx ctx, SnapObsPoint
   PetscBool    init = p->kind == SNAP_POINT_INIT ? PETSC_TRUE : PETSC_FALSE;
 
   PetscFunctionBegin;
-  if (init) {
-    d->F0  = p->F;
-    d->dF0 = p->dFdt;
-  }
   if (!init && p->kind != SNAP_POINT_END && p->kind != SNAP_POINT_GAUSS) PetscFunctionReturn(0);
   PetscCall(RuptureCandidate(ctx, d, p, init));
   PetscFunctionReturn(0);
@@ -247,12 +255,11 @@ static PetscErrorCode Step_Rupture(SnapObserver o, SnapObsCtx ctx)
   PetscFunctionBegin;
   if (!ctx->hermite) PetscFunctionReturn(0);
   if (h > 0) {
-    const PetscReal F0 = d->F0, G0 = d->dF0 * h, F1 = ctx->qend.F, G1 = ctx->qend.dFdt * h;
-    const PetscReal A = 12.0 * (F0 - F1) + 6.0 * (G0 + G1), B = -6.0 * (F0 - F1) - 4.0 * G0 - 2.0 * G1;
-    if (A > 0) {
-      const PetscReal sm = -B / A;
+    const Cubic cu = CubicOfStep(h, ctx->start.F, ctx->start.dFdt, ctx->qend.F, ctx->qend.dFdt);
+    if (cu.qa > 0) { /* p'' = 2 qa s + qb, p''' = 2 qa */
+      const PetscReal sm = -cu.qb / (2 * cu.qa);
       if (sm > 0 && sm < 1) {
-        const PetscReal slope = ((6 * sm * sm - 6 * sm) * (F0 - F1) + (3 * sm * sm - 4 * sm + 1) * G0 + (3 * sm * sm - 2 * sm) * G1) / h;
+        const PetscReal slope = (cu.qa * sm * sm + cu.qb * sm + cu.qc) / h;
         if (slope / ctx->vp < d->dFdd) {
           SnapObsPoint p;
           PetscCall(SnapObsEval(ctx, ctx->t_prev + sm * h, SNAP_POINT_OTHER, &p));
@@ -261,8 +268,6 @@ static PetscErrorCode Step_Rupture(SnapObserver o, SnapObsCtx ctx)
       }
     }
   }
-  d->F0  = ctx->qend.F;
-  d->dF0 = ctx->qend.dFdt;
   PetscFunctionReturn(0);
 }
 

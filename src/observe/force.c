@@ -12,7 +12,6 @@ typedef struct {
   PetscReal    W;     /* work from t = 0 to the end of the last step (or separation) */
   PetscReal    Wstep; /* sum of the Gauss weights times F in the current step */
   SnapObsPoint last;
-  PetscReal    F0, dF0; /* hermite: F and dF/dt at the start of the next step */
 } ForceData;
 
 static PetscErrorCode SetUp_Force(SnapObserver o, SnapObsCtx ctx, PetscBool *active)
@@ -34,10 +33,6 @@ static PetscErrorCode Point_Force(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *
   (void)ctx;
   switch (p->kind) {
   case SNAP_POINT_INIT:
-    f->F0   = p->F;
-    f->dF0  = p->dFdt;
-    f->last = *p;
-    break;
   case SNAP_POINT_STATIC:
     f->last = *p;
     break;
@@ -59,9 +54,7 @@ static PetscErrorCode Step_Force(SnapObserver o, SnapObsCtx ctx)
 
   PetscFunctionBegin;
   if (ctx->tend > ctx->t_prev && ctx->hermite) {
-    f->W += ctx->vp * SnapObsHermite(ctx->tend - ctx->t_prev, f->F0, f->dF0, ctx->qend.F, ctx->qend.dFdt);
-    f->F0  = ctx->qend.F;
-    f->dF0 = ctx->qend.dFdt;
+    f->W += ctx->vp * SnapObsHermite(ctx->tend - ctx->t_prev, ctx->start.F, ctx->start.dFdt, ctx->qend.F, ctx->qend.dFdt);
   } else if (ctx->tend > ctx->t_prev)
     f->W += f->Wstep * (ctx->vp * (ctx->tend - ctx->t_prev)); /* the grouping of the pre-observer code: bit-identical W */
   f->last = ctx->end;

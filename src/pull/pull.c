@@ -5,7 +5,7 @@
  * 2. The DAE F(t, Y, Ydot) = 0 of include/snapoff/dae.h with z(t) = z0 + vp t,
  *    integrated by the integrator chosen with -integrator, one accepted step
  *    at a time, until complete separation (every g >= gc: F = 0 exactly; the
- *    separation time by bisection on gmin(t) >= gc inside the step).
+ *    separation time by a bracketed root search on gmin(t) - gc inside the step).
  * 3. Every accepted step [t_prev, t] is handed to the registered observers
  *    (include/snapoff/observer.h, src/observe/, docs/observers.md) on the
  *    integrator's dense output: its end point, with -pull_quadrature gauss3
@@ -495,9 +495,8 @@ static PetscLogEvent SNAP_Observe = 0;
 
 PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
 {
-  const PetscReal gmin_prev = c->end.gmin; /* the last step's end: not separated */
-
   PetscFunctionBegin;
+  c->start = c->end; /* the last step's end (not separated): where this step starts */
   if (!SNAP_Observe) PetscCall(PetscLogEventRegister("SnapObserve", PETSC_VIEWER_CLASSID, &SNAP_Observe));
   PetscCall(PetscLogEventBegin(SNAP_Observe, 0, 0, 0, 0));
   PetscCall(SnapObsEval(c, c->si.t, SNAP_POINT_END, &c->end));
@@ -505,7 +504,7 @@ PetscErrorCode SnapPullObserveStep(SnapObsCtx c)
   c->tend = c->si.t;
   if (c->end.separated && !c->separated) {
     const PetscReal gc = c->m->czm->gc;
-    PetscCall(SeparationTime(c, c->t_prev, PetscMin(gmin_prev - gc, 0.0), c->si.t, c->end.gmin - gc, &c->t_sep));
+    PetscCall(SeparationTime(c, c->t_prev, PetscMin(c->start.gmin - gc, 0.0), c->si.t, c->end.gmin - gc, &c->t_sep));
     c->separated = PETSC_TRUE;
     c->tend      = c->t_sep;
   }
