@@ -435,7 +435,7 @@ PetscErrorCode SnapReduceRegisterChunk(Vec layout, PetscInt B)
              N, B);
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS && !g; i++)
     if (grids[i].refs > 0 && grids[i].N == N && grids[i].comm == comm && grids[i].B == B) {
-      PetscCheck(grids[i].nlocal == nlocal && grids[i].c0 * B == rstart, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+      PetscCheck(grids[i].nlocal == nlocal && (nlocal == 0 || grids[i].c0 * B == rstart), PETSC_COMM_SELF, PETSC_ERR_PLIB,
                  "deterministic reductions: two layouts of one grid size");
       g = &grids[i];
       g->refs++;
@@ -480,8 +480,11 @@ PetscErrorCode SnapReduceUnregister(Vec layout)
   PetscFunctionBegin;
   for (int i = 0; i < SNAP_REDUCE_MAX_GRIDS; i++) {
     Grid *g = &grids[i];
+    /* a rank without points (its rstart is the end of the grid, not a chunk
+     * boundary when the last chunk is partial) matches by size alone */
     if (g->refs > 0 && g->comm == PetscObjectComm((PetscObject)layout) && g->N == layout->map->N && g->nlocal == layout->map->n &&
-        g->c0 * g->B == layout->map->rstart && --g->refs == 0) {
+        (layout->map->n == 0 || g->c0 * g->B == layout->map->rstart)) {
+      if (--g->refs > 0) break;
       PetscCall(PetscFree4(g->cnt, g->dsp, g->rcnt, g->rdsp));
       PetscCall(PetscFree2(g->part, g->all));
       g->cap = 0;

@@ -68,7 +68,12 @@ struct _p_SnapSpectral {
   PetscMPIInt  *mcnt, *mdsp;            /* mode columns per rank and offsets (quadratic form) */
   PetscReal    *mcol, *mall;            /* column sums: local, all n/2+1 */
   Vec           layout;                 /* template distributed Vec */
-  PetscInt64    transforms;             /* single r2c or c2r transforms */
+  /* mode space (SnapSpectralCreateModeVec, made on first use) */
+  Vec           mlayout; /* template mode Vec: (Re, Im) of the modes [mstart, mstart + mcount) */
+  PetscInt      mstart, mcount;
+  PetscReal    *mw, *mwinv;    /* weight sqrt(c_k/N) of every mode this rank holds, and 1/(N w_k) */
+  PetscMPIInt  *mrcnt, *mrdsp; /* replicated on several ranks: doubles per rank and offsets of the slices */
+  PetscInt64    transforms;    /* single r2c or c2r transforms */
   PetscLogEvent event;
 };
 
@@ -451,6 +456,12 @@ PetscErrorCode SnapSpectralDestroy(SnapSpectral *spp)
   }
   PetscCall(PetscFree(sp->qabs));
   PetscCall(PetscFree(sp->ranges));
+  if (sp->mlayout) {
+    PetscCall(SnapReduceUnregister(sp->mlayout));
+    PetscCall(VecDestroy(&sp->mlayout));
+    PetscCall(PetscFree2(sp->mw, sp->mwinv));
+    PetscCall(PetscFree2(sp->mrcnt, sp->mrdsp));
+  }
   PetscCall(SnapReduceUnregister(sp->layout));
   PetscCall(VecDestroy(&sp->layout));
   PetscCall(VecDestroy(&sp->full));
@@ -778,5 +789,179 @@ PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec 
   sp->transforms += 1;
   PetscCall(PetscLogFlops(2.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 5.0 * sp->nmodes));
   PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* ------------------------------------------------------------ mode space */
+/* Self-conjugate column of the half spectrum (i = 0 or n/2): its modes stand
+ * for themselves only; the others for their conjugates too (Parseval weight 2). */
+static PetscReal ModeWeight(SnapSpectral sp, PetscInt k)
+{
+  const PetscInt nh = sp->n / 2 + 1;
+  PetscInt       i;
+  if (sp->dim == 1) i = k;
+  else if (!sp->dist) i = k % nh;
+  else i = (PetscInt)sp->l1s + k / sp->n;
+  return (i == 0 || 2 * i == sp->n) ? 1.0 : 2.0;
+}
+
+static PetscErrorCode ModeLayout(SnapSpectral sp)
+{
+  const PetscInt M = 2 * (sp->dist ? sp->n * (sp->n / 2 + 1) : sp->nmodes); /* all modes, (Re, Im) each */
+  PetscInt       B, nloc;
+
+  PetscFunctionBegin;
+  if (sp->mlayout) PetscFunctionReturn(0);
+  if (sp->dist) {
+    /* FFTW's columns: whole columns of 2n doubles per rank, and chunks of one column */
+    B          = SnapReduceChunkSize(M, 2 * sp->n);
+    nloc       = 2 * sp->nmodes;
+    sp->mstart = 0; /* local indexing: the rank's modes are its multiplier entries */
+    sp->mcount = sp->nmodes;
+  } else {
+    PetscInt lo;
+    B = SnapReduceChunkSize(M, 0);
+    PetscCall(SnapReduceLocalSizeChunk(sp->comm, M, B, &nloc));
+    PetscCheck(nloc % 2 == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "spectral operator: mode slice of odd length");
+    PetscCallMPI(MPI_Scan(&nloc, &lo, 1, MPIU_INT, MPI_SUM, sp->comm));
+    sp->mstart = (lo - nloc) / 2;
+    sp->mcount = nloc / 2;
+  }
+  PetscCall(VecCreateMPI(sp->comm, nloc, M, &sp->mlayout));
+  PetscCall(SnapReduceRegisterChunk(sp->mlayout, B));
+  PetscCall(PetscMalloc2(PetscMax(sp->nmodes, 1), &sp->mw, PetscMax(sp->nmodes, 1), &sp->mwinv));
+  for (PetscInt k = 0; k < sp->nmodes; k++) {
+    sp->mw[k]    = PetscSqrtReal(ModeWeight(sp, k) / (PetscReal)sp->N);
+    sp->mwinv[k] = 1.0 / (sp->mw[k] * (PetscReal)sp->N);
+  }
+  PetscCall(PetscMalloc2(sp->size, &sp->mrcnt, sp->size, &sp->mrdsp));
+  if (!sp->dist && sp->size > 1) {
+    PetscMPIInt mine;
+    PetscCall(PetscMPIIntCast(nloc, &mine));
+    PetscCallMPI(MPI_Allgather(&mine, 1, MPI_INT, sp->mrcnt, 1, MPI_INT, sp->comm));
+    sp->mrdsp[0] = 0;
+    for (PetscMPIInt r = 1; r < sp->size; r++) sp->mrdsp[r] = sp->mrdsp[r - 1] + sp->mrcnt[r - 1];
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralCreateModeVec(SnapSpectral sp, Vec *v)
+{
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  PetscCall(VecDuplicate(sp->mlayout, v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralModeRange(SnapSpectral sp, PetscInt *mstart, PetscInt *mcount)
+{
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  if (mstart) *mstart = sp->mstart;
+  if (mcount) *mcount = sp->mcount;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
+{
+  const fftw_complex *c;
+  PetscScalar        *h;
+
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
+  if (sp->dist) {
+    PetscCall(DistForward(sp, x, sp->tbuf));
+    c = sp->tbuf;
+  } else {
+    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
+    fftw_execute(sp->fwd);
+    c = sp->cbuf;
+  }
+  PetscCall(VecGetArrayWrite(xh, &h));
+  for (PetscInt k = 0; k < sp->mcount; k++) {
+    const PetscInt  g = sp->mstart + k;
+    const PetscReal w = sp->mw[g];
+    h[2 * k]          = w * creal(c[g]);
+    h[2 * k + 1]      = w * cimag(c[g]);
+  }
+  PetscCall(VecRestoreArrayWrite(xh, &h));
+  sp->transforms += 1;
+  PetscCall(PetscLogFlops(2.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * sp->mcount));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x)
+{
+  const PetscScalar *h;
+  fftw_complex      *c = sp->dist ? sp->tbuf : sp->cbuf;
+
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  PetscCall(PetscLogEventBegin(sp->event, 0, 0, 0, 0));
+  PetscCall(VecGetArrayRead(xh, &h));
+  if (!sp->dist && sp->size > 1) { /* every rank needs the whole half spectrum: gather the slices */
+    PetscCallMPI(MPI_Allgatherv(h, sp->mrcnt[sp->rank], MPIU_REAL, (double *)c, sp->mrcnt, sp->mrdsp, MPIU_REAL, sp->comm));
+    for (PetscInt k = 0; k < sp->nmodes; k++) c[k] *= sp->mwinv[k];
+  } else {
+    for (PetscInt k = 0; k < sp->mcount; k++) c[k] = sp->mwinv[k] * (h[2 * k] + I * h[2 * k + 1]);
+  }
+  PetscCall(VecRestoreArrayRead(xh, &h));
+  if (sp->dist) PetscCall(DistInverse(sp, sp->tbuf, x));
+  else PetscCall(InverseToVec(sp, x));
+  sp->transforms += 1;
+  PetscCall(PetscLogFlops(2.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * sp->mcount));
+  PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralModeScale(SnapSpectral sp, const PetscReal *mult, PetscBool add, Vec xh, Vec yh)
+{
+  const PetscScalar *h;
+  PetscScalar       *y;
+
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  if (xh == yh) {
+    PetscCheck(!add, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapSpectralModeScale: add with x = y");
+    PetscCall(VecGetArray(yh, &y));
+    for (PetscInt k = 0; k < sp->mcount; k++) {
+      y[2 * k] *= mult[sp->mstart + k];
+      y[2 * k + 1] *= mult[sp->mstart + k];
+    }
+    PetscCall(VecRestoreArray(yh, &y));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecGetArrayRead(xh, &h));
+  PetscCall(VecGetArray(yh, &y));
+  for (PetscInt k = 0; k < sp->mcount; k++) {
+    const PetscReal mk = mult[sp->mstart + k];
+    if (add) {
+      y[2 * k] += mk * h[2 * k];
+      y[2 * k + 1] += mk * h[2 * k + 1];
+    } else {
+      y[2 * k]     = mk * h[2 * k];
+      y[2 * k + 1] = mk * h[2 * k + 1];
+    }
+  }
+  PetscCall(VecRestoreArray(yh, &y));
+  PetscCall(VecRestoreArrayRead(xh, &h));
+  PetscCall(PetscLogFlops(2.0 * sp->mcount));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralModeZeroMean(SnapSpectral sp, Vec xh)
+{
+  PetscScalar *y;
+
+  PetscFunctionBegin;
+  PetscCall(ModeLayout(sp));
+  if (sp->mean >= 0 && sp->mean >= sp->mstart && sp->mean < sp->mstart + sp->mcount) {
+    PetscCall(VecGetArray(xh, &y));
+    y[2 * (sp->mean - sp->mstart)]     = 0;
+    y[2 * (sp->mean - sp->mstart) + 1] = 0;
+    PetscCall(VecRestoreArray(xh, &y));
+  }
   PetscFunctionReturn(0);
 }

@@ -88,6 +88,9 @@ snapoff_unit_test(test_spectral2d NP 2)   # the same on 2 ranks
 snapoff_unit_test(test_spectral_dist)      # distributed 2-D transform (FFTW-MPI slabs) against closed form, serial r2c_2d and one rank (bit for bit); gathers
 snapoff_unit_test(test_spectral_dist NP 2) # the same on 2 ranks
 snapoff_unit_test(test_spectral_dist NP 3) # and on 3 (oversubscribed; n = 4, 6: ranks without rows or mode columns)
+snapoff_unit_test(test_spectral_modes)      # mode space (orthonormal coefficients): analytic norms, Parseval, round trip, diagonal operators, one rank bit for bit
+snapoff_unit_test(test_spectral_modes NP 2)
+snapoff_unit_test(test_spectral_modes NP 3)
 snapoff_unit_test(test_reduce)             # rank-independent reductions (src/reduce.c): dot, mdot, norms, sum, split phase, 2 blocks, WRMS vs one-rank copy, bit for bit
 snapoff_unit_test(test_reduce NP 2)        # the same on 2 ranks
 snapoff_unit_test(test_reduce NP 3)        # and on 3 (oversubscribed)
@@ -174,6 +177,7 @@ add_test(NAME matrix COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/matrix.sh -b $<TAR
 set_tests_properties(matrix PROPERTIES LABELS matrix TIMEOUT 3600 PROCESSORS 2 ENVIRONMENT "${SNAPOFF_TEST_ENV}")
 snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # explicit GFMD vs IDA 1e-8: step halving, first order, Richardson
 snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused
+snapoff_integration_test(static_tao_modes static_tao_modes.sh LABELS static fast TIMEOUT 300)  # trust region on the Fourier coefficients = on the field; one pair per CG iteration
 snapoff_integration_test(static_forcefree static_forcefree.sh LABELS static TIMEOUT 300)  # force-free state by load control = by the bracket in z where both find the same state; F(0) = 0
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
 snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder, kill -9 mid-run + resume = uninterrupted

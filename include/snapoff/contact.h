@@ -131,6 +131,12 @@ PetscErrorCode SnapContactPCSetUpSPD(SnapContact ct, const PetscReal *a);
 PetscErrorCode SnapContactPCSetMultiplier(SnapContact ct, const PetscReal *a);
 /* y ~= A^-1 r (r and y distinct). */
 PetscErrorCode SnapContactPCApply(SnapContact ct, Vec r, Vec y);
+/* The same on mode-space coefficients (SnapSpectralToModes; rh, yh mode
+ * Vecs, distinct): the fourier type is diagonal there (no transform); the
+ * others transform back, apply and transform again (one pair more). */
+PetscErrorCode SnapContactPCApplyModes(SnapContact ct, Vec rh, Vec yh);
+/* y = C v (the curvature at the linearisation point, not projected). */
+PetscErrorCode SnapContactCurvatureMult(SnapContact ct, Vec v, Vec y);
 /* y ~= A^-1 (r - F^-1[m2 F x2]): the DAE's Schur right-hand side, with the
  * Fourier stage fused where the type allows (fourier: 1.5 FFT pairs;
  * woodbury: 2.5). y distinct from r and x2. Not for the SPD surrogate. */

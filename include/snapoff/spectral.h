@@ -81,6 +81,28 @@ PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, 
  * from the forward transform alone by Parseval (half a pair; the same value
  * on every rank, up to rounding the same as SnapSpectralApply and VecDot). */
 PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec x, PetscReal *val);
+/* Mode space: the half spectrum as a real Vec of (Re, Im) pairs, scaled
+ * orthonormally (mode k times sqrt(c_k/N), c_k = 1 for the self-conjugate
+ * columns q_x = 0 and q_x = pi/dx, 2 for the others, whose conjugates they
+ * stand for), so that the Euclidean dot product of two mode Vecs is the dot
+ * product of the fields (Parseval) and F is orthogonal: a Krylov or
+ * trust-region method run on the coefficients makes the same iterates as on
+ * the field, while a Fourier-diagonal operator costs no transform. The
+ * entries are distributed: 2-D distributed, the rank's own mode columns;
+ * replicated, a slice [mstart, mstart + mcount) of the modes (every rank
+ * transforms the whole field; the inverse gathers the slices). The mode Vec
+ * has its own chunked rank-independent reductions (include/snapoff/reduce.h).
+ * ToModes and FromModes cost one transform each (half a pair). ModeScale:
+ * y = mult .* x (add: y += mult .* x), mult a multiplier array of the
+ * operator's modes (SnapSpectralNumModes entries). ModeZeroMean: the q = 0
+ * coefficient set to 0 (the projection P = I - <.>). ModeRange: the slice of
+ * the modes this rank's mode Vec holds (distributed: 0, all local modes). */
+PetscErrorCode SnapSpectralCreateModeVec(SnapSpectral sp, Vec *v);
+PetscErrorCode SnapSpectralModeRange(SnapSpectral sp, PetscInt *mstart, PetscInt *mcount);
+PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh);
+PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x);
+PetscErrorCode SnapSpectralModeScale(SnapSpectral sp, const PetscReal *mult, PetscBool add, Vec xh, Vec yh);
+PetscErrorCode SnapSpectralModeZeroMean(SnapSpectral sp, Vec xh);
 /* Copies the whole field x (all N values, in grid order) into full, on
  * every rank: the replicated path only (an error for a distributed 2-D
  * operator, where no rank holds a whole field). */

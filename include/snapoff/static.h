@@ -30,6 +30,7 @@ typedef struct {
   PetscReal ptc_shift0;                /* first pseudo-transient shift / kmax */
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
   PetscBool fold_predict;              /* after a snap, the next solve starts with the minimiser */
+  PetscBool tao_modes;                 /* the minimiser works on the Fourier coefficients (no transform for the fourier preconditioner) */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
   PetscInt  newton_stall;              /* Newton gives up after this many non-contracting iterations (0: never) */
   char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */

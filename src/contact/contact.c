@@ -350,6 +350,29 @@ PetscErrorCode SnapContactPCApply(SnapContact ct, Vec r, Vec y)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapContactPCApplyModes(SnapContact ct, Vec rh, Vec yh)
+{
+  PetscFunctionBegin;
+  PetscCheck(rh != yh, PETSC_COMM_SELF, PETSC_ERR_ARG_IDN, "SnapContactPCApplyModes: r and y must differ");
+  PetscCall(PetscLogEventBegin(SNAP_ContactPCApply, 0, 0, 0, 0));
+  if (ct->ops.apply_modes) PetscCall((*ct->ops.apply_modes)(ct, rh, yh));
+  else {
+    PetscCall(SnapSpectralFromModes(ct->m->sp, rh, ct->rhs));
+    PetscCall((*ct->ops.apply)(ct, ct->rhs, ct->tmp));
+    PetscCall(SnapSpectralToModes(ct->m->sp, ct->tmp, yh));
+  }
+  PetscCall(PetscLogEventEnd(SNAP_ContactPCApply, 0, 0, 0, 0));
+  ct->st.pc_applies++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactCurvatureMult(SnapContact ct, Vec v, Vec y)
+{
+  PetscFunctionBegin;
+  PetscCall(VecPointwiseMult(y, ct->c, v));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
 {
   PetscFunctionBegin;

@@ -13,6 +13,9 @@ typedef struct {
    * (two forward transforms, one inverse); NULL: the rhs is formed first */
   PetscErrorCode (*apply2)(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y);
   PetscErrorCode (*destroy)(SnapContact ct);
+  /* optional: the apply on mode-space coefficients (SnapSpectralToModes);
+   * NULL: transformed back to the field, applied, transformed again */
+  PetscErrorCode (*apply_modes)(SnapContact ct, Vec rh, Vec yh);
   /* optional: saves or restores the type's data (ct->data) when its set-up
    * depends on earlier set-ups (reuse); NULL: the set-up is a function of
    * ct->cpc, ct->a and the operator form alone, and SnapContactCheckpoint

@@ -32,6 +32,14 @@ static PetscErrorCode Apply_Fourier(SnapContact ct, Vec r, Vec y)
   PetscFunctionReturn(0);
 }
 
+/* on the mode-space coefficients the preconditioner is diagonal: no transform */
+static PetscErrorCode ApplyModes_Fourier(SnapContact ct, Vec rh, Vec yh)
+{
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralModeScale(ct->m->sp, ct->finv, PETSC_FALSE, rh, yh));
+  PetscFunctionReturn(0);
+}
+
 /* y = F^-1[finv F r - finv m2 F x2]: 1.5 pairs */
 static PetscErrorCode Apply2_Fourier(SnapContact ct, Vec r, const PetscReal *m2, Vec x2, Vec y)
 {
@@ -44,8 +52,9 @@ static PetscErrorCode Apply2_Fourier(SnapContact ct, Vec r, const PetscReal *m2,
 PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct)
 {
   PetscFunctionBegin;
-  ct->ops.setup  = SetUp_Fourier;
-  ct->ops.apply  = Apply_Fourier;
-  ct->ops.apply2 = Apply2_Fourier;
+  ct->ops.setup       = SetUp_Fourier;
+  ct->ops.apply       = Apply_Fourier;
+  ct->ops.apply2      = Apply2_Fourier;
+  ct->ops.apply_modes = ApplyModes_Fourier;
   PetscFunctionReturn(0);
 }

@@ -15,6 +15,7 @@ struct _p_SnapStatic {
   Tao              tao;            /* trust-region energy minimiser for snaps */
   Mat              H;              /* its Hessian (shell) */
   Vec              Pv;
+  Vec              uh, vh, wh; /* -static_tao_modes: the minimiser's solution and two work vectors in mode space */
   PetscReal        z, shift, E, atol;
   PetscReal       *kmult, *amult, *kinv; /* |q| E/2 (k0 at q = 0); the same + shift; 1/kmult */
   /* Load control at F = 0 (the force-free search, ForceFreeLoadControl):
@@ -43,6 +44,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->ptc_shift0    = 0.1;
   p->snap_tao      = PETSC_TRUE;
   p->fold_predict  = PETSC_TRUE;
+  p->tao_modes     = PETSC_TRUE;
   p->fine_n        = 64;
   p->newton_stall  = 0; /* off: see NewtonConverged */
   p->state[0]      = 0;
@@ -71,6 +73,11 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                              "After a solve that crossed a fold, start the next one with the trust-region minimiser instead of a Newton "
                              "attempt that would fail at the next fold (R0 = 1: 39 percent of the Newton iterations were such failures)",
                              NULL, p->fold_predict, &p->fold_predict, NULL));
+  PetscCall(PetscOptionsBool("-static_tao_modes",
+                             "Run the trust-region minimiser on the orthonormal Fourier coefficients of the field instead of the field itself: the "
+                             "same iterates up to rounding, and the Fourier-diagonal preconditioner costs no transform there (one FFT pair per "
+                             "CG iteration instead of two)",
+                             NULL, p->tao_modes, &p->tao_modes, NULL));
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
@@ -332,14 +339,105 @@ static PetscErrorCode TaoHessian(Tao tao, Vec u, Mat H, Mat P, void *ctx)
   PetscFunctionReturn(0);
 }
 
+/* ---- the same minimiser on mode-space coefficients (-static_tao_modes):
+ * uh = F u with F orthogonal (SnapSpectralToModes), so that the objective,
+ * its gradient F (K u - P V'), the Hessian F (K + P C P) F^T and every dot
+ * product and norm TAO and STCG form are those of the field version: the same
+ * iterates up to rounding. K is diagonal there, P zeroes the q = 0
+ * coefficient, and so is the fourier preconditioner: a CG iteration costs
+ * the Hessian's pair only. */
+static PetscErrorCode FieldOfModes(SnapStatic st, Vec uh, Vec u)
+{
+  PetscFunctionBegin;
+  if (st->lc) PetscCall(SnapSpectralFromModes(st->m->sp, uh, u)); /* load control: w in full */
+  else {
+    PetscCall(VecCopy(uh, st->wh));
+    PetscCall(SnapSpectralModeZeroMean(st->m->sp, st->wh));
+    PetscCall(SnapSpectralFromModes(st->m->sp, st->wh, u));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoFGModes(Tao tao, Vec uh, PetscReal *f, Vec gh, void *ctx)
+{
+  SnapStatic         st = (SnapStatic)ctx;
+  SnapModel          m  = st->m;
+  const PetscReal   *km = st->lc ? st->kmult_lc : st->kmult;
+  PetscScalar        sum, uKu;
+  const PetscScalar *ga;
+  PetscScalar       *va;
+
+  PetscFunctionBegin;
+  (void)tao;
+  PetscCall(FieldOfModes(st, uh, st->Pv));
+  PetscCall(SnapModelInterface(m, st->z, st->Pv));
+  PetscCall(SnapSpectralModeScale(m->sp, km, PETSC_FALSE, uh, gh));
+  PetscCall(VecDot(gh, uh, &uKu));
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(st->tmp, &va));
+  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
+  PetscCall(VecRestoreArray(st->tmp, &va));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscCall(VecSum(st->tmp, &sum));
+  *f = 0.5 * PetscRealPart(uKu) + PetscRealPart(sum);
+  PetscCall(SnapSpectralToModes(m->sp, m->s, st->vh)); /* F V'(g) */
+  if (!st->lc) PetscCall(SnapSpectralModeZeroMean(m->sp, st->vh));
+  PetscCall(VecAXPY(gh, -1.0, st->vh));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoHessMultModes(Mat H, Vec vh, Vec yh)
+{
+  SnapStatic st;
+  SnapModel  m;
+
+  PetscFunctionBegin;
+  PetscCall(MatShellGetContext(H, &st));
+  m = st->m;
+  PetscCall(FieldOfModes(st, vh, st->Pv));
+  PetscCall(SnapContactCurvatureMult(st->ct, st->Pv, st->tmp));
+  PetscCall(SnapSpectralToModes(m->sp, st->tmp, st->vh));
+  if (!st->lc) PetscCall(SnapSpectralModeZeroMean(m->sp, st->vh));
+  PetscCall(VecCopy(st->vh, yh));
+  PetscCall(SnapSpectralModeScale(m->sp, st->lc ? st->kmult_lc : st->kmult, PETSC_TRUE, vh, yh));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoHessianModes(Tao tao, Vec uh, Mat H, Mat P, void *ctx)
+{
+  SnapStatic st = (SnapStatic)ctx;
+
+  PetscFunctionBegin;
+  (void)tao;
+  (void)H;
+  (void)P;
+  PetscCall(FieldOfModes(st, uh, st->Pv));
+  PetscCall(Linearise(st, st->Pv, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PCApplyContactModes(PC pc, Vec rh, Vec yh)
+{
+  SnapStatic st;
+
+  PetscFunctionBegin;
+  PetscCall(PCShellGetContext(pc, &st));
+  PetscCall(SnapContactPCApplyModes(st->ct, rh, yh));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
 {
   TaoConvergedReason reason;
   PetscInt           its, lits;
 
   PetscFunctionBegin;
-  PetscCall(TaoSetSolution(st->tao, u));
+  if (st->p.tao_modes) {
+    PetscCall(SnapSpectralToModes(st->m->sp, u, st->uh));
+    PetscCall(TaoSetSolution(st->tao, st->uh));
+  } else PetscCall(TaoSetSolution(st->tao, u));
   PetscCall(TaoSolve(st->tao));
+  if (st->p.tao_modes) PetscCall(SnapSpectralFromModes(st->m->sp, st->uh, u));
   PetscCall(TaoGetConvergedReason(st->tao, &reason));
   PetscCall(TaoGetIterationNumber(st->tao, &its));
   PetscCall(TaoGetLinearSolveIterations(st->tao, &lits));
@@ -423,14 +521,25 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     KSP tksp;
     PC  tpc;
     PetscCall(SnapModelCreateVec(m, &st->Pv));
-    PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->H));
-    PetscCall(MatShellSetOperation(st->H, MATOP_MULT, (void (*)(void))TaoHessMult));
+    if (p->tao_modes) {
+      PetscInt nl, ng;
+      PetscCall(SnapSpectralCreateModeVec(m->sp, &st->uh));
+      PetscCall(VecDuplicate(st->uh, &st->vh));
+      PetscCall(VecDuplicate(st->uh, &st->wh));
+      PetscCall(VecGetLocalSize(st->uh, &nl));
+      PetscCall(VecGetSize(st->uh, &ng));
+      PetscCall(MatCreateShell(PETSC_COMM_WORLD, nl, nl, ng, ng, st, &st->H));
+      PetscCall(MatShellSetOperation(st->H, MATOP_MULT, (void (*)(void))TaoHessMultModes));
+    } else {
+      PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->H));
+      PetscCall(MatShellSetOperation(st->H, MATOP_MULT, (void (*)(void))TaoHessMult));
+    }
     PetscCall(MatSetOption(st->H, MAT_SYMMETRIC, PETSC_TRUE));
     PetscCall(TaoCreate(PETSC_COMM_WORLD, &st->tao));
     PetscCall(TaoSetType(st->tao, TAONTR));
     PetscCall(TaoSetOptionsPrefix(st->tao, "static_"));
-    PetscCall(TaoSetObjectiveAndGradient(st->tao, NULL, TaoFG, st));
-    PetscCall(TaoSetHessian(st->tao, st->H, st->H, TaoHessian, st));
+    PetscCall(TaoSetObjectiveAndGradient(st->tao, NULL, p->tao_modes ? TaoFGModes : TaoFG, st));
+    PetscCall(TaoSetHessian(st->tao, st->H, st->H, p->tao_modes ? TaoHessianModes : TaoHessian, st));
     PetscCall(TaoSetTolerances(st->tao, st->atol, 0.0, 0.0));
     PetscCall(TaoSetMaximumIterations(st->tao, 5000));
     PetscCall(TaoGetKSP(st->tao, &tksp));
@@ -443,7 +552,7 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     PetscCall(KSPGetPC(tksp, &tpc));
     PetscCall(PCSetType(tpc, PCSHELL));
     PetscCall(PCShellSetContext(tpc, st));
-    PetscCall(PCShellSetApply(tpc, PCApplyContact));
+    PetscCall(PCShellSetApply(tpc, p->tao_modes ? PCApplyContactModes : PCApplyContact));
     PetscCall(PCShellSetName(tpc, "snapoff contact preconditioner, SPD surrogate (-contact_pc_type)"));
     PetscCall(TaoSetFromOptions(st->tao));
   }
@@ -461,6 +570,9 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(TaoDestroy(&(*st)->tao));
   PetscCall(MatDestroy(&(*st)->H));
   PetscCall(VecDestroy(&(*st)->Pv));
+  PetscCall(VecDestroy(&(*st)->uh));
+  PetscCall(VecDestroy(&(*st)->vh));
+  PetscCall(VecDestroy(&(*st)->wh));
   PetscCall(MatDestroy(&(*st)->J));
   PetscCall(VecDestroy(&(*st)->r));
   PetscCall(VecDestroy(&(*st)->uprev));
