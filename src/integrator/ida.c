@@ -55,6 +55,8 @@ typedef struct {
   Vec             Yv, Ypv, idv, dkyv;
   N_Vector        y, yp, id, dky;
   SnapDAE         dae;
+  PetscReal       tlast;       /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
+  PetscBool       have_last;
   PetscErrorCode  perr;        /* PETSc error raised inside a callback */
   char            errmsg[768]; /* last error message of IDA's error handler */
 } IDAData;
@@ -200,6 +202,7 @@ static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
   PetscFunctionBegin;
   d->perr      = 0;
   d->errmsg[0] = 0;
+  d->have_last = PETSC_FALSE;
   SnapIDACall(IDAGetCurrentTime(d->mem, &tcur));
   flag = IDASolve(d->mem, tcur + 1e300, &tret, d->y, d->yp, IDA_ONE_STEP);
   if (flag < 0) {
@@ -213,6 +216,8 @@ static PetscErrorCode Step_IDA(SnapIntegrator in, SnapStepInfo *info)
   }
   SnapIDACall(IDAGetLastStep(d->mem, &h));
   SnapIDACall(IDAGetLastOrder(d->mem, &k));
+  d->tlast     = tret;
+  d->have_last = PETSC_TRUE;
   info->t      = tret;
   info->h      = h;
   info->t_prev = tret - h;
@@ -228,6 +233,14 @@ static PetscErrorCode Interpolate_IDA(SnapIntegrator in, PetscReal t, PetscInt k
 
   PetscFunctionBegin;
   d->errmsg[0] = 0;
+  if (d->have_last && t == d->tlast && k <= 1) {
+    /* the step end: the solution and its derivative IDASolve returned (the
+     * corrected y_n and the BDF y'_n, the values the interpolating polynomial
+     * takes there up to rounding): a copy instead of a combination of the
+     * k + 1 history vectors. The observers evaluate every step end. */
+    PetscCall(VecCopy(k == 0 ? d->Yv : d->Ypv, out));
+    PetscFunctionReturn(0);
+  }
   if (k >= 2) { /* IDAGetDky refuses k above the order of the last step: that derivative of its polynomial is 0 */
     int kused = 0;
     SnapIDACall(IDAGetLastOrder(d->mem, &kused));
@@ -552,7 +565,13 @@ static PetscErrorCode Checkpoint_IDA(SnapIntegrator in, SnapCheckpoint ck)
     SnapIDACall(IDAReInit(d->mem, th[0], d->y, d->yp));
     SnapIDACall(IDASetInitStep(d->mem, th[1]));
   }
-  if (SnapCheckpointLoading(ck)) in->counters_restored = exact;
+  if (SnapCheckpointLoading(ck)) {
+    in->counters_restored = exact;
+    /* y, yp are the solution of the checkpointed step end, as IDASolve
+     * returned it: the step-end observations read them, as before the stop */
+    d->tlast     = th[0];
+    d->have_last = PETSC_TRUE;
+  }
   PetscFunctionReturn(0);
 }
 

@@ -7,14 +7,15 @@
 # dashpot eta), so the residual measures only the time-integration and
 # quadrature error. Checked for both forms of the standard solid, -rheology
 # sls_maxwell and sls_kelvin:
-#  1. summary: |energy_balance_rel| <= 5e-7 (measured 1.85e-8 maxwell, 1.70e-8
-#     kelvin at -ida_rtol 1e-9: the tolerance is ~30x that; was 1e-3);
+#  1. summary: |energy_balance_rel| <= 5e-7 (measured 1.87e-8 maxwell, -2.2e-9
+#     kelvin at -ida_rtol 1e-9, session 9: the tolerance is ~30x the larger;
+#     was 1e-3);
 #  2. CSV (-pull_output_dd 0.01): the balance at every row within 1e-6 W
-#     (measured worst 3.6e-8 W maxwell, 3.3e-8 W kelvin; was 1e-3 W), the
+#     (measured worst 4.7e-8 W maxwell, 6.6e-8 W kelvin; was 1e-3 W), the
 #     energy columns present, E_int = 0 and F = 0 in the last row;
 #  3. the two forms store and dissipate the same energies (they are the same
 #     E(omega)): E_el_final and E_diss agree to 1e-6 relative (measured
-#     2.1e-8 and 1.9e-8; was 1e-5);
+#     6.3e-8 and 3.6e-8; was 1e-5);
 #  4. snapshots (-pull_snapshots): PREFIX_{t0,tmax,rup}.csv exist with N rows;
 #     at t = 0 (relaxed equilibrium) sigma_el = sigma_int to 1e-9 sigma_c and
 #     dx sum sigma_int = F = 0; at t_max and t_rup dx sum sigma_int = Fp, F_rup.

@@ -12,10 +12,11 @@
 #  2. the rule does not change the integration: same steps, F_p identical
 #     (the maximum search does not depend on the rule);
 #  3. the rules agree to within the integration error: W to 1e-5 relative
-#     (measured 3.2e-7), E_diss to 1e-4 (measured 2.3e-6), t_rup to 1e-4
-#     (measured 0);
+#     (measured 3.2e-7), E_diss to 5e-5 (measured 8.7e-7 since session 9,
+#     when the step ends took IDA's own y_n, y'_n; 2.3e-6 before), t_rup to
+#     1e-4 (measured 0);
 #  4. the energy balance closes with both: |energy_balance_rel| <= 3e-5
-#     (measured 8.8e-7 gauss3, -7.8e-7 hermite; their opposite signs show the
+#     (measured +3.4e-7 gauss3, -5.0e-7 hermite; their opposite signs show the
 #     residual is quadrature error at kinks of F(t), where a point crosses
 #     g_c, bracketed by the two rules);
 #  5. hermite with the energies is refused with -integrator gfmd (no second
@@ -56,7 +57,7 @@ for s, n in ((H, "hermite"), (G, "gauss3")):
     check(s["status"] == "separated", f"{n}: status {s['status']}")
 check(H["steps"] == G["steps"], f"same steps: {H['steps']} and {G['steps']}")
 check(abs(H["Fp"] / G["Fp"] - 1) <= 1e-12, f"F_p: {H['Fp']!r} and {G['Fp']!r}")
-for k, tol in (("W", 1e-5), ("E_diss", 1e-4), ("t_rup", 1e-4)):
+for k, tol in (("W", 1e-5), ("E_diss", 5e-5), ("t_rup", 1e-4)):
     d = abs(H[k] / G[k] - 1)
     check(d <= tol, f"{k}: hermite {H[k]:.12g}, gauss3 {G[k]:.12g}, rel. diff {d:.2e} (tol {tol:g})")
 for s, n in ((H, "hermite"), (G, "gauss3")):
