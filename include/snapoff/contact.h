@@ -57,15 +57,16 @@ struct _p_SnapCheckpoint; /* include/snapoff/checkpoint.h */
 typedef struct _p_SnapContact *SnapContact;
 
 typedef struct {
-  PetscInt64 pc_setups;      /* SnapContactPCSetUp calls */
-  PetscInt64 pc_applies;     /* SnapContactPCApply calls */
-  PetscInt64 factorisations; /* woodbury: dense zone factorisations */
-  PetscInt64 fallbacks;      /* woodbury: set-ups handed to fourier (zone too large) */
-  PetscInt64 basis_builds;   /* nystrom: box bases built (rank FFT pairs each) */
-  PetscInt64 basis_rescales; /* nystrom: box bases rescaled instead (a(q) moved by a uniform factor: no transform) */
-  PetscInt   rank;           /* nystrom: rank of the last basis */
-  PetscInt   zone_last;      /* zone size of the last set-up [points] */
-  PetscInt   zone_max;       /* largest zone seen [points] */
+  PetscInt64 pc_setups;                        /* SnapContactPCSetUp calls */
+  PetscInt64 pc_applies;                       /* SnapContactPCApply calls */
+  PetscInt64 factorisations;                   /* woodbury: dense zone factorisations */
+  PetscInt64 fallbacks;                        /* woodbury: set-ups handed to fourier (zone too large) */
+  PetscInt64 basis_builds;                     /* nystrom: box bases built (rank FFT pairs each) */
+  PetscInt64 basis_rescales;                   /* nystrom: box bases rescaled instead (a(q) moved by a uniform factor: no transform) */
+  PetscInt64 blocks_recomputed, blocks_reused; /* nystrom: blocks of the reduced matrix recomputed / kept at factorisations */
+  PetscInt   rank;                             /* nystrom: rank of the last basis */
+  PetscInt   zone_last;                        /* zone size of the last set-up [points] */
+  PetscInt   zone_max;                         /* largest zone seen [points] */
 } SnapContactStats;
 
 /* Preconditioner types (the registry, for -help and error messages). */

@@ -22,9 +22,11 @@
  *   (I + C U S^-1 U^T)^-1 = I - C U (S + U^T C U)^-1 U^T.
  * The box basis (U_B, S) depends only on the box and a(q): it is kept while
  * the zone stays inside the box (and covers at least half its width) and a(q)
- * moves by less than -contact_woodbury_aratio; the r x r matrix
- * T = S + U^T C U depends on C and is rebuilt (n_Z r^2) at set-ups under the
- * same quality rule as woodbury's factors. r is capped by
+ * moves by less than -contact_woodbury_aratio (a uniform factor only
+ * rescales it: TryRescale); the r x r matrix T = S + U^T C U depends on C
+ * and is refactorised at set-ups under the same quality rule as woodbury's
+ * factors, U^T C U summed from blocks of box rows of which only those whose
+ * zone points or curvatures changed are recomputed (Factorise). r is capped by
  * -contact_nystrom_rmax (eps raised until it fits). A zone larger than
  * -contact_nystrom_max_fraction of the cell at the operator's first set-up
  * with a zone (the widest contact of the run) leaves the whole run to
@@ -40,8 +42,17 @@ typedef struct {
   PetscInt   lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
   PetscInt   nb, r;        /* box points, rank */
   PetscInt  *bidx;         /* box points: global indices */
-  PetscReal *UB;           /* G_BB W, nb x r, column major */
-  PetscReal *S;            /* W^T G_BB W, r x r */
+  PetscReal *UB;           /* G_BB W as built, nb x r, column major (the basis in use is s UB) */
+  PetscReal *S;            /* W^T G_BB W as built, r x r (in use: s S) */
+  PetscReal  s;            /* scale since the build (TryRescale): G_BB -> s G_BB */
+  /* the reduced matrix by blocks of box rows (Factorise): M_b = sum over the
+   * block's zone points of c_i u_i u_i^T (u_i the row of UB), kept with the
+   * block's zone list (rows and c) and recomputed only where that changed */
+  PetscInt   bsz, nblk;          /* box rows per block, blocks */
+  PetscReal *Mb;                 /* nblk x r x r */
+  PetscInt  *boff, *boffc;       /* block offsets into the zone lists: current, cached (nblk + 1 each) */
+  PetscInt  *zrowc, nzc, nzccap; /* cached zone rows and curvatures (nzc of them, -1: nothing cached; room for nzccap) */
+  PetscReal *czc;
   PetscReal *af, *afinv, *kfinv;
   PetscReal  afinv0; /* afinv at the mean mode, on every rank */
   PetscBool  basis_valid;
@@ -172,6 +183,20 @@ static PetscErrorCode BasisRank(SnapContact ct, Nystrom *ny, const PetscInt nax[
   PetscFunctionReturn(0);
 }
 
+/* The block cache of Factorise for the current basis (nb, r): blocks of at
+ * least 64 box rows, at most 128 of them (memory 128 r^2 doubles: 41 MB at
+ * r = 200); nothing cached. */
+static PetscErrorCode BlocksAlloc(Nystrom *ny)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree3(ny->Mb, ny->boff, ny->boffc));
+  ny->bsz  = PetscMax(64, (ny->nb + 127) / 128);
+  ny->nblk = (ny->nb + ny->bsz - 1) / ny->bsz;
+  PetscCall(PetscMalloc3((size_t)ny->nblk * (size_t)ny->r * (size_t)ny->r, &ny->Mb, ny->nblk + 1, &ny->boff, ny->nblk + 1, &ny->boffc));
+  ny->nzc = -1;
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
 {
   SnapModel       m = ct->m;
@@ -195,6 +220,8 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   ny->nzmax = 0; /* CU depends on r */
   ny->nb    = nb;
   ny->r     = r;
+  ny->s     = 1.0;
+  PetscCall(BlocksAlloc(ny));
   for (PetscInt j = 0, b = 0; j < (d == 2 ? nax[1] : 1); j++)
     for (PetscInt i = 0; i < nax[0]; i++, b++) {
       const PetscInt gi = (d == 2) ? (ny->lo[1] + j) * n + (ny->lo[0] + i) : ny->lo[0] + i;
@@ -288,13 +315,50 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
       ny->Uz[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
       ny->CU[j + c * nz] = ny->cz[j] * ny->Uz[j + c * nz];
     }
-  for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->S[k];
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(r, &br));
-  {
-    const PetscScalar one = 1.0; /* T += U^T (C U) */
-    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bz, &one, ny->Uz, &bz, ny->CU, &bz, &one, ny->T, &br));
+  /* T = s S + s^2 U^T C U with U^T C U = sum_b M_b over the blocks of box
+   * rows in order: a block whose zone list (rows, c) is the cached one keeps
+   * its M_b (the contact core, c = kmax, rarely changes; the cohesive zones
+   * do), so a factorisation costs the changed blocks, not n_Z r^2 (R0 = 64:
+   * 15000 zone points, ~600 of them cohesive). Each M_b is a function of the
+   * basis and its block's list alone, so T does not depend on the history of
+   * set-ups (a restart that recomputes every block gets the same bits). */
+  for (PetscInt b = 0; b <= ny->nblk; b++) ny->boff[b] = 0;
+  for (PetscInt j = 0; j < nz; j++) ny->boff[ny->zrow[j] / ny->bsz + 1]++;
+  for (PetscInt b = 0; b < ny->nblk; b++) ny->boff[b + 1] += ny->boff[b];
+  for (PetscInt k = 0; k < r * r; k++) ny->T[k] = 0;
+  for (PetscInt b = 0; b < ny->nblk; b++) {
+    const PetscInt j0 = ny->boff[b], nj = ny->boff[b + 1] - j0;
+    PetscReal     *M = ny->Mb + (size_t)b * (size_t)r * (size_t)r;
+    PetscBool      same;
+    if (nj == 0) continue;
+    same = ny->nzc >= 0 && ny->boffc[b + 1] - ny->boffc[b] == nj ? PETSC_TRUE : PETSC_FALSE;
+    if (same) {
+      const PetscInt jc = ny->boffc[b];
+      for (PetscInt j = 0; j < nj && same; j++)
+        if (ny->zrow[j0 + j] != ny->zrowc[jc + j] || ny->cz[j0 + j] != ny->czc[jc + j]) same = PETSC_FALSE;
+    }
+    if (!same) {
+      const PetscScalar one = 1.0, zero = 0.0;
+      PetscBLASInt      bj;
+      PetscCall(PetscBLASIntCast(nj, &bj));
+      PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bj, &one, ny->Uz + j0, &bz, ny->CU + j0, &bz, &zero, M, &br));
+      ct->st.blocks_recomputed++;
+    } else ct->st.blocks_reused++;
+    for (PetscInt k = 0; k < r * r; k++) ny->T[k] += M[k];
   }
+  for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->s * ny->S[k] + ny->s * ny->s * ny->T[k];
+  /* the cache: this zone's lists */
+  if (nz > ny->nzccap) {
+    PetscCall(PetscFree2(ny->zrowc, ny->czc));
+    PetscCall(PetscMalloc2(nz, &ny->zrowc, nz, &ny->czc));
+    ny->nzccap = nz;
+  }
+  PetscCall(PetscArraycpy(ny->zrowc, ny->zrow, nz));
+  PetscCall(PetscArraycpy(ny->czc, ny->cz, nz));
+  PetscCall(PetscArraycpy(ny->boffc, ny->boff, ny->nblk + 1));
+  ny->nzc = nz;
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, ny->T, &br, ny->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrf info %d", (int)info);
   if (info > 0) { /* singular reduced matrix (on a fold): fourier for this set-up */
@@ -338,10 +402,12 @@ static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild
   if (!(lo > 0 && -nhi <= 1.01 * lo)) PetscFunctionReturn(0);
   for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
   PetscCall(BasisRank(ct, ny, nax, &rn, kcap, &qstar));
-  if (PetscMin(rn, ny->nb) > ny->r) PetscFunctionReturn(0);
+  /* more basis functions wanted: rebuilt only beyond 10 % more (a rank that
+   * creeps up, 196 -> 199 at R0 = 64, is not worth a build of r FFT pairs;
+   * the functions left out are the least important, eigenvalues near eps) */
+  if (PetscMin(rn, ny->nb) > ny->r + ny->r / 10) PetscFunctionReturn(0);
   rho = PetscSqrtReal(-lo * nhi);
-  for (PetscInt k = 0; k < ny->nb * ny->r; k++) ny->UB[k] /= rho;
-  for (PetscInt k = 0; k < ny->r * ny->r; k++) ny->S[k] /= rho;
+  ny->s /= rho;     /* U_B and S in use scale by 1/rho (the stored ones stay as built: Factorise's blocks stay valid) */
   ny->delta /= rho; /* the SPD bound scales with G */
   for (PetscInt k = 0; k < ct->nm; k++) {
     ny->af[k]    = ct->a[k];
@@ -457,9 +523,11 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, 
   for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->t[j] - shift);
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(ny->r, &br));
-  PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uz, &bz, ny->t, &inc, &zero, ny->v, &inc)); /* v = U^T t */
+  PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uz, &bz, ny->t, &inc, &zero, ny->v, &inc)); /* v = U^T t (U as built) */
+  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;                                                  /* the basis in use is s U */
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
+  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;
   PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &mone, ny->CU, &bz, ny->v, &inc, &one, ny->t, &inc)); /* t -= C U v */
   PetscCall(SnapContactZoneCorrect(ct, nz, ny->zidx, ny->t, ny->kfinv, ny->e, ny->yv, y));
   PetscFunctionReturn(0);
@@ -516,6 +584,8 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
   PetscCall(PetscFree(ny->t));
   PetscCall(PetscFree2(ny->CU, ny->Uz));
+  PetscCall(PetscFree3(ny->Mb, ny->boff, ny->boffc));
+  PetscCall(PetscFree2(ny->zrowc, ny->czc));
   PetscCall(PetscFree3(ny->af, ny->afinv, ny->kfinv));
   PetscCall(PetscFree2(ny->sidx, ny->sval));
   PetscCall(VecDestroy(&ny->e));
@@ -527,7 +597,7 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
 /* The scalars of the preconditioner's state (SnapContactCheckpoint). */
 typedef struct {
   PetscInt   lo[2], hi[2], nb, r, nz, nzmax, nzcap;
-  PetscReal  delta, afinv0;
+  PetscReal  delta, afinv0, s;
   PetscBool  basis_valid, factored, fallback, spd_f, decided, fourier_only;
   PetscInt64 applies;
 } NystromState;
@@ -557,6 +627,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     st.nzcap        = ny->zrow ? PetscMax(ny->nz, ny->nzmax) : 0; /* the zone arrays hold at least this many */
     st.delta        = ny->delta;
     st.afinv0       = ny->afinv0;
+    st.s            = ny->s;
     st.basis_valid  = ny->basis_valid;
     st.factored     = ny->factored;
     st.fallback     = ny->fallback;
@@ -577,6 +648,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     ny->nzmax        = st.nzmax;
     ny->delta        = st.delta;
     ny->afinv0       = st.afinv0;
+    ny->s            = st.s;
     ny->basis_valid  = st.basis_valid;
     ny->factored     = st.factored;
     ny->fallback     = st.fallback;
@@ -593,6 +665,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     if (st.nb > 0) {
       PetscCall(PetscMalloc3(st.nb, &ny->bidx, (size_t)st.nb * (size_t)st.r, &ny->UB, (size_t)st.r * (size_t)st.r, &ny->S));
       PetscCall(PetscMalloc3((size_t)st.r * (size_t)st.r, &ny->T, st.r, &ny->piv, st.r, &ny->v));
+      PetscCall(BlocksAlloc(ny)); /* nothing cached: the next factorisation computes every block, the same numbers */
     }
     if (st.nzcap > 0) {
       PetscCall(PetscMalloc3(st.nzcap, &ny->zrow, st.nzcap, &ny->zidx, st.nzcap, &ny->cz));

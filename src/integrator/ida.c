@@ -55,7 +55,7 @@ typedef struct {
   Vec             Yv, Ypv, idv, dkyv;
   N_Vector        y, yp, id, dky;
   SnapDAE         dae;
-  PetscReal       tlast;       /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
+  PetscReal       tlast; /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
   PetscBool       have_last;
   PetscErrorCode  perr;        /* PETSc error raised inside a callback */
   char            errmsg[768]; /* last error message of IDA's error handler */

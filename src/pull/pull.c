@@ -396,6 +396,8 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
     PetscCall(SnapSummaryInt(s, "pc_fallbacks", (PetscInt)cs.fallbacks));
     PetscCall(SnapSummaryInt(s, "pc_basis_builds", (PetscInt)cs.basis_builds));
     PetscCall(SnapSummaryInt(s, "pc_basis_rescales", (PetscInt)cs.basis_rescales));
+    PetscCall(SnapSummaryInt(s, "pc_blocks_recomputed", (PetscInt)cs.blocks_recomputed));
+    PetscCall(SnapSummaryInt(s, "pc_blocks_reused", (PetscInt)cs.blocks_reused));
     PetscCall(SnapSummaryInt(s, "pc_rank", cs.rank));
     PetscCall(SnapSummaryInt(s, "zone_max", cs.zone_max));
     PetscCall(SnapSummaryReal(s, "krylov_per_newton", is.newton_iters > 0 ? (PetscReal)is.krylov_iters / (PetscReal)is.newton_iters : 0.0));

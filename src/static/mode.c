@@ -204,6 +204,8 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
     PetscCall(SnapSummaryInt(sum, "pc_fallbacks", (PetscInt)cs.fallbacks));
     PetscCall(SnapSummaryInt(sum, "pc_basis_builds", (PetscInt)cs.basis_builds));
     PetscCall(SnapSummaryInt(sum, "pc_basis_rescales", (PetscInt)cs.basis_rescales));
+    PetscCall(SnapSummaryInt(sum, "pc_blocks_recomputed", (PetscInt)cs.blocks_recomputed));
+    PetscCall(SnapSummaryInt(sum, "pc_blocks_reused", (PetscInt)cs.blocks_reused));
     PetscCall(SnapSummaryInt(sum, "pc_rank", cs.rank));
     PetscCall(SnapSummaryInt(sum, "zone_max", cs.zone_max));
   }

@@ -25,6 +25,16 @@
  *    GMRES iteration); the nystrom SPD surrogate (default eps and rank cap)
  *    is positive definite: preconditioned CG on the surrogate converges
  *    without an indefinite-preconditioner breakdown, projected and not.
+ * 6. nystrom's reduced matrix by cached blocks (src/contact/nystrom.c
+ *    Factorise): after a change of the state on one side of the zone only
+ *    and a forced refactorisation, some blocks are reused and some
+ *    recomputed, the preconditioner is still the exact inverse at full rank
+ *    (1e-8; a stale block would make it wrong at O(1)), and it equals, bit
+ *    for bit, that of a fresh operator set up at the new state (each block
+ *    is a function of the basis and its own zone list only). A uniform
+ *    change of the multiplier (x3) rescales the basis instead of rebuilding
+ *    it, and the preconditioner is exact for the new multiplier and agrees
+ *    with a fresh operator's to 1e-10.
  * Runs on 1 and 2 ranks (the zone solve is replicated). */
 #include <snapoff/contact.h>
 #include <petscksp.h>
@@ -415,6 +425,122 @@ static PetscErrorCode TestDim(PetscInt dim)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode FullRankNystrom(SnapModel m, SnapContact *ct)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_max_fraction", "1"));
+  PetscCall(SnapContactCreate(m, "nystrom", ct));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_max_fraction"));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TestNystromBlocks(void)
+{
+  SnapScene        sc;
+  SnapModel        m;
+  Op               op;
+  SnapContact      ct2;
+  Vec              u, v, y1, y2;
+  PetscRandom      rnd;
+  PetscReal        z, rel, d, ny1, *a3;
+  PetscInt         nm;
+  SnapContactStats st0, st1;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsClearValue(NULL, "-geometry"));
+  PetscCall(PetscOptionsSetValue(NULL, "-L", "4"));
+  PetscCall(PetscOptionsSetValue(NULL, "-dx", "0.001953125")); /* N = 2048: the zone spans several blocks of 64 rows */
+  PetscCall(PetscOptionsSetValue(NULL, "-gc", "0.01"));
+  PetscCall(PetscOptionsSetValue(NULL, "-dgamma", "0.01"));
+  PetscCall(SnapSceneFromOptions(PETSC_COMM_WORLD, &sc));
+  PetscCall(SnapModelCreate(&sc, &m));
+  nm = SnapSpectralNumModes(m->sp);
+  PetscCall(PetscMalloc2(nm, &op.a, nm, &a3));
+  op.spd    = PETSC_FALSE;
+  op.unproj = PETSC_FALSE;
+  op.m      = m;
+  PetscCall(FullRankNystrom(m, &op.ct));
+  PetscCall(SnapModelCreateVec(m, &u));
+  PetscCall(VecDuplicate(u, &v));
+  PetscCall(VecDuplicate(u, &y1));
+  PetscCall(VecDuplicate(u, &y2));
+  PetscCall(PetscRandomCreate(PETSC_COMM_WORLD, &rnd));
+  PetscCall(PetscRandomSetSeed(rnd, 11));
+  PetscCall(PetscRandomSeed(rnd));
+  PetscCall(VecSetRandom(v, rnd));
+  PetscCall(ContactState(m, 0.01, u, &z));
+  PetscCall(SnapModelStiffnessMultiplier(m, 7.0, 3.0, op.a));
+  PetscCall(SnapContactLinearise(op.ct, z, u));
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st0));
+  /* the state moved on the right half of the cell only (a tiny amount: the
+   * zone keeps its points, its right cohesive zone changes its curvature) */
+  {
+    PetscScalar *ua;
+    PetscInt     lo, hi;
+    PetscCall(VecGetOwnershipRange(u, &lo, &hi));
+    PetscCall(VecGetArray(u, &ua));
+    for (PetscInt i = lo; i < hi; i++)
+      if (i > m->N / 2) ua[i - lo] += 1e-6 * m->czm->gc;
+    PetscCall(VecRestoreArray(u, &ua));
+  }
+  PetscCall(SnapContactLinearise(op.ct, z, u));
+  PetscCall(SnapContactPCSetQuality(op.ct, 1e6)); /* a poor report: refactorised */
+  PetscCall(SnapContactPCSetUp(op.ct, op.a));
+  PetscCall(SnapContactGetStats(op.ct, &st1));
+  SNAP_CHECK(st1.factorisations == st0.factorisations + 1 && st1.basis_builds == st0.basis_builds, "nystrom blocks: refactorised on the same basis");
+  SNAP_CHECK(st1.blocks_reused > st0.blocks_reused && st1.blocks_recomputed > st0.blocks_recomputed,
+             "nystrom blocks: reused %d, recomputed %d (both expected > 0; before %d, %d)", (int)(st1.blocks_reused - st0.blocks_reused),
+             (int)(st1.blocks_recomputed - st0.blocks_recomputed), (int)st0.blocks_reused, (int)st0.blocks_recomputed);
+  PetscCall(InverseDefect(m, &op, v, &rel));
+  SNAP_CHECK(rel <= 1e-8, "nystrom blocks: exact after the partial refactorisation: %.3g", (double)rel);
+  PetscCall(FullRankNystrom(m, &ct2));
+  PetscCall(SnapContactLinearise(ct2, z, u));
+  PetscCall(SnapContactPCSetUp(ct2, op.a));
+  PetscCall(SnapContactPCApply(op.ct, v, y1));
+  PetscCall(SnapContactPCApply(ct2, v, y2));
+  PetscCall(VecAXPY(y2, -1.0, y1));
+  PetscCall(VecNorm(y2, NORM_INFINITY, &d));
+  SNAP_CHECK(d == 0.0, "nystrom blocks: reused blocks against a fresh operator: max diff %.3g (must be bit-identical)", (double)d);
+  PetscCall(SnapContactDestroy(&ct2));
+  /* a uniform change of the multiplier: the basis is rescaled, not rebuilt */
+  for (PetscInt k = 0; k < nm; k++) a3[k] = 3.0 * op.a[k];
+  PetscCall(SnapContactGetStats(op.ct, &st0));
+  PetscCall(SnapContactPCSetUp(op.ct, a3));
+  PetscCall(SnapContactGetStats(op.ct, &st1));
+  SNAP_CHECK(st1.basis_rescales == st0.basis_rescales + 1 && st1.basis_builds == st0.basis_builds, "nystrom: x3 multiplier rescales the basis");
+  {
+    PetscReal *asave = op.a;
+    op.a             = a3;
+    PetscCall(InverseDefect(m, &op, v, &rel));
+    op.a = asave;
+  }
+  SNAP_CHECK(rel <= 1e-8, "nystrom: exact after the rescaling: %.3g", (double)rel);
+  PetscCall(FullRankNystrom(m, &ct2));
+  PetscCall(SnapContactLinearise(ct2, z, u));
+  PetscCall(SnapContactPCSetUp(ct2, a3));
+  PetscCall(SnapContactPCApply(op.ct, v, y1));
+  PetscCall(SnapContactPCApply(ct2, v, y2));
+  PetscCall(VecNorm(y1, NORM_INFINITY, &ny1));
+  PetscCall(VecAXPY(y2, -1.0, y1));
+  PetscCall(VecNorm(y2, NORM_INFINITY, &d));
+  SNAP_CHECK(d <= 1e-10 * ny1, "nystrom: rescaled against a fresh basis: max diff %.3g (1e-10 of %.3g)", (double)d, (double)ny1);
+  PetscCall(SnapContactDestroy(&ct2));
+  PetscCall(PetscRandomDestroy(&rnd));
+  PetscCall(VecDestroy(&u));
+  PetscCall(VecDestroy(&v));
+  PetscCall(VecDestroy(&y1));
+  PetscCall(VecDestroy(&y2));
+  PetscCall(PetscFree2(op.a, a3));
+  PetscCall(SnapContactDestroy(&op.ct));
+  PetscCall(SnapModelDestroy(&m));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   int status;
@@ -422,6 +548,7 @@ int main(int argc, char **argv)
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   PetscCall(TestDim(1));
   PetscCall(TestDim(2));
+  PetscCall(TestNystromBlocks());
   status = SnapTestFinish("test_contact");
   PetscCall(PetscFinalize());
   return status;
