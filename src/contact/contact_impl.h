@@ -53,6 +53,19 @@ struct _p_SnapContact {
   PetscBool         rebuild;     /* the form changed since this preconditioner's last set-up: rebuild everything */
 };
 
+/* The zone box's Green's matrix by transforms of the box's size
+ * (src/contact/boxconv.c): WorthIt, whether the 2n x 2n embedding is smaller
+ * than half the cell; Create gathers the kernel K~^-1 e_0 (multiplier kinv,
+ * one pair on the cell; e, work scratch fields; collective); Apply y = G_BB w
+ * (box order, replicated, no communication); DCT: Y = REDFT10 of x on the
+ * box (2^d sum x cos ...). */
+typedef struct _p_SnapBoxConv *SnapBoxConv;
+PetscBool                      SnapBoxConvWorthIt(SnapModel m, const PetscInt nax[2]);
+PetscErrorCode SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const PetscInt lo[2], const PetscInt nax[2], Vec e, Vec work, SnapBoxConv *bc);
+PetscErrorCode SnapBoxConvApply(SnapBoxConv bc, const PetscReal *w, PetscReal *y);
+PetscErrorCode SnapBoxConvDCT(SnapBoxConv bc, const PetscReal *x, PetscReal *Y);
+PetscErrorCode SnapBoxConvDestroy(SnapBoxConv *bc);
+
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
 PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct);
 PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct);

@@ -98,7 +98,7 @@ static PetscBool InDisk(PetscInt kx, PetscInt ky, const PetscInt nax[2], PetscRe
  * principal submatrix has no larger eigenvalue): M is then the Woodbury
  * inverse for C_d and positive definite. delta: 12 power iterations on the
  * box (one FFT pair each), the Rayleigh quotient (a lower bound) times 2. */
-static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
+static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny, SnapBoxConv bc)
 {
   SnapModel      m  = ct->m;
   const PetscInt nb = ny->nb, r = ny->r;
@@ -119,16 +119,19 @@ static PetscErrorCode ResidualBound(SnapContact ct, Nystrom *ny)
     for (PetscInt b = 0; b < nb; b++) nx += x[b] * x[b];
     nx = PetscSqrtReal(nx);
     for (PetscInt b = 0; b < nb; b++) x[b] /= nx;
-    /* y = G_BB x: one FFT pair */
-    PetscCall(VecSet(ny->e, 0.0));
-    PetscCall(VecGetArray(ny->e, &ea));
-    for (PetscInt b = 0; b < nb; b++) {
-      const PetscInt i = ny->bidx[b] - m->rstart;
-      if (i >= 0 && i < m->nlocal) ea[i] = x[b];
+    /* y = G_BB x: one FFT pair (of the box's size when that is smaller) */
+    if (bc) PetscCall(SnapBoxConvApply(bc, x, y));
+    else {
+      PetscCall(VecSet(ny->e, 0.0));
+      PetscCall(VecGetArray(ny->e, &ea));
+      for (PetscInt b = 0; b < nb; b++) {
+        const PetscInt i = ny->bidx[b] - m->rstart;
+        if (i >= 0 && i < m->nlocal) ea[i] = x[b];
+      }
+      PetscCall(VecRestoreArray(ny->e, &ea));
+      PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
+      PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, y));
     }
-    PetscCall(VecRestoreArray(ny->e, &ea));
-    PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
-    PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, y));
     /* y -= U_B S^-1 U_B^T x */
     {
       const PetscScalar one = 1.0, zero = 0.0, mone = -1.0;
@@ -204,8 +207,10 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   const PetscReal dx     = m->dx;
   PetscInt        nax[2] = {1, 1}, kcap[2] = {0, 0}, r = 0, nb;
   PetscReal       qstar = 0;
-  PetscReal      *W;
+  PetscReal      *W, *nrmc;
+  PetscInt       *dctc; /* column c's coefficient in the box's DCT (ky nax[0] + kx) */
   PetscBLASInt    bn, br;
+  SnapBoxConv     bc = NULL;
 
   PetscFunctionBegin;
   for (PetscInt a = 0; a < d; a++) nax[a] = ny->hi[a] - ny->lo[a] + 1;
@@ -228,12 +233,13 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
       ny->bidx[b]       = gi; /* ascending: rows of the box in order */
     }
   /* W0: cosine products, then orthonormalised */
-  PetscCall(PetscMalloc1((size_t)nb * (size_t)r, &W));
+  PetscCall(PetscMalloc3((size_t)nb * (size_t)r, &W, r, &nrmc, r, &dctc));
   {
     PetscInt col = 0;
     for (PetscInt ky = 0; ky <= (d == 2 ? kcap[1] : 0) && col < r; ky++)
       for (PetscInt kx = 0; kx <= kcap[0] && col < r; kx++) {
         if (d == 2 && !InDisk(kx, ky, nax, dx, qstar)) continue;
+        dctc[col] = ky * nax[0] + kx;
         for (PetscInt j = 0, b = 0; j < (d == 2 ? nax[1] : 1); j++)
           for (PetscInt i = 0; i < nax[0]; i++, b++) {
             PetscReal v = PetscCosReal(PETSC_PI * kx * (i + 0.5) / nax[0]);
@@ -261,6 +267,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
         if (d == 2 && !InDisk(kx, ky, nax, dx, qstar)) continue;
         nrm = PetscSqrtReal((kx == 0 ? 1.0 : 2.0) / nax[0]) * (d == 2 ? PetscSqrtReal((ky == 0 ? 1.0 : 2.0) / nax[1]) : 1.0);
         for (PetscInt b = 0; b < nb; b++) W[b + col * nb] *= nrm;
+        nrmc[col] = nrm;
         col++;
       }
   }
@@ -271,7 +278,11 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     ny->kfinv[k] = ct->kinv[k];
   }
   PetscCall(SnapSpectralMeanValue(m->sp, ny->afinv, &ny->afinv0));
-  for (PetscInt c = 0; c < r; c++) {
+  /* G_BB by transforms of the box's size where that is cheaper than the
+   * cell's (src/contact/boxconv.c: R0 = 64, 34000 against 262144 points) */
+  if (SnapBoxConvWorthIt(m, nax)) PetscCall(SnapBoxConvCreate(m, ny->kfinv, ny->lo, nax, ny->e, ny->yv, &bc));
+  for (PetscInt c = 0; c < r && bc; c++) PetscCall(SnapBoxConvApply(bc, W + c * nb, ny->UB + c * nb));
+  for (PetscInt c = 0; c < r && !bc; c++) {
     PetscScalar *ea;
     PetscCall(VecSet(ny->e, 0.0));
     PetscCall(VecGetArray(ny->e, &ea));
@@ -283,14 +294,25 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
     PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, ny->UB + c * nb)); /* the box's values only */
   }
-  /* S = W^T U_B (symmetric positive definite) */
-  {
+  /* S = W^T U_B (symmetric positive definite): W^T x is the box's DCT-II
+   * of x at the basis' wavenumbers, times the normalisation / 2^d (a DCT of
+   * n_B log n_B per column instead of the n_B r^2 of a product) */
+  if (bc) {
+    PetscReal *Y, scale = d == 2 ? 0.25 : 0.5;
+    PetscCall(PetscMalloc1(nb, &Y));
+    for (PetscInt c = 0; c < r; c++) {
+      PetscCall(SnapBoxConvDCT(bc, ny->UB + c * nb, Y));
+      for (PetscInt k = 0; k < r; k++) ny->S[k + c * r] = nrmc[k] * scale * Y[dctc[k]];
+    }
+    PetscCall(PetscFree(Y));
+  } else {
     const PetscScalar one = 1.0, zero = 0.0;
     PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bn, &one, W, &bn, ny->UB, &bn, &zero, ny->S, &br));
   }
-  PetscCall(PetscFree(W));
+  PetscCall(PetscFree3(W, nrmc, dctc));
   ny->delta = 0;
-  if (ct->spd) PetscCall(ResidualBound(ct, ny));
+  if (ct->spd) PetscCall(ResidualBound(ct, ny, bc));
+  PetscCall(SnapBoxConvDestroy(&bc));
   ny->basis_valid = PETSC_TRUE;
   ny->factored    = PETSC_FALSE;
   ct->st.basis_builds++;
