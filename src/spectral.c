@@ -685,16 +685,45 @@ static PetscErrorCode Count(SnapSpectral sp, PetscInt ntrans)
   PetscFunctionReturn(0);
 }
 
-/* Replicated: inverse transform of cbuf, this rank's part of the result into y. */
+/* Replicated: inverse transform of cbuf, this rank's part of the result into
+ * y. On one rank straight into y's array when it has rbuf's alignment (the
+ * plan's new-array interface: the same algorithm, the same bits), saving the
+ * copy of N values (R0 = 64: 2 MB per transform). */
 static PetscErrorCode InverseToVec(SnapSpectral sp, Vec y)
 {
   PetscScalar *ya;
 
   PetscFunctionBegin;
-  fftw_execute(sp->bwd);
   PetscCall(VecGetArray(y, &ya));
-  PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
+  if (sp->size == 1 && fftw_alignment_of((double *)ya) == fftw_alignment_of(sp->rbuf)) fftw_execute_dft_c2r(sp->bwd, sp->cbuf, (double *)ya);
+  else {
+    fftw_execute(sp->bwd);
+    PetscCall(PetscArraycpy(ya, sp->rbuf + sp->rstart, sp->nlocal));
+  }
   PetscCall(VecRestoreArray(y, &ya));
+  PetscFunctionReturn(0);
+}
+
+/* Replicated: forward transform of the whole field x into out (cbuf or
+ * cbuf2). On one rank straight from x's array when it has rbuf's alignment
+ * (an out-of-place r2c keeps its input), else gathered into rbuf first. */
+static PetscErrorCode ForwardOf(SnapSpectral sp, Vec x, fftw_complex *out)
+{
+  const PetscScalar *xa;
+
+  PetscFunctionBegin;
+  if (sp->size == 1) {
+    PetscCall(VecGetArrayRead(x, &xa));
+    if (fftw_alignment_of((double *)xa) == fftw_alignment_of(sp->rbuf)) fftw_execute_dft_r2c(sp->fwd, (double *)xa, out);
+    else {
+      PetscCall(PetscArraycpy(sp->rbuf, xa, sp->N));
+      fftw_execute_dft_r2c(sp->fwd, sp->rbuf, out);
+    }
+    PetscCall(VecRestoreArrayRead(x, &xa));
+  } else {
+    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
+    fftw_execute_dft_r2c(sp->fwd, sp->rbuf, out);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -709,8 +738,7 @@ PetscErrorCode SnapSpectralApply(SnapSpectral sp, const PetscReal *mult, Vec x, 
     for (PetscInt k = 0; k < sp->nmodes; k++) sp->tbuf[k] *= mult[k] * inv;
     PetscCall(DistInverse(sp, sp->tbuf, y));
   } else {
-    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
-    fftw_execute(sp->fwd);
+    PetscCall(ForwardOf(sp, x, sp->cbuf));
     for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] *= mult[k] * inv;
     PetscCall(InverseToVec(sp, y));
   }
@@ -732,10 +760,8 @@ PetscErrorCode SnapSpectralApply2(SnapSpectral sp, const PetscReal *m1, Vec x1, 
   } else {
     /* the plans were made for rbuf -> cbuf; the second spectrum goes to cbuf2
      * through the new-array interface (same size, same fftw_malloc alignment) */
-    PetscCall(SnapSpectralGather(sp, x2, sp->rbuf));
-    fftw_execute_dft_r2c(sp->fwd, sp->rbuf, sp->cbuf2);
-    PetscCall(SnapSpectralGather(sp, x1, sp->rbuf));
-    fftw_execute(sp->fwd);
+    PetscCall(ForwardOf(sp, x2, sp->cbuf2));
+    PetscCall(ForwardOf(sp, x1, sp->cbuf));
     for (PetscInt k = 0; k < sp->nmodes; k++) sp->cbuf[k] = (m1[k] * sp->cbuf[k] + m2[k] * sp->cbuf2[k]) * inv;
     PetscCall(InverseToVec(sp, y));
   }
@@ -776,8 +802,7 @@ PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec 
     } else PetscCall(PetscArraycpy(sp->mall, sp->mcol, nh));
     for (PetscInt i = 0; i < nh; i++) s += sp->mall[i];
   } else {
-    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
-    fftw_execute(sp->fwd);
+    PetscCall(ForwardOf(sp, x, sp->cbuf));
     /* Parseval over the half spectrum: the modes 0 < i < n/2 of each row stand for their conjugates too */
     for (PetscInt k = 0; k < sp->nmodes; k++) {
       const PetscInt  i = k % nh;
@@ -874,8 +899,7 @@ PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
     PetscCall(DistForward(sp, x, sp->tbuf));
     c = sp->tbuf;
   } else {
-    PetscCall(SnapSpectralGather(sp, x, sp->rbuf));
-    fftw_execute(sp->fwd);
+    PetscCall(ForwardOf(sp, x, sp->cbuf));
     c = sp->cbuf;
   }
   PetscCall(VecGetArrayWrite(xh, &h));
