@@ -10,7 +10,9 @@
  * (first contact, snaps between equilibria: after -static_snes_max_it
  * iterations, or sooner with -static_newton_stall) the solver falls back to
  * trust-region minimisation of the energy (TAO NTR, descending from the
- * previous state to the next minimum), or with -static_snap_tao false to
+ * previous state to the next minimum; by default on the orthonormal Fourier
+ * coefficients of the field, -static_tao_modes, where K, the projection and
+ * the fourier preconditioner are diagonal), or with -static_snap_tao false to
  * pseudo-transient continuation, i.e. implicit steps of the damped dynamics
  *   eta du/dt = -R(u; z), which follow the physical jump to the next minimum.
  *
