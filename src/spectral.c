@@ -348,8 +348,20 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
         MakePlans(sp, flags, p);
         DestroyPlans(p);
         wis = fftw_export_wisdom_to_string();
+        if (!before || strcmp(before, wis)) {
+          /* the file again, merged in before writing: another run may have
+           * added its sizes since this one read it (two runs at once, each
+           * writing what it had read plus its own plans, lost the other's:
+           * seen as a wisdom file that shrank and an R0 = 64 run that
+           * planned N = 262144 with MEASURE again); the window left is the
+           * moment between this read and the rename */
+          if (wisdom[0] && !access(wisdom, R_OK) && fftw_import_wisdom_from_filename(wisdom)) {
+            free(wis);
+            wis = fftw_export_wisdom_to_string();
+          }
+          PetscCall(WisdomWrite(wisdom, wis));
+        }
         len = (int)strlen(wis) + 1;
-        if (!before || strcmp(before, wis)) PetscCall(WisdomWrite(wisdom, wis));
         free(before);
       }
       if (sp->size > 1) {

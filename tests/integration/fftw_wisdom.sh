@@ -12,10 +12,19 @@
 #  3. -fftw_wisdom none and -fftw_measure false write nothing at all;
 #  4. a corrupt FILE is ignored (exit 0, nothing on stderr) and replaced by
 #     valid wisdom; a FILE that cannot be written (its folder is a regular
-#     file, which stops root too) is silent: exit 0, nothing on stderr.
+#     file, which stops root too) is silent: exit 0, nothing on stderr;
+#  5. two runs at once on one FILE: a large one (N = 262144, planning takes
+#     seconds) starts first, a small one starts, plans and writes FILE while
+#     the large one plans; each merges FILE again before it writes, so both
+#     sizes' wisdom survive whichever writes last: a third run of each scene
+#     leaves FILE unchanged. (Before session 9 each wrote what it had read at
+#     its start plus its own plans, and the one that wrote first lost its
+#     wisdom: measured with the old binary, one of the two checks fails.) If
+#     the runs happen not to overlap, the checks still hold (plain
+#     accumulation).
 # Usage: fftw_wisdom.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
-exe=$1
+exe=$1 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
@@ -49,4 +58,15 @@ check '[[ ! -s c.err ]] && head -c 15 bad | grep -q "(fftw-" && ! grep -q garbag
 echo x > file
 "$exe" "${scene[@]}" -fftw_wisdom "$tmp/file/w" -summary u.json 2> u.err
 check '[[ ! -s u.err && -s u.json ]]' "unwritable wisdom file: silent, run completes"
+big=(-options_file "$src/options/punch-line.opts" -mode static -static_maxsteps 1 -quiet -dx 0.00006103515625)
+("$exe" "${big[@]}" -fftw_wisdom "$tmp/wc" > big.log 2>&1 || true) &
+pid=$!
+sleep 0.3
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/wc" -summary s1.json
+wait $pid
+cp wc wc.both
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/wc" -summary s2.json
+check 'cmp -s wc wc.both' "two runs at once: the small run's wisdom survived ($(wc -c < wc.both) bytes)"
+"$exe" "${big[@]}" -fftw_wisdom "$tmp/wc" > big2.log 2>&1 || true
+check 'cmp -s wc wc.both' "two runs at once: the large run's wisdom survived"
 exit $fail
