@@ -144,9 +144,13 @@ for f in glob.glob(sys.argv[1] + "/vp_*.json"):
 print(n)
 PY
 }
-for _ in $(seq 1 600); do
-  [[ $(ndone 2>/dev/null || echo 0) -ge 2 ]] && break
-  sleep 0.1
+# the poll: grep, not python (a python start-up per poll, ~50 ms and more
+# under load, let the last points finish before the kill: "5 of 5" seen in
+# CI); the summaries are written by rename, so a file seen is complete
+nsep() { grep -l '"status": *"separated"' "$kout"/vp_*.json 2>/dev/null | grep -vc '\.meta\.json$' || true; }
+for _ in $(seq 1 3000); do
+  [[ $(nsep) -ge 2 ]] && break
+  sleep 0.02
 done
 kill -KILL -- -"$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true  # (bash reports the kill)
