@@ -928,7 +928,9 @@ PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x)
+/* x = F^-1 of the coefficients xh; nomean: with the q = 0 coefficient taken
+ * as 0 (the projection P, without a copy of xh) */
+static PetscErrorCode FromModes(SnapSpectral sp, Vec xh, PetscBool nomean, Vec x)
 {
   const PetscScalar *h;
   fftw_complex      *c = sp->dist ? sp->tbuf : sp->cbuf;
@@ -943,12 +945,27 @@ PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x)
   } else {
     for (PetscInt k = 0; k < sp->mcount; k++) c[k] = sp->mwinv[k] * (h[2 * k] + I * h[2 * k + 1]);
   }
+  if (nomean && sp->mean >= 0) c[sp->mean] = 0; /* every rank's spectrum here holds the mean mode at sp->mean, if at all */
   PetscCall(VecRestoreArrayRead(xh, &h));
   if (sp->dist) PetscCall(DistInverse(sp, sp->tbuf, x));
   else PetscCall(InverseToVec(sp, x));
   sp->transforms += 1;
   PetscCall(PetscLogFlops(2.5 * sp->N * PetscLog2Real((PetscReal)sp->N) + 2.0 * sp->mcount));
   PetscCall(PetscLogEventEnd(sp->event, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x)
+{
+  PetscFunctionBegin;
+  PetscCall(FromModes(sp, xh, PETSC_FALSE, x));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapSpectralFromModesNoMean(SnapSpectral sp, Vec xh, Vec x)
+{
+  PetscFunctionBegin;
+  PetscCall(FromModes(sp, xh, PETSC_TRUE, x));
   PetscFunctionReturn(0);
 }
 

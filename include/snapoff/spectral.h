@@ -92,7 +92,9 @@ PetscErrorCode SnapSpectralQuadForm(SnapSpectral sp, const PetscReal *mult, Vec 
  * replicated, a slice [mstart, mstart + mcount) of the modes (every rank
  * transforms the whole field; the inverse gathers the slices). The mode Vec
  * has its own chunked rank-independent reductions (include/snapoff/reduce.h).
- * ToModes and FromModes cost one transform each (half a pair). ModeScale:
+ * ToModes and FromModes cost one transform each (half a pair);
+ * FromModesNoMean is FromModes with the q = 0 coefficient taken as 0 (the
+ * field of P applied to the coefficients, xh untouched). ModeScale:
  * y = mult .* x (add: y += mult .* x), mult a multiplier array of the
  * operator's modes (SnapSpectralNumModes entries). ModeZeroMean: the q = 0
  * coefficient set to 0 (the projection P = I - <.>). ModeRange: the slice of
@@ -101,6 +103,7 @@ PetscErrorCode SnapSpectralCreateModeVec(SnapSpectral sp, Vec *v);
 PetscErrorCode SnapSpectralModeRange(SnapSpectral sp, PetscInt *mstart, PetscInt *mcount);
 PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh);
 PetscErrorCode SnapSpectralFromModes(SnapSpectral sp, Vec xh, Vec x);
+PetscErrorCode SnapSpectralFromModesNoMean(SnapSpectral sp, Vec xh, Vec x);
 PetscErrorCode SnapSpectralModeScale(SnapSpectral sp, const PetscReal *mult, PetscBool add, Vec xh, Vec yh);
 PetscErrorCode SnapSpectralModeZeroMean(SnapSpectral sp, Vec xh);
 /* Copies the whole field x (all N values, in grid order) into full, on

@@ -34,7 +34,7 @@ PetscBool SnapBoxConvWorthIt(SnapModel m, const PetscInt nax[2])
   return box <= 0.5 * (PetscReal)m->N ? PETSC_TRUE : PETSC_FALSE; /* else the cell's own transform is as cheap */
 }
 
-PetscErrorCode SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const PetscInt lo[2], const PetscInt nax[2], Vec e, Vec work, SnapBoxConv *out)
+PetscErrorCode SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const PetscInt nax[2], Vec e, Vec work, SnapBoxConv *out)
 {
   SnapBoxConv    bc;
   const PetscInt d = m->dim, n = m->Nside;
@@ -42,7 +42,6 @@ PetscErrorCode SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const Petsc
   PetscReal     *kval;
 
   PetscFunctionBegin;
-  (void)lo; /* the kernel depends on offsets only */
   PetscCall(PetscNew(&bc));
   bc->dim    = d;
   bc->nax[0] = nax[0];

@@ -61,10 +61,10 @@ struct _p_SnapContact {
  * box (2^d sum x cos ...). */
 typedef struct _p_SnapBoxConv *SnapBoxConv;
 PetscBool                      SnapBoxConvWorthIt(SnapModel m, const PetscInt nax[2]);
-PetscErrorCode SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const PetscInt lo[2], const PetscInt nax[2], Vec e, Vec work, SnapBoxConv *bc);
-PetscErrorCode SnapBoxConvApply(SnapBoxConv bc, const PetscReal *w, PetscReal *y);
-PetscErrorCode SnapBoxConvDCT(SnapBoxConv bc, const PetscReal *x, PetscReal *Y);
-PetscErrorCode SnapBoxConvDestroy(SnapBoxConv *bc);
+PetscErrorCode                 SnapBoxConvCreate(SnapModel m, const PetscReal *kinv, const PetscInt nax[2], Vec e, Vec work, SnapBoxConv *bc);
+PetscErrorCode                 SnapBoxConvApply(SnapBoxConv bc, const PetscReal *w, PetscReal *y);
+PetscErrorCode                 SnapBoxConvDCT(SnapBoxConv bc, const PetscReal *x, PetscReal *Y);
+PetscErrorCode                 SnapBoxConvDestroy(SnapBoxConv *bc);
 
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
 PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct);

@@ -232,7 +232,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
       const PetscInt gi = (d == 2) ? (ny->lo[1] + j) * n + (ny->lo[0] + i) : ny->lo[0] + i;
       ny->bidx[b]       = gi; /* ascending: rows of the box in order */
     }
-  /* W0: cosine products, then orthonormalised */
+  /* W: cosine products (normalised below) */
   PetscCall(PetscMalloc3((size_t)nb * (size_t)r, &W, r, &nrmc, r, &dctc));
   {
     PetscInt col = 0;
@@ -280,7 +280,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   PetscCall(SnapSpectralMeanValue(m->sp, ny->afinv, &ny->afinv0));
   /* G_BB by transforms of the box's size where that is cheaper than the
    * cell's (src/contact/boxconv.c: R0 = 64, 34000 against 262144 points) */
-  if (SnapBoxConvWorthIt(m, nax)) PetscCall(SnapBoxConvCreate(m, ny->kfinv, ny->lo, nax, ny->e, ny->yv, &bc));
+  if (SnapBoxConvWorthIt(m, nax)) PetscCall(SnapBoxConvCreate(m, ny->kfinv, nax, ny->e, ny->yv, &bc));
   for (PetscInt c = 0; c < r && bc; c++) PetscCall(SnapBoxConvApply(bc, W + c * nb, ny->UB + c * nb));
   for (PetscInt c = 0; c < r && !bc; c++) {
     PetscScalar *ea;
@@ -342,8 +342,10 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   /* T = s S + s^2 U^T C U with U^T C U = sum_b M_b over the blocks of box
    * rows in order: a block whose zone list (rows, c) is the cached one keeps
    * its M_b (the contact core, c = kmax, rarely changes; the cohesive zones
-   * do), so a factorisation costs the changed blocks, not n_Z r^2 (R0 = 64:
-   * 15000 zone points, ~600 of them cohesive). Each M_b is a function of the
+   * do), so a factorisation costs the changed blocks, not n_Z r^2 (R0 = 64,
+   * v_p = 0.01: 15000 zone points, much of them cohesive; 765 blocks kept,
+   * 2129 recomputed in a pull, most of these after the 17 rebuilds of the
+   * basis). Each M_b is a function of the
    * basis and its block's list alone, so T does not depend on the history of
    * set-ups (a restart that recomputes every block gets the same bits). */
   for (PetscInt b = 0; b <= ny->nblk; b++) ny->boff[b] = 0;
@@ -401,10 +403,11 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
  * factor rho on every mode q != 0 (measured at R0 = 64, v_p = 0.01: each of
  * 43 rebuilds of a pull a uniform factor 0.25-4.6, spread < 1e-3). Then
  * G_BB -> G_BB/rho exactly, so U_B = G_BB W and S = W^T U_B scale by 1/rho
- * and the basis need not be rebuilt (r FFT pairs and n_B r^2 flops saved:
- * at R0 = 64 r = 180, n_B = 17000); the reduced matrix is refactorised as
- * after a rebuild. Rebuilt instead when the factor is not uniform to 1 %,
- * or when the new a(q) asks for more basis functions than the box has. */
+ * (the scale factor s; the stored U_B, S and Factorise's blocks stay as
+ * built) and the basis need not be rebuilt (r FFT pairs saved: at R0 = 64
+ * r = 180, n_B = 17000); the reduced matrix is refactorised. Rebuilt
+ * instead when the factor is not uniform to 1 %, or when the new a(q) asks
+ * for more than 10 % more basis functions. */
 static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild)
 {
   SnapModel      m    = ct->m;

@@ -15,7 +15,7 @@ struct _p_SnapStatic {
   Tao              tao;            /* trust-region energy minimiser for snaps */
   Mat              H;              /* its Hessian (shell) */
   Vec              Pv;
-  Vec              uh, vh, wh; /* -static_tao_modes: the minimiser's solution and two work vectors in mode space */
+  Vec              uh, vh; /* -static_tao_modes: the minimiser's solution and a work vector in mode space */
   PetscReal        z, shift, E, atol;
   PetscReal       *kmult, *amult, *kinv; /* |q| E/2 (k0 at q = 0); the same + shift; 1/kmult */
   /* Load control at F = 0 (the force-free search, ForceFreeLoadControl):
@@ -266,13 +266,29 @@ static PetscErrorCode PCApplyContact(PC pc, Vec r, Vec y)
  * with K including the k0 row, so that f is minimal at <u> = 0; its gradient
  * K u - P V'(g) is the residual R above and its Hessian K + P diag(V'') P is
  * symmetric, as the trust-region Krylov method (STCG) needs. */
-static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
+/* sum_i V(g_i) over the grid at the gap m->g of the last SnapModelInterface
+ * (the interface part of the objective; st->tmp is scratch) */
+static PetscErrorCode InterfaceEnergy(SnapStatic st, PetscScalar *sum)
 {
-  SnapStatic         st = (SnapStatic)ctx;
-  SnapModel          m  = st->m;
-  PetscScalar        sum, mean, uKu;
+  SnapModel          m = st->m;
   const PetscScalar *ga;
   PetscScalar       *va;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(st->tmp, &va));
+  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
+  PetscCall(VecRestoreArray(st->tmp, &va));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscCall(VecSum(st->tmp, sum));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
+{
+  SnapStatic  st = (SnapStatic)ctx;
+  SnapModel   m  = st->m;
+  PetscScalar sum, mean, uKu;
 
   PetscFunctionBegin;
   (void)tao;
@@ -284,12 +300,7 @@ static PetscErrorCode TaoFG(Tao tao, Vec u, PetscReal *f, Vec grad, void *ctx)
   PetscCall(SnapModelInterface(m, st->z, st->Pv));
   PetscCall(SnapSpectralApply(m->sp, st->lc ? st->kmult_lc : st->kmult, u, grad));
   PetscCall(VecDot(grad, u, &uKu));
-  PetscCall(VecGetArrayRead(m->g, &ga));
-  PetscCall(VecGetArray(st->tmp, &va));
-  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
-  PetscCall(VecRestoreArray(st->tmp, &va));
-  PetscCall(VecRestoreArrayRead(m->g, &ga));
-  PetscCall(VecSum(st->tmp, &sum));
+  PetscCall(InterfaceEnergy(st, &sum));
   *f = 0.5 * PetscRealPart(uKu) + PetscRealPart(sum);
   PetscCall(VecSum(m->s, &sum));
   PetscCall(VecAXPY(grad, -1.0, m->s));
@@ -350,22 +361,16 @@ static PetscErrorCode FieldOfModes(SnapStatic st, Vec uh, Vec u)
 {
   PetscFunctionBegin;
   if (st->lc) PetscCall(SnapSpectralFromModes(st->m->sp, uh, u)); /* load control: w in full */
-  else {
-    PetscCall(VecCopy(uh, st->wh));
-    PetscCall(SnapSpectralModeZeroMean(st->m->sp, st->wh));
-    PetscCall(SnapSpectralFromModes(st->m->sp, st->wh, u));
-  }
+  else PetscCall(SnapSpectralFromModesNoMean(st->m->sp, uh, u));  /* P u */
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode TaoFGModes(Tao tao, Vec uh, PetscReal *f, Vec gh, void *ctx)
 {
-  SnapStatic         st = (SnapStatic)ctx;
-  SnapModel          m  = st->m;
-  const PetscReal   *km = st->lc ? st->kmult_lc : st->kmult;
-  PetscScalar        sum, uKu;
-  const PetscScalar *ga;
-  PetscScalar       *va;
+  SnapStatic       st = (SnapStatic)ctx;
+  SnapModel        m  = st->m;
+  const PetscReal *km = st->lc ? st->kmult_lc : st->kmult;
+  PetscScalar      sum, uKu;
 
   PetscFunctionBegin;
   (void)tao;
@@ -373,12 +378,7 @@ static PetscErrorCode TaoFGModes(Tao tao, Vec uh, PetscReal *f, Vec gh, void *ct
   PetscCall(SnapModelInterface(m, st->z, st->Pv));
   PetscCall(SnapSpectralModeScale(m->sp, km, PETSC_FALSE, uh, gh));
   PetscCall(VecDot(gh, uh, &uKu));
-  PetscCall(VecGetArrayRead(m->g, &ga));
-  PetscCall(VecGetArray(st->tmp, &va));
-  SnapCZMEval(m->czm, m->nlocal, ga, va, NULL, NULL);
-  PetscCall(VecRestoreArray(st->tmp, &va));
-  PetscCall(VecRestoreArrayRead(m->g, &ga));
-  PetscCall(VecSum(st->tmp, &sum));
+  PetscCall(InterfaceEnergy(st, &sum));
   *f = 0.5 * PetscRealPart(uKu) + PetscRealPart(sum);
   PetscCall(SnapSpectralToModes(m->sp, m->s, st->vh)); /* F V'(g) */
   if (!st->lc) PetscCall(SnapSpectralModeZeroMean(m->sp, st->vh));
@@ -396,9 +396,8 @@ static PetscErrorCode TaoHessMultModes(Mat H, Vec vh, Vec yh)
   m = st->m;
   PetscCall(FieldOfModes(st, vh, st->Pv));
   PetscCall(SnapContactCurvatureMult(st->ct, st->Pv, st->tmp));
-  PetscCall(SnapSpectralToModes(m->sp, st->tmp, st->vh));
-  if (!st->lc) PetscCall(SnapSpectralModeZeroMean(m->sp, st->vh));
-  PetscCall(VecCopy(st->vh, yh));
+  PetscCall(SnapSpectralToModes(m->sp, st->tmp, yh));
+  if (!st->lc) PetscCall(SnapSpectralModeZeroMean(m->sp, yh));
   PetscCall(SnapSpectralModeScale(m->sp, st->lc ? st->kmult_lc : st->kmult, PETSC_TRUE, vh, yh));
   PetscFunctionReturn(0);
 }
@@ -525,7 +524,6 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
       PetscInt nl, ng;
       PetscCall(SnapSpectralCreateModeVec(m->sp, &st->uh));
       PetscCall(VecDuplicate(st->uh, &st->vh));
-      PetscCall(VecDuplicate(st->uh, &st->wh));
       PetscCall(VecGetLocalSize(st->uh, &nl));
       PetscCall(VecGetSize(st->uh, &ng));
       PetscCall(MatCreateShell(PETSC_COMM_WORLD, nl, nl, ng, ng, st, &st->H));
@@ -572,7 +570,6 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(VecDestroy(&(*st)->Pv));
   PetscCall(VecDestroy(&(*st)->uh));
   PetscCall(VecDestroy(&(*st)->vh));
-  PetscCall(VecDestroy(&(*st)->wh));
   PetscCall(MatDestroy(&(*st)->J));
   PetscCall(VecDestroy(&(*st)->r));
   PetscCall(VecDestroy(&(*st)->uprev));

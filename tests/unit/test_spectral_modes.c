@@ -10,7 +10,8 @@
  * the Euclidean dot product of two mode Vecs against VecDot of the fields
  * (Parseval), FromModes(mult .* ToModes(x)) against SnapSpectralApply(mult,
  * x), FromModes(ToModes(x)) against x, and FromModes(ZeroMean(ToModes(x)))
- * against x - <x>, all to 1e-13 (two exact algorithms, rounding only).
+ * against x - <x>, all to 1e-13 (two exact algorithms, rounding only), and
+ * FromModesNoMean(ToModes(x)) bit for bit equal to the latter.
  * (3) rank independence: on P ranks the mode-space dot product and the
  * field FromModes returns are bit for bit those of the same operator made on
  * one rank (the reproducibility rule of docs/robustness.md section 10).
@@ -116,27 +117,18 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
 
   /* (1) single modes: the norm of the coefficients, analytic */
   {
-    const PetscInt ab[][3] = {{1, 0, 0}, {2, 1, 0}, {0, 0, 1}, {0, 0, 1}, {3, 2, 0}}; /* a, b, self-conjugate */
-    PetscInt       na      = dim == 1 ? 2 : 5;
-    for (PetscInt t = 0; t < na; t++) {
-      PetscInt        a = ab[t][0], b = dim == 1 ? 0 : ab[t][1];
-      const PetscReal A = 1.7;
-      PetscReal       want, got;
-      if (t == 2) a = b = 0; /* the mean */
-      if (t == 3) {          /* the Nyquist column (1-D: the Nyquist mode) */
-        a = n / 2;
-        b = 0;
-      }
-      if (t == 4 && dim == 2) { /* the corner (n/2, n/2): self-conjugate */
-        a = n / 2;
-        b = n / 2;
-      }
-      want = (t >= 2 ? 1.0 : 0.5) * (PetscReal)N * A * A;
-      PetscCall(Fill(x, dim, n, 0, a, b, A));
+    /* (a, b, self-conjugate): interior modes, the mean, the Nyquist mode
+     * (1-D) or column and corner (2-D), an interior column at b = n/2 */
+    const PetscInt m1[][3] = {{1, 0, 0}, {2, 0, 0}, {0, 0, 1}, {n / 2, 0, 1}};
+    const PetscInt m2[][3] = {{1, 0, 0}, {2, 1, 0}, {3, 2, 0}, {0, 0, 1}, {n / 2, 0, 1}, {n / 2, n / 2, 1}, {1, n / 2, 0}};
+    const PetscInt nt      = dim == 1 ? 4 : 7;
+    for (PetscInt t = 0; t < nt; t++) {
+      const PetscInt *ab = dim == 1 ? m1[t] : m2[t];
+      const PetscReal A = 1.7, want = (ab[2] ? 1.0 : 0.5) * (PetscReal)N * A * A;
+      PetscCall(Fill(x, dim, n, 0, ab[0], ab[1], A));
       PetscCall(SnapSpectralToModes(sp, x, xh));
       PetscCall(VecDot(xh, xh, &doth));
-      got = PetscRealPart(doth);
-      SNAP_CHECK_CLOSE(got, want, 1e-13, 0, "%s: |F x|^2 of the mode (%d, %d)", what, (int)a, (int)b);
+      SNAP_CHECK_CLOSE(PetscRealPart(doth), want, 1e-13, 0, "%s: |F x|^2 of the mode (%d, %d)", what, (int)ab[0], (int)ab[1]);
     }
   }
   /* (2) against the field: Parseval, the round trip, a diagonal operator, the projection */
@@ -181,6 +173,9 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
     PetscCall(VecNorm(x, NORM_INFINITY, &nx));
     PetscCall(MaxDiff(z, w, &d));
     SNAP_CHECK(d <= 1e-13 * nx, "%s: FromModes(ZeroMean(ToModes(x))) against x - <x>: max %.3g", what, (double)d);
+    PetscCall(SnapSpectralFromModesNoMean(sp, xh, w)); /* the same without the copy: bit for bit */
+    PetscCall(MaxDiff(z, w, &d));
+    SNAP_CHECK(d == 0.0, "%s: FromModesNoMean(x) against FromModes(ZeroMean(x)): max diff %.3g (must be bit-identical)", what, (double)d);
   }
   /* (3) the same on one rank: bit for bit */
   PetscCall(SnapSpectralCreateVec(s1, &x1));
