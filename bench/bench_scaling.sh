@@ -12,7 +12,9 @@
 # pairs of the process), fft/step (the DAE's pairs per accepted step), F_p, W
 # (W_static for -mode static), and for the pulls the force-free part
 # (ff_cpu_s, its Newton and Krylov iterations). The force-free-state row of a
-# scene is the force-free part of its v_p = 0.1 pull.
+# scene is the force-free part of its v_p = 0.1 pull: its cpu_s is the solve
+# alone (forcefree_solve_cpu_s), and the process from its start to the state
+# (start-up, model, FFTW plans; forcefree_cpu_s) is printed beside it.
 #
 # Resumable: each run's JSON summary is kept in OUTDIR (default
 # build/bench_scaling) and a run whose summary exists is not repeated; delete
@@ -98,8 +100,13 @@ def row(scene, pc, d, ff=False):
         print(f"{scene:<26} {pc:<9} {'(not run)':>8}")
         return
     if ff:
-        n, k, cpu = d.get("forcefree_newton_iters", 0), d.get("forcefree_krylov_iters", 0), d.get("forcefree_cpu_s", float("nan"))
-        print(f"{scene:<26} {pc:<9} {cpu:8.2f} {n:7d} {k:8d} {k/max(n,1):6.2f} {d.get('fft_pairs_static',0):9.0f} {'':>8} {'':>11} {'':>11}")
+        # cpu_s: the solve alone (forcefree_solve_cpu_s); in brackets the
+        # process from its start to the state (MPI/PETSc start-up, model,
+        # FFTW plans included: forcefree_cpu_s)
+        n, k, cpu = d.get("forcefree_newton_iters", 0), d.get("forcefree_krylov_iters", 0), d.get("forcefree_solve_cpu_s", float("nan"))
+        tot = d.get("forcefree_cpu_s", float("nan"))
+        print(f"{scene:<26} {pc:<9} {cpu:8.3f} {n:7d} {k:8d} {k/max(n,1):6.2f} {d.get('fft_pairs_static',0):9.0f} {'':>8} {'':>11} {'':>11}"
+              f"  (start to state {tot:.2f} s)")
         return
     n, k = d.get("newton_iters", 0), d.get("krylov_iters", 0)
     fps = d.get("fft_pairs_dae_per_step")
@@ -117,6 +124,7 @@ for r in r0s:
 for n in sph:
     for pc in pcs:
         row(f"sphere {n}^2 pull vp=0.01", pc, load(f"sphere_{n}_vp0.01_{pc}"))
-print(f"(pull rows: cpu_s is the whole process, force-free state included; K/N = Krylov per Newton of the DAE; "
+print(f"(force-free rows: cpu_s is the solve alone, the process from its start to the state in brackets; "
+      f"pull rows: cpu_s is the whole process, force-free state included; K/N = Krylov per Newton of the DAE; "
       f"summaries in {out})")
 PY

@@ -77,6 +77,7 @@ typedef struct {
   char      type[32], spdtype[32]; /* -contact_pc_type, -contact_spd_pc_type */
   PetscInt  coarse_p, wb_max, ny_rmax;
   PetscReal wb_refactor, wb_aratio, ny_eps, ny_maxfrac;
+  PetscBool ny_single; /* -contact_nystrom_single */
 } SnapContactParams;
 /* deftype: the caller's default -contact_pc_type (NULL: nystrom, the
  * DAE's); the option, when given, overrides it for every caller. */

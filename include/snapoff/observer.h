@@ -126,6 +126,7 @@ struct _p_SnapObsCtx {
   Vec        Ydd;            /* second time derivative of the dense output (hermite quadrature of the dissipation) */
   PetscReal *gfull, *gdfull; /* gathered cut (Nside values) of g and dg/dt: the crack tips */
   PetscInt   cur_id, next_id;
+  PetscInt64 n_evals, n_evals_light; /* dense-output evaluations of this process: full (SnapObsEval), light (SnapObsEvalLight) */
   /* the observers */
   SnapObserver obs[SNAP_OBS_MAX];
   PetscInt     nobs;
@@ -151,6 +152,12 @@ SnapObserver SnapObserversFind(SnapObsCtx ctx, const char type[]);
 /* Pull: the state at t inside the last accepted step (dense output), with t,
  * d, z, F, dF/dt, gmin, separated; the lazily computed parts empty. */
 PetscErrorCode SnapObsEval(SnapObsCtx ctx, PetscReal t, SnapPointKind kind, SnapObsPoint *p);
+/* Pull: the light evaluation for searches inside a step: the state Y at t
+ * (not Yd), with t, d, z, F, gmin and separated only (dF/dt = 0, not
+ * computed); about half the cost of SnapObsEval. F and gmin are bit-identical
+ * to SnapObsEval's. p cannot be loaded later (its id is -1): evaluate the
+ * point found by a search again with SnapObsEval. */
+PetscErrorCode SnapObsEvalLight(SnapObsCtx ctx, PetscReal t, SnapObsPoint *p);
 /* Pull: the initial state (Y0, Yd0 in ctx) as a point. */
 PetscErrorCode SnapObsEvalInitial(SnapObsCtx ctx, SnapObsPoint *p);
 /* The parts on request (each computed once per point). */

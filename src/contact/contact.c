@@ -89,6 +89,7 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
   p->ny_eps      = 0.3;
   p->ny_rmax     = 200;
   p->ny_maxfrac  = 0.2;
+  p->ny_single   = PETSC_TRUE;
   PetscCall(SnapContactPCTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
   PetscCall(PetscOptionsString("-contact_pc_type",
@@ -125,6 +126,12 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
                              NULL, p->ny_eps, &p->ny_eps, NULL));
   PetscCall(PetscOptionsInt("-contact_nystrom_rmax", "nystrom: largest rank of the zone basis (eps is raised until it fits) [count]", NULL,
                             p->ny_rmax, &p->ny_rmax, NULL));
+  PetscCall(PetscOptionsBool("-contact_nystrom_single",
+                             "nystrom: keep the zone basis in single precision (rounded when it is built; the reduced matrix, the SPD bound and "
+                             "the apply all use the rounded basis, so the preconditioner stays the exact Woodbury inverse of its Nystrom "
+                             "approximation, which differs from the double one by ~1e-7 relative): the apply reads half the bytes (R0 = 64: "
+                             "15 % less time per step); false: double, exact at full rank",
+                             NULL, p->ny_single, &p->ny_single, NULL));
   PetscCall(PetscOptionsReal("-contact_nystrom_max_fraction",
                              "nystrom: if the interacting zone at the first set-up (the widest contact of the run) is larger than this "
                              "fraction of the cell, the run is preconditioned by fourier (the grid mean of V'' is then a good stand-in: R0 = 1) "

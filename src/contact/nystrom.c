@@ -58,15 +58,20 @@ typedef struct {
   PetscBool  basis_valid;
   PetscReal  delta; /* SPD surrogate: bound on the largest eigenvalue of G_BB - U_B S^-1 U_B^T (0: not computed) */
   /* zone factorisation */
-  PetscInt      nz, nzmax;
-  PetscInt     *zrow; /* zone point -> row of UB */
-  PetscInt     *zidx; /* zone point -> global index */
-  PetscReal    *cz;   /* C_Z */
-  PetscReal    *CU;   /* C_Z U, nz x r */
-  PetscReal    *Uz;   /* U: the zone rows of UB, nz x r (contiguous for BLAS) */
-  PetscReal    *T;    /* LU of S + U^T C U, r x r */
+  PetscInt   nz, nzmax;
+  PetscInt  *zrow; /* zone point -> row of UB */
+  PetscInt  *zidx; /* zone point -> global index */
+  PetscReal *cz;   /* C_Z */
+  /* U: the zone rows of UB, nz x r, column major; in single precision (Uzf,
+   * -contact_nystrom_single, the default) or double (Uzd). C U is not stored:
+   * the apply forms C (U v). The apply is memory-bound at large zones (R0 = 64:
+   * 15000 x 196, 23.5 MB in double): the float copy halves its traffic. */
+  float        *Uzf;
+  PetscReal    *Uzd;
+  PetscBool     single;
+  PetscReal    *T; /* LU of S + U^T C U, r x r */
   PetscBLASInt *piv;
-  PetscReal    *t, *v; /* work: nz, r */
+  PetscReal    *t, *zw, *v; /* work: nz, nz, r */
   PetscBool     factored, fallback, spd_f;
   PetscBool     decided, fourier_only; /* the max_fraction rule, applied once */
   PetscInt64    applies;
@@ -222,7 +227,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   PetscCall(PetscMalloc3(nb, &ny->bidx, (size_t)nb * (size_t)r, &ny->UB, (size_t)r * (size_t)r, &ny->S));
   PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
   PetscCall(PetscMalloc3((size_t)r * (size_t)r, &ny->T, r, &ny->piv, r, &ny->v));
-  ny->nzmax = 0; /* CU depends on r */
+  ny->nzmax = 0; /* Uz depends on r */
   ny->nb    = nb;
   ny->r     = r;
   ny->s     = 1.0;
@@ -294,6 +299,16 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     PetscCall(SnapSpectralApply(m->sp, ny->kfinv, ny->e, ny->yv));
     PetscCall(SnapSpectralGatherIndices(m->sp, ny->yv, nb, ny->bidx, ny->UB + c * nb)); /* the box's values only */
   }
+  /* -contact_nystrom_single: the basis rounded to single precision. Any basis gives a Nystrom
+   * approximation U S^-1 U^T of G; with S, the reduced matrix, the SPD bound
+   * and the apply all computed from the rounded U (exactly representable in
+   * float), the preconditioner is the exact Woodbury inverse of that
+   * approximation, and the zone products read floats (half the memory
+   * traffic of the apply, which is memory-bound at R0 = 64). Rounding only in
+   * the apply (a float copy of a double basis) left the correction
+   * inconsistent with T and cost 30 % more Krylov iterations (session 9). */
+  if (ny->single)
+    for (size_t k = 0; k < (size_t)nb * (size_t)r; k++) ny->UB[k] = (PetscReal)(float)ny->UB[k];
   /* S = W^T U_B (symmetric positive definite): W^T x is the box's DCT-II
    * of x at the basis' wavenumbers, times the normalisation / 2^d (a DCT of
    * n_B log n_B per column instead of the n_B r^2 of a product) */
@@ -327,15 +342,18 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   PetscBLASInt   bz, br, info;
 
   PetscFunctionBegin;
+  PetscReal *Ub, *CUb; /* one block's zone rows of U and C U (double, for gemm) */
   if (nz > ny->nzmax) {
-    PetscCall(PetscFree2(ny->CU, ny->Uz));
-    PetscCall(PetscMalloc2((size_t)nz * (size_t)r, &ny->CU, (size_t)nz * (size_t)r, &ny->Uz));
+    PetscCall(PetscFree(ny->Uzf));
+    PetscCall(PetscFree(ny->Uzd));
+    if (ny->single) PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->Uzf));
+    else PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->Uzd));
     ny->nzmax = nz;
   }
   for (PetscInt c = 0; c < r; c++)
     for (PetscInt j = 0; j < nz; j++) {
-      ny->Uz[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
-      ny->CU[j + c * nz] = ny->cz[j] * ny->Uz[j + c * nz];
+      if (ny->single) ny->Uzf[j + c * nz] = (float)ny->UB[ny->zrow[j] + c * nb]; /* exact: UB is float-rounded */
+      else ny->Uzd[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
     }
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(r, &br));
@@ -352,6 +370,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   for (PetscInt j = 0; j < nz; j++) ny->boff[ny->zrow[j] / ny->bsz + 1]++;
   for (PetscInt b = 0; b < ny->nblk; b++) ny->boff[b + 1] += ny->boff[b];
   for (PetscInt k = 0; k < r * r; k++) ny->T[k] = 0;
+  PetscCall(PetscMalloc2((size_t)ny->bsz * (size_t)r, &Ub, (size_t)ny->bsz * (size_t)r, &CUb));
   for (PetscInt b = 0; b < ny->nblk; b++) {
     const PetscInt j0 = ny->boff[b], nj = ny->boff[b + 1] - j0;
     PetscReal     *M = ny->Mb + (size_t)b * (size_t)r * (size_t)r;
@@ -367,11 +386,17 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
       const PetscScalar one = 1.0, zero = 0.0;
       PetscBLASInt      bj;
       PetscCall(PetscBLASIntCast(nj, &bj));
-      PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bj, &one, ny->Uz + j0, &bz, ny->CU + j0, &bz, &zero, M, &br));
+      for (PetscInt c = 0; c < r; c++)
+        for (PetscInt j = 0; j < nj; j++) {
+          Ub[j + c * nj]  = ny->UB[ny->zrow[j0 + j] + c * nb];
+          CUb[j + c * nj] = ny->cz[j0 + j] * Ub[j + c * nj];
+        }
+      PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bj, &one, Ub, &bj, CUb, &bj, &zero, M, &br));
       ct->st.blocks_recomputed++;
     } else ct->st.blocks_reused++;
     for (PetscInt k = 0; k < r * r; k++) ny->T[k] += M[k];
   }
+  PetscCall(PetscFree2(Ub, CUb));
   for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->s * ny->S[k] + ny->s * ny->s * ny->T[k];
   /* the cache: this zone's lists */
   if (nz > ny->nzccap) {
@@ -517,10 +542,10 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   if (!refactor) PetscFunctionReturn(0);
   if (nz > ny->nzmax || !ny->zrow) {
     PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
-    PetscCall(PetscFree(ny->t));
+    PetscCall(PetscFree2(ny->t, ny->zw));
     PetscCall(PetscMalloc3(nz, &ny->zrow, nz, &ny->zidx, nz, &ny->cz));
-    PetscCall(PetscMalloc1(nz, &ny->t));
-    ny->nzmax = 0; /* CU reallocated in Factorise */
+    PetscCall(PetscMalloc2(nz, &ny->t, nz, &ny->zw));
+    ny->nzmax = 0; /* Uz reallocated in Factorise */
   }
   ny->nz = 0;
   for (PetscInt t = 0; t < ny->nsup; t++) {
@@ -535,25 +560,77 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
+/* v = U^T t for the float basis, accumulated in double: one pass over U,
+ * four columns at a time (t, nz doubles, stays in cache) */
+static void ZoneProductT(PetscInt nz, PetscInt r, const float *U, const PetscReal *t, PetscReal *v)
+{
+  PetscInt k = 0;
+  for (; k + 4 <= r; k += 4) {
+    const float *u0 = U + (size_t)k * nz, *u1 = u0 + nz, *u2 = u1 + nz, *u3 = u2 + nz;
+    PetscReal    s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (PetscInt j = 0; j < nz; j++) {
+      const PetscReal tj = t[j];
+      s0 += u0[j] * tj;
+      s1 += u1[j] * tj;
+      s2 += u2[j] * tj;
+      s3 += u3[j] * tj;
+    }
+    v[k]     = s0;
+    v[k + 1] = s1;
+    v[k + 2] = s2;
+    v[k + 3] = s3;
+  }
+  for (; k < r; k++) {
+    const float *u0 = U + (size_t)k * nz;
+    PetscReal    s0 = 0;
+    for (PetscInt j = 0; j < nz; j++) s0 += u0[j] * t[j];
+    v[k] = s0;
+  }
+}
+
+/* t -= C (U v): w = U v by four columns at a time (w, nz doubles, in cache),
+ * then t_j -= c_j w_j */
+static void ZoneProductC(PetscInt nz, PetscInt r, const float *U, const PetscReal *c, const PetscReal *v, PetscReal *w, PetscReal *t)
+{
+  PetscInt k = 0;
+  for (PetscInt j = 0; j < nz; j++) w[j] = 0;
+  for (; k + 4 <= r; k += 4) {
+    const float    *u0 = U + (size_t)k * nz, *u1 = u0 + nz, *u2 = u1 + nz, *u3 = u2 + nz;
+    const PetscReal v0 = v[k], v1 = v[k + 1], v2 = v[k + 2], v3 = v[k + 3];
+    for (PetscInt j = 0; j < nz; j++) w[j] += ((u0[j] * v0 + u1[j] * v1) + (u2[j] * v2 + u3[j] * v3));
+  }
+  for (; k < r; k++) {
+    const float    *u0 = U + (size_t)k * nz;
+    const PetscReal v0 = v[k];
+    for (PetscInt j = 0; j < nz; j++) w[j] += u0[j] * v0;
+  }
+  for (PetscInt j = 0; j < nz; j++) t[j] -= c[j] * w[j];
+}
+
 /* y -= K~^-1 E_Z w,  w = t - C U T^-1 U^T t,  t = C (y_Z - shift) */
 static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, Vec y)
 {
   SnapModel         m   = ct->m;
   const PetscInt    nz  = ny->nz;
-  const PetscScalar one = 1.0, zero = 0.0, mone = -1.0;
-  PetscBLASInt      bz, br, inc                 = 1, info;
+  const PetscScalar one = 1.0, zero = 0.0;
+  PetscBLASInt      bz, br, inc = 1, info;
 
   PetscFunctionBegin;
   PetscCall(SnapSpectralGatherIndices(m->sp, y, nz, ny->zidx, ny->t)); /* y on the zone */
   for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->t[j] - shift);
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(ny->r, &br));
-  PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uz, &bz, ny->t, &inc, &zero, ny->v, &inc)); /* v = U^T t (U as built) */
-  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;                                                  /* the basis in use is s U */
+  if (ny->single) ZoneProductT(nz, ny->r, ny->Uzf, ny->t, ny->v); /* v = U^T t (U as built) */
+  else PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uzd, &bz, ny->t, &inc, &zero, ny->v, &inc));
+  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s; /* the basis in use is s U */
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
   for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;
-  PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &mone, ny->CU, &bz, ny->v, &inc, &one, ny->t, &inc)); /* t -= C U v */
+  if (ny->single) ZoneProductC(nz, ny->r, ny->Uzf, ny->cz, ny->v, ny->zw, ny->t); /* t -= C U v */
+  else {
+    PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &one, ny->Uzd, &bz, ny->v, &inc, &zero, ny->zw, &inc));
+    for (PetscInt j = 0; j < nz; j++) ny->t[j] -= ny->cz[j] * ny->zw[j];
+  }
   PetscCall(SnapContactZoneCorrect(ct, nz, ny->zidx, ny->t, ny->kfinv, ny->e, ny->yv, y));
   PetscFunctionReturn(0);
 }
@@ -607,8 +684,9 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
   PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
   PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
-  PetscCall(PetscFree(ny->t));
-  PetscCall(PetscFree2(ny->CU, ny->Uz));
+  PetscCall(PetscFree2(ny->t, ny->zw));
+  PetscCall(PetscFree(ny->Uzf));
+  PetscCall(PetscFree(ny->Uzd));
   PetscCall(PetscFree3(ny->Mb, ny->boff, ny->boffc));
   PetscCall(PetscFree2(ny->zrowc, ny->czc));
   PetscCall(PetscFree3(ny->af, ny->afinv, ny->kfinv));
@@ -623,12 +701,12 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
 typedef struct {
   PetscInt   lo[2], hi[2], nb, r, nz, nzmax, nzcap;
   PetscReal  delta, afinv0, s;
-  PetscBool  basis_valid, factored, fallback, spd_f, decided, fourier_only;
+  PetscBool  basis_valid, factored, fallback, spd_f, decided, fourier_only, single;
   PetscInt64 applies;
 } NystromState;
 
 /* Checkpoint: the box basis (U_B, S and the multiplier it was built for),
- * the zone factors (U, C U, the LU of T with its pivots), the once-per-run
+ * the zone factors (U in the precision in use, the LU of T with its pivots), the once-per-run
  * fourier decision and the reuse counters: the set-ups after a restart then
  * reuse, rebuild and refactorise exactly as the uninterrupted run's. The data
  * are replicated on every rank (rank 0's are written, every rank reads). */
@@ -660,9 +738,13 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     st.decided      = ny->decided;
     st.fourier_only = ny->fourier_only;
     st.applies      = ny->applies;
+    st.single       = ny->single;
   }
   PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.state", sizeof(st), &st));
   if (load) {
+    PetscCheck(st.single == ny->single, PETSC_COMM_WORLD, PETSC_ERR_USER,
+               "checkpoint: its nystrom preconditioner kept the zone basis in %s precision; restart with -contact_nystrom_single %s",
+               st.single ? "single" : "double", st.single ? "true" : "false");
     for (PetscInt a = 0; a < 2; a++) {
       ny->lo[a] = st.lo[a];
       ny->hi[a] = st.hi[a];
@@ -685,8 +767,9 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     PetscCall(PetscFree3(ny->bidx, ny->UB, ny->S));
     PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
     PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
-    PetscCall(PetscFree(ny->t));
-    PetscCall(PetscFree2(ny->CU, ny->Uz));
+    PetscCall(PetscFree2(ny->t, ny->zw));
+    PetscCall(PetscFree(ny->Uzf));
+    PetscCall(PetscFree(ny->Uzd));
     if (st.nb > 0) {
       PetscCall(PetscMalloc3(st.nb, &ny->bidx, (size_t)st.nb * (size_t)st.r, &ny->UB, (size_t)st.r * (size_t)st.r, &ny->S));
       PetscCall(PetscMalloc3((size_t)st.r * (size_t)st.r, &ny->T, st.r, &ny->piv, st.r, &ny->v));
@@ -694,9 +777,10 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     }
     if (st.nzcap > 0) {
       PetscCall(PetscMalloc3(st.nzcap, &ny->zrow, st.nzcap, &ny->zidx, st.nzcap, &ny->cz));
-      PetscCall(PetscMalloc1(st.nzcap, &ny->t));
+      PetscCall(PetscMalloc2(st.nzcap, &ny->t, st.nzcap, &ny->zw));
     }
-    if (st.nzmax > 0) PetscCall(PetscMalloc2((size_t)st.nzmax * (size_t)st.r, &ny->CU, (size_t)st.nzmax * (size_t)st.r, &ny->Uz));
+    if (st.nzmax > 0 && ny->single) PetscCall(PetscMalloc1((size_t)st.nzmax * (size_t)st.r, &ny->Uzf));
+    if (st.nzmax > 0 && !ny->single) PetscCall(PetscMalloc1((size_t)st.nzmax * (size_t)st.r, &ny->Uzd));
   }
   /* (the zone's box rows are computed from lo/hi; the support is gathered afresh at every set-up) */
   PetscCall(SnapCheckpointModes(ck, "contact.nystrom.af", ct->m->sp, ny->af)); /* local modes in 2-D */
@@ -718,8 +802,8 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
   }
   if (st.nzmax > 0) { /* nz x r, leading dimension nz */
     const size_t nzr = (size_t)PetscMin(st.nz, st.nzmax) * (size_t)st.r;
-    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.CU", nzr * sizeof(PetscReal), ny->CU));
-    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uz", nzr * sizeof(PetscReal), ny->Uz));
+    if (ny->single) PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzf", nzr * sizeof(float), ny->Uzf));
+    else PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzd", nzr * sizeof(PetscReal), ny->Uzd));
   }
   PetscFunctionReturn(0);
 }
@@ -730,8 +814,9 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&ny));
-  ny->eps  = ct->par.ny_eps;
-  ny->rmax = ct->par.ny_rmax;
+  ny->eps    = ct->par.ny_eps;
+  ny->rmax   = ct->par.ny_rmax;
+  ny->single = ct->par.ny_single;
   PetscCall(PetscMalloc3(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));

@@ -76,6 +76,27 @@ static void ErrHandler(int code, const char *module, const char *function, char 
 }
 
 /* ---------------------------------------------------------------- callbacks */
+/* IDA's error weights w_i = 1/(rtol |y_i| + atol), recomputed from phi[0]
+ * before every step. IDA's own version (IDAEwtSetSS) makes five passes over
+ * the state (N_VAbs, N_VScale, N_VAddConst, N_VMin, N_VInv); this is one, with
+ * the same arithmetic in the same order, so the weights are bit-identical.
+ * atol > 0 (checked at set-up), so no weight can be zero or negative and the
+ * N_VMin test (a reduction) is not needed. */
+static int ErrorWeights(N_Vector y, N_Vector ewt, void *ud)
+{
+  IDAData           *d    = (IDAData *)ud;
+  const PetscReal    rtol = d->rtol, atol = d->atol_used;
+  const PetscScalar *ya = NULL;
+  PetscScalar       *wa = NULL;
+  PetscInt           n;
+
+  if (VecGetLocalSize(N_VGetVector_Petsc(y), &n) || VecGetArrayRead(N_VGetVector_Petsc(y), &ya) || VecGetArrayWrite(N_VGetVector_Petsc(ewt), &wa))
+    return -1;
+  for (PetscInt i = 0; i < n; i++) wa[i] = 1.0 / (rtol * PetscAbsScalar(ya[i]) + atol);
+  if (VecRestoreArrayWrite(N_VGetVector_Petsc(ewt), &wa) || VecRestoreArrayRead(N_VGetVector_Petsc(y), &ya)) return -1;
+  return 0;
+}
+
 static int Res(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *ud)
 {
   IDAData *d = (IDAData *)ud;
@@ -169,7 +190,10 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   SnapIDACall(IDASetErrHandlerFn(d->mem, ErrHandler, d));
   SnapIDACall(IDASetUserData(d->mem, d));
   SnapIDACall(IDAInit(d->mem, Res, t0, d->y, d->yp));
-  SnapIDACall(IDASStolerances(d->mem, d->rtol, atol));
+  PetscCheck(atol > 0 && d->rtol >= 0, comm, PETSC_ERR_USER,
+             "IDA tolerances: need -ida_rtol >= 0 and an absolute tolerance > 0 (got rtol %g, atol %g)", (double)d->rtol, (double)atol);
+  SnapIDACall(IDASStolerances(d->mem, d->rtol, atol)); /* IDA checks them; the weights are then ours (one pass, same numbers) */
+  SnapIDACall(IDAWFtolerances(d->mem, ErrorWeights));
   SnapIDACall(IDASetId(d->mem, d->id));
   SnapIDACall(IDASetSuppressAlg(d->mem, d->suppress_alg ? SUNTRUE : SUNFALSE));
   SnapIDACall(IDASetMaxOrd(d->mem, (int)d->maxord));

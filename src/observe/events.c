@@ -71,7 +71,8 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
   PetscFunctionReturn(0);
 }
 
-/* Golden-section search for the maximum of F(t) on [a, b] (dense output). */
+/* Golden-section search for the maximum of F(t) on [a, b] (dense output):
+ * light evaluations (F only, bit-identical) inside, the full one at the end. */
 static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsPoint *best)
 {
   const PetscReal gr = 0.6180339887498949;
@@ -79,21 +80,21 @@ static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsP
   SnapObsPoint    r1, r2;
 
   PetscFunctionBegin;
-  PetscCall(SnapObsEval(c, x1, SNAP_POINT_OTHER, &r1));
-  PetscCall(SnapObsEval(c, x2, SNAP_POINT_OTHER, &r2));
+  PetscCall(SnapObsEvalLight(c, x1, &r1));
+  PetscCall(SnapObsEvalLight(c, x2, &r2));
   while (b - a > tol) {
     if (r1.F >= r2.F) {
       b  = x2;
       x2 = x1;
       r2 = r1;
       x1 = b - gr * (b - a);
-      PetscCall(SnapObsEval(c, x1, SNAP_POINT_OTHER, &r1));
+      PetscCall(SnapObsEvalLight(c, x1, &r1));
     } else {
       a  = x1;
       x1 = x2;
       r1 = r2;
       x2 = a + gr * (b - a);
-      PetscCall(SnapObsEval(c, x2, SNAP_POINT_OTHER, &r2));
+      PetscCall(SnapObsEvalLight(c, x2, &r2));
     }
   }
   PetscCall(SnapObsEval(c, 0.5 * (a + b), SNAP_POINT_OTHER, best));

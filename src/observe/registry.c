@@ -135,7 +135,14 @@ PetscErrorCode SnapObserversFinish(SnapObsCtx ctx, SnapSummary s)
 
 PetscErrorCode SnapObserversCheckpoint(SnapObsCtx ctx, SnapCheckpoint ck)
 {
+  PetscInt64 nev[2] = {ctx->n_evals, ctx->n_evals_light};
+
   PetscFunctionBegin;
+  /* the dense-output evaluations so far, so that a restarted run reports the
+   * uninterrupted run's counts */
+  PetscCall(SnapCheckpointBytes(ck, "observers.evals", sizeof(nev), nev));
+  ctx->n_evals       = nev[0];
+  ctx->n_evals_light = nev[1];
   for (PetscInt i = 0; i < ctx->nobs; i++)
     if (ctx->obs[i]->active && ctx->obs[i]->ops.checkpoint) PetscCall(ctx->obs[i]->ops.checkpoint(ctx->obs[i], ctx, ck));
   PetscFunctionReturn(0);
@@ -162,7 +169,7 @@ PetscErrorCode SnapObserversDestroy(SnapObsCtx ctx)
  * model's Vecs carry). The same numbers as SnapModelInterface, the dg/dt loop
  * and VecMin. */
 #define OBS_CHUNK 512
-static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
+static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, PetscBool light, SnapObsPoint *r)
 {
   SnapModel          m = c->m;
   Vec                u;
@@ -180,26 +187,39 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
   PetscCall(VecGetArrayRead(m->h, &ha));
   PetscCall(VecGetArrayWrite(m->g, &ga));
   PetscCall(VecGetArrayWrite(m->s, &sa));
-  PetscCall(VecGetArrayWrite(m->c, &ca));
-  PetscCall(VecGetArrayWrite(c->gd, &gda));
-  /* Yd's u block: the DAE's view is in use for Y, so the block is found by offset (local layout [u | w_1 .. w_m]) */
-  PetscCall(VecGetArrayRead(c->Yd, &uda));
-  {
-    PetscReal gm = gmin; /* in a register: gmin is address-taken by the reduction below */
+  if (light) { /* g, V'(g) and gmin only (no Yd, no V'') */
+    PetscReal gm = gmin;
     for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
       const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
       for (PetscInt i = i0; i < i0 + nc; i++) {
-        ga[i]  = (ha[i] - ua[i]) + z;
-        gda[i] = vp - uda[i];
-        gm     = PetscMin(gm, ga[i]);
+        ga[i] = (ha[i] - ua[i]) + z;
+        gm    = PetscMin(gm, ga[i]);
       }
-      SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
+      SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, NULL);
     }
     gmin = gm;
+  } else {
+    PetscCall(VecGetArrayWrite(m->c, &ca));
+    PetscCall(VecGetArrayWrite(c->gd, &gda));
+    /* Yd's u block: the DAE's view is in use for Y, so the block is found by offset (local layout [u | w_1 .. w_m]) */
+    PetscCall(VecGetArrayRead(c->Yd, &uda));
+    {
+      PetscReal gm = gmin; /* in a register: gmin is address-taken by the reduction below */
+      for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
+        const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
+        for (PetscInt i = i0; i < i0 + nc; i++) {
+          ga[i]  = (ha[i] - ua[i]) + z;
+          gda[i] = vp - uda[i];
+          gm     = PetscMin(gm, ga[i]);
+        }
+        SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
+      }
+      gmin = gm;
+    }
+    PetscCall(VecRestoreArrayRead(c->Yd, &uda));
+    PetscCall(VecRestoreArrayWrite(c->gd, &gda));
+    PetscCall(VecRestoreArrayWrite(m->c, &ca));
   }
-  PetscCall(VecRestoreArrayRead(c->Yd, &uda));
-  PetscCall(VecRestoreArrayWrite(c->gd, &gda));
-  PetscCall(VecRestoreArrayWrite(m->c, &ca));
   PetscCall(VecRestoreArrayWrite(m->s, &sa));
   PetscCall(VecRestoreArrayWrite(m->g, &ga));
   PetscCall(VecRestoreArrayRead(m->h, &ha));
@@ -207,7 +227,8 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, SnapObsPoint *r)
   PetscCall(SnapDAERestoreU(c->dae, c->Y, &u));
   if (!r) PetscFunctionReturn(0);
   PetscCall(VecSum(m->s, &s));
-  PetscCall(VecDot(m->c, c->gd, &cd));
+  if (!light) PetscCall(VecDot(m->c, c->gd, &cd));
+  else cd = 0;
   PetscCall(MPIU_Allreduce(&gmin, &gmin_all, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)m->g)));
   r->gmin      = gmin_all;
   r->t         = t;
@@ -234,14 +255,37 @@ PetscErrorCode       SnapObsEval(SnapObsCtx c, PetscReal t, SnapPointKind kind, 
     PetscCall(PetscLogEventRegister("SnapObsBase", PETSC_VIEWER_CLASSID, &EV_Observe));
   }
   Clear(p, kind);
+  c->n_evals++;
   PetscCall(PetscLogEventBegin(EV_Interp, 0, 0, 0, 0));
   PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
   PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
   PetscCall(PetscLogEventEnd(EV_Interp, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(EV_Observe, 0, 0, 0, 0));
-  PetscCall(Observe(c, t, p));
+  PetscCall(Observe(c, t, PETSC_FALSE, p));
   PetscCall(PetscLogEventEnd(EV_Observe, 0, 0, 0, 0));
   p->id = c->cur_id = ++c->next_id;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapObsEvalLight(SnapObsCtx c, PetscReal t, SnapObsPoint *p)
+{
+  PetscFunctionBegin;
+  if (!EV_Interp) {
+    PetscCall(PetscLogEventRegister("SnapObsInterp", PETSC_VIEWER_CLASSID, &EV_Interp));
+    PetscCall(PetscLogEventRegister("SnapObsBase", PETSC_VIEWER_CLASSID, &EV_Observe));
+  }
+  Clear(p, SNAP_POINT_OTHER);
+  c->n_evals_light++;
+  PetscCall(PetscLogEventBegin(EV_Interp, 0, 0, 0, 0));
+  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
+  PetscCall(PetscLogEventEnd(EV_Interp, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(EV_Observe, 0, 0, 0, 0));
+  PetscCall(Observe(c, t, PETSC_TRUE, p));
+  PetscCall(PetscLogEventEnd(EV_Observe, 0, 0, 0, 0));
+  /* the loaded Yd, c and dg/dt are not this state's: no point owns it */
+  p->dFdt   = 0;
+  c->cur_id = ++c->next_id;
+  p->id     = -1;
   PetscFunctionReturn(0);
 }
 
@@ -251,7 +295,7 @@ PetscErrorCode SnapObsEvalInitial(SnapObsCtx c, SnapObsPoint *p)
   Clear(p, SNAP_POINT_INIT);
   PetscCall(VecCopy(c->Y0, c->Y));
   PetscCall(VecCopy(c->Yd0, c->Yd));
-  PetscCall(Observe(c, 0.0, p));
+  PetscCall(Observe(c, 0.0, PETSC_FALSE, p));
   p->id = c->cur_id = ++c->next_id;
   PetscFunctionReturn(0);
 }
@@ -261,7 +305,7 @@ PetscErrorCode SnapObsLoadState(SnapObsCtx c, Vec Y, Vec Yd, SnapObsPoint *p)
   PetscFunctionBegin;
   PetscCall(VecCopy(Y, c->Y));
   PetscCall(VecCopy(Yd, c->Yd));
-  PetscCall(Observe(c, p->t, NULL));
+  PetscCall(Observe(c, p->t, PETSC_FALSE, NULL));
   p->id = c->cur_id = ++c->next_id;
   PetscFunctionReturn(0);
 }
@@ -277,7 +321,7 @@ PetscErrorCode SnapObsLoad(SnapObsCtx c, SnapObsPoint *p)
     PetscCall(SnapIntegratorInterpolate(c->in, p->t, 0, c->Y));
     PetscCall(SnapIntegratorInterpolate(c->in, p->t, 1, c->Yd));
   }
-  PetscCall(Observe(c, p->t, NULL));
+  PetscCall(Observe(c, p->t, PETSC_FALSE, NULL));
   c->cur_id = p->id;
   PetscFunctionReturn(0);
 }

@@ -279,10 +279,11 @@ static PetscErrorCode CheckPullSetUp(const SnapScene *scene, const SnapPullParam
 /* ------------------------------------------------------------ the driver */
 
 typedef struct {
-  PetscBool state_loaded;         /* force-free state read from -static_state */
-  PetscReal pairs_static;         /* transform pairs spent before the pull (static solver) */
-  PetscReal ff_wall, ff_cpu;      /* start of the run to the force-free state [s] */
-  PetscInt  ff_newton, ff_krylov; /* the static solver's iterations for it */
+  PetscBool state_loaded;                /* force-free state read from -static_state */
+  PetscReal pairs_static;                /* transform pairs spent before the pull (static solver) */
+  PetscReal ff_wall, ff_cpu;             /* start of the run to the force-free state [s] */
+  PetscReal ff_solve_wall, ff_solve_cpu; /* the force-free solve alone (SnapStaticForceFree; CPU summed over the ranks) [s] */
+  PetscInt  ff_newton, ff_krylov;        /* the static solver's iterations for it */
   PetscReal z0, ic_rms;
   /* counters of the run before a restart (0 in a fresh run), and the spectral
    * pairs at the start of this process's part of the pull */
@@ -386,6 +387,9 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryInt(s, "lin_conv_fails", is.lin_conv_fails));
   PetscCall(SnapSummaryInt(s, "residual_evals", dc.residual_evals));
   PetscCall(SnapSummaryInt(s, "jac_vecs", dc.jac_vecs));
+  /* the observers' dense-output evaluations (a restart continues the checkpoint's counts) */
+  PetscCall(SnapSummaryInt(s, "dense_output_evals", (PetscInt)c->n_evals));
+  PetscCall(SnapSummaryInt(s, "dense_output_evals_light", (PetscInt)c->n_evals_light));
   PetscCall(SnapSummaryInt(s, "pc_setups", dc.pc_setups));
   PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
   {
@@ -407,6 +411,8 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryReal(s, "fft_pairs_static", run->pairs_static));
   PetscCall(SnapSummaryReal(s, "forcefree_wall_s", run->ff_wall));
   PetscCall(SnapSummaryReal(s, "forcefree_cpu_s", run->ff_cpu));
+  PetscCall(SnapSummaryReal(s, "forcefree_solve_wall_s", run->ff_solve_wall)); /* the solve alone: without start-up, model and plans */
+  PetscCall(SnapSummaryReal(s, "forcefree_solve_cpu_s", run->ff_solve_cpu));
   PetscCall(SnapSummaryInt(s, "forcefree_newton_iters", run->ff_newton));
   PetscCall(SnapSummaryInt(s, "forcefree_krylov_iters", run->ff_krylov));
   PetscCall(SnapSummaryReal(s, "fft_pairs_pull", pairs - run->pairs_static));
@@ -471,7 +477,7 @@ static PetscErrorCode SeparationTime(SnapObsCtx c, PetscReal a, PetscReal fa, Pe
   for (PetscInt it = 0; it < 100 && b - a > 1e-14 * PetscMax(1.0, b); it++) {
     PetscReal x = (fb - fa != 0) ? (a * fb - b * fa) / (fb - fa) : 0.5 * (a + b), fx;
     if (!(x > a && x < b)) x = 0.5 * (a + b);
-    PetscCall(SnapObsEval(c, x, SNAP_POINT_OTHER, &r));
+    PetscCall(SnapObsEvalLight(c, x, &r)); /* gmin and separated only */
     fx = r.gmin - gc;
     if (r.separated) {
       b  = x;
@@ -759,7 +765,17 @@ PetscErrorCode SnapModeRun_Pull(const SnapScene *scene)
 
   /* 1. relaxed force-free state (a restart has it in the checkpoint) */
   PetscCall(SnapModelCreateVec(m, &u0));
-  if (!ckin) PetscCall(SnapStaticForceFree(st, u0, &run.z0));
+  if (!ckin) {
+    PetscLogDouble w0, w1;
+    PetscReal      c0, c1;
+    PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &c0));
+    PetscCall(PetscTime(&w0));
+    PetscCall(SnapStaticForceFree(st, u0, &run.z0));
+    PetscCall(PetscTime(&w1));
+    PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &c1));
+    run.ff_solve_wall = (PetscReal)(w1 - w0);
+    run.ff_solve_cpu  = c1 - c0;
+  }
   PetscCall(PetscTime(&t1));
   if (!ckin) PetscCall(SnapCPUSeconds(PETSC_COMM_WORLD, &run.ff_cpu));
 

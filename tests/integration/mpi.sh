@@ -36,7 +36,7 @@ for k in sys.argv[4].split():
     ok = a[k] == b[k]
     fail |= not ok
     print(f"{'ok  ' if ok else 'FAIL'} {a['mode']} {k}: 1 rank {a[k]}, 2 ranks {b[k]}")
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s",
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s",
           "steps_cpu_s", "observe_cpu_s", "cpu_us_per_step", "cpu_us_per_later_step", "observe_share"}  # the last five: -pull_step_timing
 diff = [k for k in a if k not in timing and repr(a[k]) != repr(b.get(k))]
 print(f"     {a['mode']}: {len(diff)} of {len(a)} keys not bit-identical" + (f" ({', '.join(diff)})" if diff else ""))

@@ -76,7 +76,7 @@ def check(ok, msg):
     fail |= not ok
 def rows(f):
     return [r for r in csv.reader(l for l in open(f) if not l.startswith("#"))]
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "program"}
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s", "program"}
 for name, sig in (("g_int", "SIGTERM"), ("g_sigint", "SIGINT"), ("i_int", "SIGTERM")):
     s = json.load(open(name + ".json"))
     check(s["status"] == "interrupted" and s["interrupted_by"] == sig, f"{name}: status {s['status']}, by {s.get('interrupted_by')}")

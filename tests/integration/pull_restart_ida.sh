@@ -35,7 +35,7 @@ same() {
 import csv, json, sys
 fa, fb, ca, cb, label = sys.argv[1:6]
 a, b = json.load(open(fa)), json.load(open(fb))
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "program"}
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s", "program"}
 fail = []
 if set(a) != set(b):
     fail.append(f"summary keys differ: {set(a) ^ set(b)}")

@@ -37,7 +37,7 @@ summaries() { # summaries DIR1 DIR2 WHAT: every key but the timing keys, bit for
   if python3 - "$1/s.json" "$2/s.json" <<'PY'; then echo "ok   $3: summaries equal"; else echo "FAIL $3: summaries differ"; fail=1; fi
 import json, sys
 # the timing keys, documented in docs/robustness.md section 10: nothing else may differ
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s",
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s",
           "steps_cpu_s", "observe_cpu_s", "cpu_us_per_step", "cpu_us_per_later_step", "observe_share"}  # the last five: -pull_step_timing
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 bad = [k for k in sorted(set(a) | set(b)) if k not in timing and (k not in a or k not in b or repr(a[k]) != repr(b[k]))]

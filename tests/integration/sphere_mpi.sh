@@ -58,7 +58,7 @@ for k in sys.argv[5].split():
 ok = a["status"] == b["status"] == "separated"
 fail |= not ok
 print(f"{'ok  ' if ok else 'FAIL'} {label} status {a['status']}, {b['status']}")
-timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "program"}
+timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s", "program"}
 diff = [k for k in a if k not in timing and repr(a[k]) != repr(b.get(k))]
 print(f"     {label}: {len(diff)} of {len(a)} keys not bit-identical" + (f" ({', '.join(diff)})" if diff else ""))
 sys.exit(fail)

@@ -12,8 +12,11 @@
  * 2. The SPD surrogate F_a + P C_+ P (C_+ = max(C, 0)): its woodbury inverse
  *    is exact, symmetric (<x, P^-1 y> = <P^-1 x, y> to 1e-11) and positive.
  *    nystrom at full rank (eps -> 0: the box basis spans the zone) is exact
- *    too; at the default eps (no rank cap) it needs fewer GMRES iterations
- *    than fourier.
+ *    too with the double basis (-contact_nystrom_single false); with the
+ *    single-precision basis (the default) to the float rounding times the
+ *    zone's amplification (1e-5, two GMRES iterations at most); at the
+ *    default eps (no rank cap) it needs fewer GMRES iterations than
+ *    fourier.
  * 3. Reuse: after a small change of the state with a good quality report the
  *    factorisation is kept (no new getrf) and GMRES still converges in at
  *    most 4 iterations; a zone larger than -contact_woodbury_max is handed to
@@ -34,7 +37,9 @@
  *    is a function of the basis and its own zone list only). A uniform
  *    change of the multiplier (x3) rescales the basis instead of rebuilding
  *    it, and the preconditioner is exact for the new multiplier and agrees
- *    with a fresh operator's to 1e-10.
+ *    with a fresh operator's to 1e-10. All of it for the double basis, and
+ *    for the single one with its bounds (1e-5 exact, 1e-6 rescaled against
+ *    fresh; bit-identity of the blocks holds in both).
  * Runs on 1 and 2 ranks (the zone solve is replicated). */
 #include <snapoff/contact.h>
 #include <petscksp.h>
@@ -275,16 +280,33 @@ static PetscErrorCode TestDim(PetscInt dim)
       PetscCall(KrylovIts(m, &op, v, &its_ny));
       SNAP_CHECK(its_ny < its_fo, "%dD nystrom (eps 0.3, no rank cap): GMRES iterations %d, fourier %d", (int)dim, (int)its_ny, (int)its_fo);
       PetscCall(SnapContactDestroy(&op.ct));
-      PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
-      PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
-      PetscCall(SnapContactCreate(m, NULL, &op.ct));
-      PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
-      PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
-      PetscCall(SnapContactLinearise(op.ct, z, u));
-      PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
-      PetscCall(SnapContactPCSetUp(op.ct, op.a));
-      PetscCall(InverseDefect(m, &op, v, &rel));
-      SNAP_CHECK(rel <= 1e-8, "%dD nystrom at full rank exact: ||P^-1 A v - v||/||v|| = %.3g", (int)dim, (double)rel);
+      for (PetscInt single = 0; single < 2; single++) {
+        PetscInt its_full;
+        PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
+        PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
+        PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_single", single ? "true" : "false"));
+        PetscCall(SnapContactCreate(m, NULL, &op.ct));
+        PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
+        PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
+        PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_single"));
+        PetscCall(SnapContactLinearise(op.ct, z, u));
+        PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
+        PetscCall(SnapContactPCSetUp(op.ct, op.a));
+        PetscCall(InverseDefect(m, &op, v, &rel));
+        if (!single) SNAP_CHECK(rel <= 1e-8, "%dD nystrom (double) at full rank exact: ||P^-1 A v - v||/||v|| = %.3g", (int)dim, (double)rel);
+        else {
+          /* the single-precision basis U_f = U + E, |E| <= 2^-24 |U|: at
+           * full rank (W square, orthogonal) the approximation it inverts
+           * exactly is G + W E^T, so the defect is the float rounding
+           * (6e-8) times the zone's amplification ||(I + C G)^-1 C G||
+           * (O(10-100) for this state): bound 1e-5 (measured 1.4e-8 to
+           * 1.6e-7), and GMRES needs at most two iterations */
+          PetscCall(KrylovIts(m, &op, v, &its_full));
+          SNAP_CHECK(rel <= 1e-5 && its_full <= 2, "%dD nystrom (single) at full rank: ||P^-1 A v - v||/||v|| = %.3g, GMRES its %d", (int)dim,
+                     (double)rel, (int)its_full);
+        }
+        if (!single) PetscCall(SnapContactDestroy(&op.ct));
+      }
       PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%dD multiplier %d: nystrom (eps 0.3) %d GMRES its\n", (int)dim, (int)mult, (int)its_ny));
     }
     SNAP_CHECK(its_fo > 1, "%dD fourier: GMRES iterations %d (the zone is not uniform: more than 1 expected)", (int)dim, (int)its_fo);
@@ -425,9 +447,10 @@ static PetscErrorCode TestDim(PetscInt dim)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode FullRankNystrom(SnapModel m, SnapContact *ct)
+static PetscErrorCode FullRankNystrom(SnapModel m, PetscBool single, SnapContact *ct)
 {
   PetscFunctionBegin;
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_single", single ? "true" : "false"));
   PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_eps", "1e-12"));
   PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
   PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_max_fraction", "1"));
@@ -435,10 +458,11 @@ static PetscErrorCode FullRankNystrom(SnapModel m, SnapContact *ct)
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_eps"));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
   PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_max_fraction"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_single"));
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode TestNystromBlocks(void)
+static PetscErrorCode TestNystromBlocks(PetscBool single)
 {
   SnapScene        sc;
   SnapModel        m;
@@ -449,6 +473,9 @@ static PetscErrorCode TestNystromBlocks(void)
   PetscReal        z, rel, d, ny1, *a3;
   PetscInt         nm;
   SnapContactStats st0, st1;
+  /* full rank: exact (double) or to the float rounding of the basis times the zone's amplification (single: section 2) */
+  const PetscReal   tol  = single ? 1e-5 : 1e-8;
+  const char *const prec = single ? "single" : "double";
 
   PetscFunctionBegin;
   PetscCall(PetscOptionsClearValue(NULL, "-geometry"));
@@ -463,7 +490,7 @@ static PetscErrorCode TestNystromBlocks(void)
   op.spd    = PETSC_FALSE;
   op.unproj = PETSC_FALSE;
   op.m      = m;
-  PetscCall(FullRankNystrom(m, &op.ct));
+  PetscCall(FullRankNystrom(m, single, &op.ct));
   PetscCall(SnapModelCreateVec(m, &u));
   PetscCall(VecDuplicate(u, &v));
   PetscCall(VecDuplicate(u, &y1));
@@ -497,15 +524,15 @@ static PetscErrorCode TestNystromBlocks(void)
              "nystrom blocks: reused %d, recomputed %d (both expected > 0; before %d, %d)", (int)(st1.blocks_reused - st0.blocks_reused),
              (int)(st1.blocks_recomputed - st0.blocks_recomputed), (int)st0.blocks_reused, (int)st0.blocks_recomputed);
   PetscCall(InverseDefect(m, &op, v, &rel));
-  SNAP_CHECK(rel <= 1e-8, "nystrom blocks: exact after the partial refactorisation: %.3g", (double)rel);
-  PetscCall(FullRankNystrom(m, &ct2));
+  SNAP_CHECK(rel <= tol, "nystrom blocks (%s): exact after the partial refactorisation: %.3g", prec, (double)rel);
+  PetscCall(FullRankNystrom(m, single, &ct2));
   PetscCall(SnapContactLinearise(ct2, z, u));
   PetscCall(SnapContactPCSetUp(ct2, op.a));
   PetscCall(SnapContactPCApply(op.ct, v, y1));
   PetscCall(SnapContactPCApply(ct2, v, y2));
   PetscCall(VecAXPY(y2, -1.0, y1));
   PetscCall(VecNorm(y2, NORM_INFINITY, &d));
-  SNAP_CHECK(d == 0.0, "nystrom blocks: reused blocks against a fresh operator: max diff %.3g (must be bit-identical)", (double)d);
+  SNAP_CHECK(d == 0.0, "nystrom blocks (%s): reused blocks against a fresh operator: max diff %.3g (must be bit-identical)", prec, (double)d);
   PetscCall(SnapContactDestroy(&ct2));
   /* a uniform change of the multiplier: the basis is rescaled, not rebuilt */
   for (PetscInt k = 0; k < nm; k++) a3[k] = 3.0 * op.a[k];
@@ -519,8 +546,8 @@ static PetscErrorCode TestNystromBlocks(void)
     PetscCall(InverseDefect(m, &op, v, &rel));
     op.a = asave;
   }
-  SNAP_CHECK(rel <= 1e-8, "nystrom: exact after the rescaling: %.3g", (double)rel);
-  PetscCall(FullRankNystrom(m, &ct2));
+  SNAP_CHECK(rel <= tol, "nystrom (%s): exact after the rescaling: %.3g", prec, (double)rel);
+  PetscCall(FullRankNystrom(m, single, &ct2));
   PetscCall(SnapContactLinearise(ct2, z, u));
   PetscCall(SnapContactPCSetUp(ct2, a3));
   PetscCall(SnapContactPCApply(op.ct, v, y1));
@@ -528,7 +555,10 @@ static PetscErrorCode TestNystromBlocks(void)
   PetscCall(VecNorm(y1, NORM_INFINITY, &ny1));
   PetscCall(VecAXPY(y2, -1.0, y1));
   PetscCall(VecNorm(y2, NORM_INFINITY, &d));
-  SNAP_CHECK(d <= 1e-10 * ny1, "nystrom: rescaled against a fresh basis: max diff %.3g (1e-10 of %.3g)", (double)d, (double)ny1);
+  /* double: the rescaled basis s U and a fresh G_BB W agree to rounding; single: s fl(U) against fl(U/rho), the float rounding
+   * (6e-8) times the amplification, bound 1e-6 */
+  SNAP_CHECK(d <= (single ? 1e-6 : 1e-10) * ny1, "nystrom (%s): rescaled against a fresh basis: max diff %.3g (%g of %.3g)", prec, (double)d,
+             single ? 1e-6 : 1e-10, (double)ny1);
   PetscCall(SnapContactDestroy(&ct2));
   PetscCall(PetscRandomDestroy(&rnd));
   PetscCall(VecDestroy(&u));
@@ -548,7 +578,8 @@ int main(int argc, char **argv)
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   PetscCall(TestDim(1));
   PetscCall(TestDim(2));
-  PetscCall(TestNystromBlocks());
+  PetscCall(TestNystromBlocks(PETSC_FALSE));
+  PetscCall(TestNystromBlocks(PETSC_TRUE));
   status = SnapTestFinish("test_contact");
   PetscCall(PetscFinalize());
   return status;
