@@ -124,6 +124,9 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE dae, Vec Y, Vec Ydot, PetscReal *v
 /* Their time derivatives at (Ydot, Yddot) (the state's first and second time
  * derivatives): 1 FFT pair per internal variable. */
 PetscErrorCode SnapDAEDissipationRateDerivative(SnapDAE dae, Vec Ydot, Vec Yddot, PetscReal *dvisc, PetscReal *dreg);
+/* Both at once (the end-point quadrature): m FFT pairs instead of 3m/2. */
+PetscErrorCode SnapDAEDissipationRatesAndDerivatives(SnapDAE dae, Vec Ydot, Vec Yddot, PetscReal *visc, PetscReal *reg, PetscReal *dvisc,
+                                                     PetscReal *dreg);
 /* sigma = K(a u + sum_i b_i w_i): the viscoelastic surface stress of the
  * state Y, q != 0 modes only (mean 0) [stress]; one FFT pair. */
 PetscErrorCode SnapDAEStress(SnapDAE dae, Vec Y, Vec sigma);

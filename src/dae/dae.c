@@ -23,8 +23,9 @@ struct _p_SnapDAE {
   PetscReal       z0, vp, eta;
   Blocks          A, B, C, U;
   Vec             S, T, tmp;
-  PetscReal      *kmult; /* |q|/2, 0 at q = 0 */
-  PetscReal      *amult; /* Schur multiplier (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
+  Vec             ah, bh, kh; /* mode-space scratch of the dissipation rates (created on first use) */
+  PetscReal      *kmult;      /* |q|/2, 0 at q = 0 */
+  PetscReal      *amult;      /* Schur multiplier (|q|/2) E_eff(alpha) + alpha eta (q = 0: k0 + alpha eta) at pc_alpha */
   PetscReal       pc_alpha;
   SnapContact     ct; /* interface residual, curvature, preconditioner (include/snapoff/contact.h) */
   SnapDAECounters cnt;
@@ -140,6 +141,9 @@ PetscErrorCode SnapDAEDestroy(SnapDAE *dae)
   PetscCall(VecDestroy(&d->S));
   PetscCall(VecDestroy(&d->T));
   PetscCall(VecDestroy(&d->tmp));
+  PetscCall(VecDestroy(&d->ah));
+  PetscCall(VecDestroy(&d->bh));
+  PetscCall(VecDestroy(&d->kh));
   PetscCall(PetscFree2(d->kmult, d->amult));
   PetscCall(SnapContactDestroy(&d->ct));
   PetscCall(PetscFree(*dae));
@@ -652,6 +656,54 @@ PetscErrorCode SnapDAEDissipationRateDerivative(SnapDAE d, Vec Ydot, Vec Yddot, 
   if (d->eta > 0) PetscCall(VecDot(d->B.b[0], d->C.b[0], &uu));
   PetscCall(BlocksRestore(d, &d->C));
   PetscCall(BlocksRestore(d, &d->B));
+  *dvisc = m->dA * dv;
+  *dreg  = 2.0 * m->dA * d->eta * PetscRealPart(uu);
+  PetscFunctionReturn(0);
+}
+
+/* The rates and their time derivatives together, as the end-point
+ * quadrature needs them at the same time: with the orthonormal Fourier
+ * coefficients a = F w', b = F w'' (include/snapoff/spectral.h, mode space)
+ * <w', K w'> = a . (k a) and d/dt = 2 b . (k a): one transform of each, m
+ * FFT pairs in all, where the two calls above take m/2 + m. The same
+ * numbers up to rounding (Parseval; the sums in another order). */
+PetscErrorCode SnapDAEDissipationRatesAndDerivatives(SnapDAE d, Vec Ydot, Vec Yddot, PetscReal *visc, PetscReal *reg, PetscReal *dvisc,
+                                                     PetscReal *dreg)
+{
+  SnapModel    m  = d->m;
+  SnapRheology rh = d->rh;
+  PetscReal    v = 0, dv = 0, nrm = 0;
+  PetscScalar  uu = 0;
+
+  PetscFunctionBegin;
+  if (!d->ah) {
+    PetscCall(SnapSpectralCreateModeVec(m->sp, &d->ah));
+    PetscCall(VecDuplicate(d->ah, &d->bh));
+    PetscCall(VecDuplicate(d->ah, &d->kh));
+  }
+  PetscCall(BlocksGetRead(d, Ydot, &d->B));
+  PetscCall(BlocksGetRead(d, Yddot, &d->C));
+  for (PetscInt i = 0; i < d->nb - 1; i++) {
+    PetscReal   C, mu;
+    PetscScalar q, qd;
+    ArmEnergyCoefficients(rh, i, &C, &mu);
+    if (mu == 0) continue;
+    PetscCall(SnapSpectralToModes(m->sp, d->B.b[1 + i], d->ah));
+    PetscCall(SnapSpectralToModes(m->sp, d->C.b[1 + i], d->bh));
+    PetscCall(SnapSpectralModeScale(m->sp, d->kmult, PETSC_FALSE, d->ah, d->kh));
+    PetscCall(VecDot(d->ah, d->kh, &q));
+    PetscCall(VecDot(d->bh, d->kh, &qd));
+    v += mu * rh->tau[i] * PetscRealPart(q);
+    dv += 2.0 * mu * rh->tau[i] * PetscRealPart(qd);
+  }
+  if (d->eta > 0) {
+    PetscCall(VecNorm(d->B.b[0], NORM_2, &nrm));
+    PetscCall(VecDot(d->B.b[0], d->C.b[0], &uu));
+  }
+  PetscCall(BlocksRestore(d, &d->C));
+  PetscCall(BlocksRestore(d, &d->B));
+  *visc  = m->dA * v;
+  *reg   = m->dA * d->eta * nrm * nrm;
   *dvisc = m->dA * dv;
   *dreg  = 2.0 * m->dA * d->eta * PetscRealPart(uu);
   PetscFunctionReturn(0);

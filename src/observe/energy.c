@@ -8,9 +8,10 @@
  * closes up to the integration and quadrature error. -pull_energy false
  * switches it off.
  *
- * Cost per accepted step: hermite, 3m/2 FFT pairs at the step end (the
- * rates, m/2, and their derivatives, m, from the dense output's second
- * derivative: one more interpolation of the state); gauss3, m/2 FFT pairs
+ * Cost per accepted step: hermite, m FFT pairs at the step end (the
+ * rates and their derivatives from one forward transform each of w' and of
+ * the dense output's second derivative w'': one more interpolation of the
+ * state; 3m/2 before session 10); gauss3, m/2 FFT pairs
  * (one forward transform per internal variable, SnapSpectralQuadForm) at
  * each of the 3 Gauss nodes; m internal variables. 1 + m pairs for E_el only
  * where a CSV row prints it; the final E_el once at the end. (Before the
@@ -86,8 +87,8 @@ static PetscErrorCode Integrals(SnapObsCtx c, PetscReal a, PetscReal b, Acc *ia)
 static PetscErrorCode QAt(SnapObsCtx c, SnapObsPoint *p, QVal *q)
 {
   PetscFunctionBegin;
+  PetscCall(SnapObsDissipationDerivative(c, p)); /* first: it computes the rates too (m FFT pairs for both) */
   PetscCall(SnapObsDissipation(c, p));
-  PetscCall(SnapObsDissipationDerivative(c, p));
   q->t   = p->t;
   q->F   = p->F;
   q->dF  = p->dFdt;

@@ -377,7 +377,10 @@ PetscErrorCode SnapObsDissipationDerivative(SnapObsCtx c, SnapObsPoint *r)
              "dissipation derivative requested without a dense output");
   PetscCall(SnapObsLoad(c, r));
   PetscCall(SnapIntegratorInterpolate(c->in, r->t, 2, c->Ydd));
-  PetscCall(SnapDAEDissipationRateDerivative(c->dae, c->Yd, c->Ydd, &r->dPvisc, &r->dPreg));
+  if (!r->have_diss) { /* the rates with their derivatives: m FFT pairs, not 3m/2 */
+    PetscCall(SnapDAEDissipationRatesAndDerivatives(c->dae, c->Yd, c->Ydd, &r->Pvisc, &r->Preg, &r->dPvisc, &r->dPreg));
+    r->have_diss = PETSC_TRUE;
+  } else PetscCall(SnapDAEDissipationRateDerivative(c->dae, c->Yd, c->Ydd, &r->dPvisc, &r->dPreg));
   r->have_ddiss = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
