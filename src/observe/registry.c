@@ -247,7 +247,10 @@ static void Clear(SnapObsPoint *p, SnapPointKind kind)
 }
 
 static PetscLogEvent EV_Interp = 0, EV_Observe = 0;
-PetscErrorCode       SnapObsEval(SnapObsCtx c, PetscReal t, SnapPointKind kind, SnapObsPoint *p)
+
+/* The dense output at t into the loaded state and the base observables:
+ * light, Y only (F, gmin); else Y and Yd (dF/dt too). */
+static PetscErrorCode EvalAt(SnapObsCtx c, PetscReal t, PetscBool light, SnapPointKind kind, SnapObsPoint *p)
 {
   PetscFunctionBegin;
   if (!EV_Interp) {
@@ -255,14 +258,22 @@ PetscErrorCode       SnapObsEval(SnapObsCtx c, PetscReal t, SnapPointKind kind, 
     PetscCall(PetscLogEventRegister("SnapObsBase", PETSC_VIEWER_CLASSID, &EV_Observe));
   }
   Clear(p, kind);
-  c->n_evals++;
+  if (light) c->n_evals_light++;
+  else c->n_evals++;
   PetscCall(PetscLogEventBegin(EV_Interp, 0, 0, 0, 0));
   PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
-  PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
+  if (!light) PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
   PetscCall(PetscLogEventEnd(EV_Interp, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(EV_Observe, 0, 0, 0, 0));
-  PetscCall(Observe(c, t, PETSC_FALSE, p));
+  PetscCall(Observe(c, t, light, p));
   PetscCall(PetscLogEventEnd(EV_Observe, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapObsEval(SnapObsCtx c, PetscReal t, SnapPointKind kind, SnapObsPoint *p)
+{
+  PetscFunctionBegin;
+  PetscCall(EvalAt(c, t, PETSC_FALSE, kind, p));
   p->id = c->cur_id = ++c->next_id;
   PetscFunctionReturn(0);
 }
@@ -270,18 +281,7 @@ PetscErrorCode       SnapObsEval(SnapObsCtx c, PetscReal t, SnapPointKind kind, 
 PetscErrorCode SnapObsEvalLight(SnapObsCtx c, PetscReal t, SnapObsPoint *p)
 {
   PetscFunctionBegin;
-  if (!EV_Interp) {
-    PetscCall(PetscLogEventRegister("SnapObsInterp", PETSC_VIEWER_CLASSID, &EV_Interp));
-    PetscCall(PetscLogEventRegister("SnapObsBase", PETSC_VIEWER_CLASSID, &EV_Observe));
-  }
-  Clear(p, SNAP_POINT_OTHER);
-  c->n_evals_light++;
-  PetscCall(PetscLogEventBegin(EV_Interp, 0, 0, 0, 0));
-  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
-  PetscCall(PetscLogEventEnd(EV_Interp, 0, 0, 0, 0));
-  PetscCall(PetscLogEventBegin(EV_Observe, 0, 0, 0, 0));
-  PetscCall(Observe(c, t, PETSC_TRUE, p));
-  PetscCall(PetscLogEventEnd(EV_Observe, 0, 0, 0, 0));
+  PetscCall(EvalAt(c, t, PETSC_TRUE, SNAP_POINT_OTHER, p));
   /* the loaded Yd, c and dg/dt are not this state's: no point owns it */
   p->dFdt   = 0;
   c->cur_id = ++c->next_id;
