@@ -23,6 +23,7 @@
  * the values filled, and SnapSpectralGather refused for a distributed field. */
 #include <snapoff/spectral.h>
 #include "snaptest.h"
+#include "snaptest_vec.h"
 
 static PetscReal ModeValue(PetscInt n, PetscInt a, PetscInt b, PetscBool sine, PetscReal amp, PetscInt k)
 {
@@ -91,36 +92,6 @@ static PetscErrorCode Multipliers(SnapSpectral sp, PetscReal E, PetscReal m0, Pe
   for (PetscInt k = 0; k < nm; k++) (*mult)[k] = 0.5 * E * SnapSpectralAbsQ(sp)[k];
   if (SnapSpectralMeanMode(sp) >= 0) (*mult)[SnapSpectralMeanMode(sp)] = m0;
   for (PetscInt k = 0; k < nm; k++) (*m2)[k] = -0.7 * (*mult)[k] + 0.3;
-  PetscFunctionReturn(0);
-}
-
-/* max over this rank's entries of |y - y1[rstart + i]| (y1: the one-rank Vec, whole field) */
-static PetscErrorCode DiffToSelf(Vec y, Vec y1, PetscReal *d)
-{
-  const PetscScalar *a, *b;
-  PetscInt           lo, hi;
-
-  PetscFunctionBegin;
-  *d = 0;
-  PetscCall(VecGetOwnershipRange(y, &lo, &hi));
-  PetscCall(VecGetArrayRead(y, &a));
-  PetscCall(VecGetArrayRead(y1, &b));
-  for (PetscInt k = lo; k < hi; k++) *d = PetscMax(*d, PetscAbsReal(PetscRealPart(a[k - lo]) - PetscRealPart(b[k])));
-  PetscCall(VecRestoreArrayRead(y1, &b));
-  PetscCall(VecRestoreArrayRead(y, &a));
-  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, d, 1, MPIU_REAL, MPIU_MAX, PETSC_COMM_WORLD));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode MaxDiffScaled(Vec y, PetscReal s, Vec x, PetscReal *d)
-{
-  Vec w;
-
-  PetscFunctionBegin;
-  PetscCall(VecDuplicate(x, &w));
-  PetscCall(VecWAXPY(w, -s, x, y));
-  PetscCall(VecNorm(w, NORM_INFINITY, d));
-  PetscCall(VecDestroy(&w));
   PetscFunctionReturn(0);
 }
 
@@ -199,14 +170,14 @@ static PetscErrorCode TestGrid(PetscInt n)
       PetscCall(SnapSpectralApply(s1, m1, x1, y1));
       pairs++;
       PetscCall(VecNorm(x, NORM_INFINITY, &nx));
-      PetscCall(MaxDiffScaled(y, mq, x, &d));
+      PetscCall(SnapTestMaxDiffScaled(y, mq, x, &d));
       SNAP_CHECK(d <= 1e-12 * mq * nx, "n = %d, %s mode (%d, %d): distributed max |y - m(q) x| = %.3g > 1e-12 m max|x|", (int)n, s ? "sin" : "cos",
                  (int)a, (int)b, (double)d);
       PetscCall(VecNorm(yr, NORM_INFINITY, &ny));
-      PetscCall(MaxDiffScaled(y, 1.0, yr, &d));
+      PetscCall(SnapTestMaxDiffScaled(y, 1.0, yr, &d));
       SNAP_CHECK(d <= 1e-13 * ny, "n = %d, %s mode (%d, %d): distributed against serial r2c_2d: max diff %.3g > 1e-13 max|y|", (int)n,
                  s ? "sin" : "cos", (int)a, (int)b, (double)d);
-      PetscCall(DiffToSelf(y, y1, &d));
+      PetscCall(SnapTestDiffToSelf(y, y1, &d));
       SNAP_CHECK(d == 0.0, "n = %d, %s mode (%d, %d): distributed on this many ranks against one rank: max diff %.3g (must be bit-identical)", (int)n,
                  s ? "sin" : "cos", (int)a, (int)b, (double)d);
       SNAP_CHECK(SnapSpectralPairs(sd) == pairs, "pair counter %g after %g", (double)SnapSpectralPairs(sd), (double)pairs);
@@ -227,9 +198,9 @@ static PetscErrorCode TestGrid(PetscInt n)
     PetscCall(SnapSpectralApply2(s1, m1, x1, m21, x21, x1));
     pairs += 1.5;
     PetscCall(VecNorm(want, NORM_INFINITY, &nw));
-    PetscCall(MaxDiffScaled(x, 1.0, want, &d));
+    PetscCall(SnapTestMaxDiffScaled(x, 1.0, want, &d));
     SNAP_CHECK(d <= 1e-12 * nw, "n = %d: distributed Apply2: max |y - m1 x1 - m2 x2| = %.3g", (int)n, (double)d);
-    PetscCall(DiffToSelf(x, x1, &d));
+    PetscCall(SnapTestDiffToSelf(x, x1, &d));
     SNAP_CHECK(d == 0.0, "n = %d: distributed Apply2 against one rank: max diff %.3g (must be bit-identical)", (int)n, (double)d);
     SNAP_CHECK(SnapSpectralPairs(sd) == pairs, "pair counter after Apply2");
     PetscCall(VecDestroy(&want));

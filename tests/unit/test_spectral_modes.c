@@ -21,6 +21,7 @@
  * pair counter (ToModes + FromModes = one pair). */
 #include <snapoff/spectral.h>
 #include "snaptest.h"
+#include "snaptest_vec.h"
 
 static PetscErrorCode Create(MPI_Comm comm, PetscInt dim, const char *dist, PetscInt n, PetscReal L, SnapSpectral *sp)
 {
@@ -48,36 +49,6 @@ static PetscErrorCode Fill(Vec v, PetscInt dim, PetscInt n, PetscInt kind, Petsc
                   0.01 * (PetscReal)(((p + 13 * kind) * 7919) % 101);
   }
   PetscCall(VecRestoreArray(v, &x));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode MaxDiff(Vec a, Vec b, PetscReal *d)
-{
-  Vec w;
-
-  PetscFunctionBegin;
-  PetscCall(VecDuplicate(a, &w));
-  PetscCall(VecWAXPY(w, -1.0, b, a));
-  PetscCall(VecNorm(w, NORM_INFINITY, d));
-  PetscCall(VecDestroy(&w));
-  PetscFunctionReturn(0);
-}
-
-/* max over this rank's entries of |y - y1[rstart + i]| (y1 on one rank: the whole field) */
-static PetscErrorCode DiffToSelf(Vec y, Vec y1, PetscReal *d)
-{
-  const PetscScalar *a, *b;
-  PetscInt           lo, hi;
-
-  PetscFunctionBegin;
-  *d = 0;
-  PetscCall(VecGetOwnershipRange(y, &lo, &hi));
-  PetscCall(VecGetArrayRead(y, &a));
-  PetscCall(VecGetArrayRead(y1, &b));
-  for (PetscInt k = lo; k < hi; k++) *d = PetscMax(*d, PetscAbsReal(PetscRealPart(a[k - lo]) - PetscRealPart(b[k])));
-  PetscCall(VecRestoreArrayRead(y1, &b));
-  PetscCall(VecRestoreArrayRead(y, &a));
-  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, d, 1, MPIU_REAL, MPIU_MAX, PETSC_COMM_WORLD));
   PetscFunctionReturn(0);
 }
 
@@ -139,7 +110,7 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
   PetscCall(SnapSpectralToModes(sp, x, xh));
   PetscCall(SnapSpectralFromModes(sp, xh, z));
   SNAP_CHECK(SnapSpectralPairs(sp) == pairs + 1, "%s: ToModes + FromModes count one pair (%g)", what, (double)(SnapSpectralPairs(sp) - pairs));
-  PetscCall(MaxDiff(z, x, &d));
+  PetscCall(SnapTestMaxDiffScaled(z, 1.0, x, &d));
   SNAP_CHECK(d <= 1e-13 * nx, "%s: FromModes(ToModes(x)) - x: max %.3g > 1e-13 max|x|", what, (double)d);
   PetscCall(SnapSpectralToModes(sp, y, yh));
   PetscCall(VecDot(x, y, &dot));
@@ -149,18 +120,18 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
   PetscCall(SnapSpectralFromModes(sp, yh, z));
   PetscCall(SnapSpectralApply(sp, mult, x, w));
   PetscCall(VecNorm(w, NORM_INFINITY, &nx));
-  PetscCall(MaxDiff(z, w, &d));
+  PetscCall(SnapTestMaxDiffScaled(z, 1.0, w, &d));
   SNAP_CHECK(d <= 1e-13 * nx, "%s: FromModes(m .* ToModes(x)) against Apply(m, x): max %.3g > 1e-13 max|y|", what, (double)d);
   PetscCall(SnapSpectralModeScale(sp, mult, PETSC_TRUE, xh, yh)); /* y += m x: 2 m x */
   PetscCall(SnapSpectralFromModes(sp, yh, z));
   PetscCall(VecScale(w, 2.0));
-  PetscCall(MaxDiff(z, w, &d));
+  PetscCall(SnapTestMaxDiffScaled(z, 1.0, w, &d));
   SNAP_CHECK(d <= 2e-13 * nx, "%s: ModeScale with add: max %.3g", what, (double)d);
   PetscCall(VecCopy(xh, yh));
   PetscCall(SnapSpectralModeScale(sp, mult, PETSC_FALSE, yh, yh)); /* in place */
   PetscCall(SnapSpectralFromModes(sp, yh, z));
   PetscCall(VecScale(w, 0.5));
-  PetscCall(MaxDiff(z, w, &d));
+  PetscCall(SnapTestMaxDiffScaled(z, 1.0, w, &d));
   SNAP_CHECK(d <= 1e-13 * nx, "%s: ModeScale in place: max %.3g", what, (double)d);
   {
     PetscScalar sum;
@@ -171,10 +142,10 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
     PetscCall(VecCopy(x, w));
     PetscCall(VecShift(w, -PetscRealPart(sum) / (PetscReal)N));
     PetscCall(VecNorm(x, NORM_INFINITY, &nx));
-    PetscCall(MaxDiff(z, w, &d));
+    PetscCall(SnapTestMaxDiffScaled(z, 1.0, w, &d));
     SNAP_CHECK(d <= 1e-13 * nx, "%s: FromModes(ZeroMean(ToModes(x))) against x - <x>: max %.3g", what, (double)d);
     PetscCall(SnapSpectralFromModesNoMean(sp, xh, w)); /* the same without the copy: bit for bit */
-    PetscCall(MaxDiff(z, w, &d));
+    PetscCall(SnapTestMaxDiffScaled(z, 1.0, w, &d));
     SNAP_CHECK(d == 0.0, "%s: FromModesNoMean(x) against FromModes(ZeroMean(x)): max diff %.3g (must be bit-identical)", what, (double)d);
   }
   /* (3) the same on one rank: bit for bit */
@@ -194,7 +165,7 @@ static PetscErrorCode TestOperator(PetscInt dim, const char *dist, PetscInt n)
              (double)PetscRealPart(doth), (double)PetscRealPart(doth1));
   PetscCall(SnapSpectralFromModes(sp, xh, z));
   PetscCall(SnapSpectralFromModes(s1, xh1, z1));
-  PetscCall(DiffToSelf(z, z1, &d));
+  PetscCall(SnapTestDiffToSelf(z, z1, &d));
   SNAP_CHECK(d == 0.0, "%s: FromModes against one rank: max diff %.3g (must be bit-identical)", what, (double)d);
 
   PetscCall(PetscFree(mult));
