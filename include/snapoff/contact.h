@@ -89,7 +89,12 @@ PetscErrorCode SnapContactDestroy(SnapContact *ct);
  * surrogate (unit tests, benchmarks). */
 PetscErrorCode SnapContactSetPCType(SnapContact ct, const char type[]);
 PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[]);
-const char    *SnapContactPCType(SnapContact ct);
+/* -contact_spd_pc_type auto (the default): the SPD surrogate starts as
+ * fourier (the force-free state keeps the lattice-trapped minimum of the
+ * Fourier-diagonal era); the static continuation switches it to nystrom
+ * (which is fourier again where the zone is wide, R0 = 1). */
+PetscBool   SnapContactSPDAuto(SnapContact ct);
+const char *SnapContactPCType(SnapContact ct);
 
 /* f_int = -P V'(g(u; z)) into f (or added to f when add is true); V'(g) and
  * V''(g) stay in the model's work vectors m->s, m->c. */

@@ -2,6 +2,7 @@
  * preconditioner registry (equations in include/snapoff/contact.h). */
 #include "contact_impl.h"
 #include <snapoff/registry.h>
+#include <string.h>
 
 static PetscFunctionList SnapContactPCList       = NULL;
 static PetscBool         SnapContactPCRegistered = PETSC_FALSE;
@@ -75,13 +76,15 @@ PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[])
 
 const char *SnapContactPCType(SnapContact ct) { return ct->pc[0].type; }
 
+PetscBool SnapContactSPDAuto(SnapContact ct) { return strcmp(ct->par.spdtype, "auto") ? PETSC_FALSE : PETSC_TRUE; }
+
 PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[], SnapContactParams *p)
 {
   char types[128];
 
   PetscFunctionBegin;
   PetscCall(PetscStrncpy(p->type, deftype ? deftype : "nystrom", sizeof(p->type)));
-  PetscCall(PetscStrncpy(p->spdtype, "fourier", sizeof(p->spdtype)));
+  PetscCall(PetscStrncpy(p->spdtype, "auto", sizeof(p->spdtype)));
   p->coarse_p    = 8;
   p->wb_max      = 4000;
   p->wb_refactor = 3;
@@ -101,9 +104,11 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
                                types, p->type, p->type, sizeof(p->type), NULL));
   PetscCall(PetscOptionsString("-contact_spd_pc_type",
                                "Preconditioner of the symmetric surrogate K + P max(V'', 0) P that the static solver's trust-region steps use "
-                               "(snaps across folds): fourier keeps the branch of lattice-trapped minima of the Fourier-diagonal era (woodbury "
-                               "lands on neighbouring minima: static F_p(0) moves by 1.2e-4 at R0 = 1, the pull's force-free state with it; nystrom "
-                               "at R0 = 8 made the trust-region search of the force-free state fail)",
+                               "(snaps across folds), or auto (default): fourier for the force-free state, which keeps the branch of "
+                               "lattice-trapped minima of the Fourier-diagonal era (at R0 = 64 nystrom lands on a neighbouring minimum, z0 "
+                               "0.2 % apart; woodbury moves static F_p(0) by 1.2e-4 at R0 = 1), and nystrom for the -mode static continuation "
+                               "(R0 = 8: 4.8x fewer CG iterations, 2.1x fewer FFT pairs, F_p(0) on a neighbouring tooth 6e-6 higher; at R0 = 1 "
+                               "the zone is too wide and nystrom is fourier)",
                                types, p->spdtype, p->spdtype, sizeof(p->spdtype), NULL));
   PetscCall(PetscOptionsInt("-contact_coarse_p", "deflation: half-width of the coarse hat functions [grid spacings]", NULL, p->coarse_p, &p->coarse_p,
                             NULL));
@@ -153,7 +158,7 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
     void (*f)(void) = NULL;
     PetscCall(SnapContactPCRegisterAll());
     PetscCall(SnapRegistryFind(SnapContactPCList, "-contact_pc_type", p->type, &f));
-    PetscCall(SnapRegistryFind(SnapContactPCList, "-contact_spd_pc_type", p->spdtype, &f));
+    if (strcmp(p->spdtype, "auto")) PetscCall(SnapRegistryFind(SnapContactPCList, "-contact_spd_pc_type", p->spdtype, &f));
   }
   PetscFunctionReturn(0);
 }
@@ -177,7 +182,7 @@ PetscErrorCode SnapContactCreate(SnapModel m, const char deftype[], SnapContact 
   PetscCall(PetscMalloc5(ct->nm, &ct->a, ct->nm, &ct->ainv, ct->nm, &ct->finv, ct->nm, &ct->kinv, ct->nm, &ct->mbuf));
   for (PetscInt k = 0; k < ct->nm; k++) ct->a[k] = ct->ainv[k] = ct->finv[k] = ct->kinv[k] = ct->mbuf[k] = 0;
   PetscCall(SnapContactSetPCType(ct, p.type));
-  PetscCall(SnapContactSetSPDPCType(ct, p.spdtype));
+  PetscCall(SnapContactSetSPDPCType(ct, strcmp(p.spdtype, "auto") ? p.spdtype : "fourier")); /* auto: see SnapContactSPDAuto */
   *out = ct;
   PetscFunctionReturn(0);
 }
@@ -194,6 +199,7 @@ PetscErrorCode SnapContactDestroy(SnapContact *ct)
   PetscCall(VecDestroy(&(*ct)->cpc));
   PetscCall(VecDestroy(&(*ct)->tmp));
   PetscCall(VecDestroy(&(*ct)->rhs));
+  PetscCall(VecDestroy(&(*ct)->mh));
   PetscCall(PetscFree5((*ct)->a, (*ct)->ainv, (*ct)->finv, (*ct)->kinv, (*ct)->mbuf));
   PetscCall(PetscFree(*ct));
   PetscFunctionReturn(0);
@@ -412,6 +418,34 @@ PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscIn
   PetscCall(VecRestoreArray(e, &ea));
   PetscCall(SnapSpectralApply(m->sp, kinv, e, work));
   PetscCall(VecAXPY(y, -1.0, work));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactZoneApplyModes(SnapContact ct, Vec rh, Vec yh, const PetscReal *afinv, const PetscReal *kinv, PetscBool projected_spd,
+                                         PetscInt nz, const PetscInt *idx, const PetscReal *cz, PetscReal *t,
+                                         PetscErrorCode (*solve)(SnapContact, PetscReal *), Vec e, Vec work)
+{
+  SnapModel    m = ct->m;
+  PetscScalar *ea;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralModeScale(m->sp, afinv, PETSC_FALSE, rh, yh));
+  if (nz == 0) PetscFunctionReturn(0);
+  if (!ct->mh) PetscCall(SnapSpectralCreateModeVec(m->sp, &ct->mh));
+  PetscCall(SnapSpectralModeScale(m->sp, projected_spd ? kinv : afinv, PETSC_FALSE, rh, ct->mh));
+  PetscCall(SnapSpectralFromModes(m->sp, ct->mh, work));
+  PetscCall(SnapSpectralGatherIndices(m->sp, work, nz, idx, t)); /* the field the zone sees */
+  for (PetscInt j = 0; j < nz; j++) t[j] *= cz[j];
+  PetscCall(solve(ct, t));
+  PetscCall(VecSet(e, 0.0));
+  PetscCall(VecGetArray(e, &ea));
+  for (PetscInt j = 0; j < nz; j++) {
+    const PetscInt i = idx[j] - m->rstart;
+    if (i >= 0 && i < m->nlocal) ea[i] = -t[j];
+  }
+  PetscCall(VecRestoreArray(e, &ea));
+  PetscCall(SnapSpectralToModes(m->sp, e, ct->mh));
+  PetscCall(SnapSpectralModeScale(m->sp, kinv, PETSC_TRUE, ct->mh, yh)); /* yh -= kinv .* F(E_Z w) */
   PetscFunctionReturn(0);
 }
 

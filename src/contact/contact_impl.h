@@ -44,6 +44,7 @@ struct _p_SnapContact {
   PetscReal        *kinv;    /* 1/a(q) for q != 0, 0 at q = 0: K~^-1 */
   PetscReal        *mbuf;    /* scratch multiplier */
   Vec               rhs;     /* scratch field (apply2 without a fused type) */
+  Vec               mh;      /* scratch mode Vec (SnapContactZoneApplyModes; created on first use) */
   PetscBool         spd;     /* last set-up was the SPD surrogate */
   PetscReal         cbar;    /* max(<V''>, 0) at the last linearisation set up (fourier's stand-in for V'') */
   SnapContactParams par;     /* the -contact_* options */
@@ -92,3 +93,14 @@ PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, P
  * q = 0); e and work are scratch fields. One FFT pair. */
 PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscInt *idx, const PetscReal *w, const PetscReal *kinv, Vec e, Vec work,
                                       Vec y);
+/* The zone types' inverse (woodbury, nystrom) on mode-space coefficients
+ * (the trust-region minimiser's CG, SnapContactPCApplyModes): yh = afinv .* rh;
+ * t = C_Z (the field F^-1[mz .* rh] on the zone), mz = kinv for the projected
+ * SPD surrogate (the zone sees K~^-1 r, woodbury.c), afinv otherwise;
+ * solve(ct, t) replaces t by the zone solution w; yh -= kinv .* F(E_Z w).
+ * One FFT pair (FromModes, ToModes) where the field form costs three (the
+ * coefficients to the field, 2 pairs, back). Scratch: the mode Vec ct->mh,
+ * the fields e and work, t (nz). */
+PetscErrorCode SnapContactZoneApplyModes(SnapContact ct, Vec rh, Vec yh, const PetscReal *afinv, const PetscReal *kinv, PetscBool projected_spd,
+                                         PetscInt nz, const PetscInt *idx, const PetscReal *cz, PetscReal *t,
+                                         PetscErrorCode (*solve)(SnapContact, PetscReal *), Vec e, Vec work);

@@ -607,31 +607,57 @@ static void ZoneProductC(PetscInt nz, PetscInt r, const float *U, const PetscRea
   for (PetscInt j = 0; j < nz; j++) t[j] -= c[j] * w[j];
 }
 
-/* y -= K~^-1 E_Z w,  w = t - C U T^-1 U^T t,  t = C (y_Z - shift) */
-static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, Vec y)
+/* The zone solve in place: t -> w = t - C U T^-1 U^T t */
+static PetscErrorCode ZoneSolve(SnapContact ct, PetscReal *t)
 {
-  SnapModel         m   = ct->m;
+  Nystrom          *ny  = (Nystrom *)ct->data;
   const PetscInt    nz  = ny->nz;
   const PetscScalar one = 1.0, zero = 0.0;
   PetscBLASInt      bz, br, inc = 1, info;
 
   PetscFunctionBegin;
-  PetscCall(SnapSpectralGatherIndices(m->sp, y, nz, ny->zidx, ny->t)); /* y on the zone */
-  for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->t[j] - shift);
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(ny->r, &br));
-  if (ny->single) ZoneProductT(nz, ny->r, ny->Uzf, ny->t, ny->v); /* v = U^T t (U as built) */
-  else PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uzd, &bz, ny->t, &inc, &zero, ny->v, &inc));
+  if (ny->single) ZoneProductT(nz, ny->r, ny->Uzf, t, ny->v); /* v = U^T t (U as built) */
+  else PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uzd, &bz, t, &inc, &zero, ny->v, &inc));
   for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s; /* the basis in use is s U */
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
   for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;
-  if (ny->single) ZoneProductC(nz, ny->r, ny->Uzf, ny->cz, ny->v, ny->zw, ny->t); /* t -= C U v */
+  if (ny->single) ZoneProductC(nz, ny->r, ny->Uzf, ny->cz, ny->v, ny->zw, t); /* t -= C U v */
   else {
     PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &one, ny->Uzd, &bz, ny->v, &inc, &zero, ny->zw, &inc));
-    for (PetscInt j = 0; j < nz; j++) ny->t[j] -= ny->cz[j] * ny->zw[j];
+    for (PetscInt j = 0; j < nz; j++) t[j] -= ny->cz[j] * ny->zw[j];
   }
+  PetscFunctionReturn(0);
+}
+
+/* y -= K~^-1 E_Z w,  w = t - C U T^-1 U^T t,  t = C (y_Z - shift) */
+static PetscErrorCode ZoneCorrect(SnapContact ct, Nystrom *ny, PetscReal shift, Vec y)
+{
+  const PetscInt nz = ny->nz;
+
+  PetscFunctionBegin;
+  PetscCall(SnapSpectralGatherIndices(ct->m->sp, y, nz, ny->zidx, ny->t)); /* y on the zone */
+  for (PetscInt j = 0; j < nz; j++) ny->t[j] = ny->cz[j] * (ny->t[j] - shift);
+  PetscCall(ZoneSolve(ct, ny->t));
   PetscCall(SnapContactZoneCorrect(ct, nz, ny->zidx, ny->t, ny->kfinv, ny->e, ny->yv, y));
+  PetscFunctionReturn(0);
+}
+
+/* On mode-space coefficients (the static minimiser): one FFT pair, not three */
+static PetscErrorCode ApplyModes_Nystrom(SnapContact ct, Vec rh, Vec yh)
+{
+  Nystrom *ny = (Nystrom *)ct->data;
+
+  PetscFunctionBegin;
+  ny->applies++;
+  if (ny->fallback) {
+    PetscCall(SnapSpectralModeScale(ct->m->sp, ct->finv, PETSC_FALSE, rh, yh));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(SnapContactZoneApplyModes(ct, rh, yh, ny->afinv, ny->kfinv, ny->spd_f && !ct->unprojected ? PETSC_TRUE : PETSC_FALSE, ny->nz, ny->zidx,
+                                      ny->cz, ny->t, ZoneSolve, ny->e, ny->yv));
   PetscFunctionReturn(0);
 }
 
@@ -820,11 +846,12 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
   PetscCall(PetscMalloc3(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));
-  ct->data           = ny;
-  ct->ops.setup      = SetUp_Nystrom;
-  ct->ops.apply      = Apply_Nystrom;
-  ct->ops.apply2     = Apply2_Nystrom;
-  ct->ops.destroy    = Destroy_Nystrom;
-  ct->ops.checkpoint = Checkpoint_Nystrom;
+  ct->data            = ny;
+  ct->ops.setup       = SetUp_Nystrom;
+  ct->ops.apply       = Apply_Nystrom;
+  ct->ops.apply2      = Apply2_Nystrom;
+  ct->ops.apply_modes = ApplyModes_Nystrom;
+  ct->ops.destroy     = Destroy_Nystrom;
+  ct->ops.checkpoint  = Checkpoint_Nystrom;
   PetscFunctionReturn(0);
 }

@@ -219,6 +219,19 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
+/* The zone solve in place: t -> w, (I + C_Z G) w = t */
+static PetscErrorCode ZoneSolve(SnapContact ct, PetscReal *t)
+{
+  Slot        *sl = &((Woodbury *)ct->data)->slot;
+  PetscBLASInt n, one = 1, info;
+
+  PetscFunctionBegin;
+  PetscCall(PetscBLASIntCast(sl->nz, &n));
+  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, t, &n, &info));
+  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
+  PetscFunctionReturn(0);
+}
+
 /* y -= K~^-1 E_Z w, (I + C_Z G) w = C_Z (y_Z - shift): the zone correction
  * of the first stage y = F_{a_f}^-1 rhs (shift = 0 for the exact operator,
  * <rhs>/a(0) for the SPD surrogate). One FFT pair. */
@@ -226,15 +239,30 @@ static PetscErrorCode ZoneCorrect(SnapContact ct, Woodbury *wb, Slot *sl, PetscR
 {
   SnapModel      m  = ct->m;
   const PetscInt nz = sl->nz;
-  PetscBLASInt   n, one = 1, info;
 
   PetscFunctionBegin;
   PetscCall(SnapSpectralGatherIndices(m->sp, y, nz, sl->idx, sl->w)); /* y on the zone */
   for (PetscInt j = 0; j < nz; j++) sl->w[j] = sl->cz[j] * (sl->w[j] - shift);
-  PetscCall(PetscBLASIntCast(nz, &n));
-  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, sl->w, &n, &info));
-  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
+  PetscCall(ZoneSolve(ct, sl->w));
   PetscCall(SnapContactZoneCorrect(ct, nz, sl->idx, sl->w, sl->kfinv, wb->e, wb->yv, y));
+  PetscFunctionReturn(0);
+}
+
+/* On mode-space coefficients (the static minimiser): one FFT pair, not three */
+static PetscErrorCode ApplyModes_Woodbury(SnapContact ct, Vec rh, Vec yh)
+{
+  Woodbury *wb = (Woodbury *)ct->data;
+  Slot     *sl = &wb->slot;
+
+  PetscFunctionBegin;
+  PetscCheck(sl->factored || sl->fallback, PETSC_COMM_SELF, PETSC_ERR_ORDER, "contact preconditioner (woodbury): applied before set-up");
+  sl->applies++;
+  if (sl->fallback) {
+    PetscCall(SnapSpectralModeScale(ct->m->sp, ct->finv, PETSC_FALSE, rh, yh));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(SnapContactZoneApplyModes(ct, rh, yh, sl->afinv, sl->kfinv, sl->spd && !ct->unprojected ? PETSC_TRUE : PETSC_FALSE, sl->nz, sl->idx,
+                                      sl->cz, sl->w, ZoneSolve, wb->e, wb->yv));
   PetscFunctionReturn(0);
 }
 
@@ -376,11 +404,12 @@ PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct)
   PetscCall(PetscMalloc3(ct->nm, &wb->slot.af, ct->nm, &wb->slot.afinv, ct->nm, &wb->slot.kfinv));
   PetscCall(SnapModelCreateVec(ct->m, &wb->e));
   PetscCall(SnapModelCreateVec(ct->m, &wb->yv));
-  ct->data           = wb;
-  ct->ops.setup      = SetUp_Woodbury;
-  ct->ops.apply      = Apply_Woodbury;
-  ct->ops.apply2     = Apply2_Woodbury;
-  ct->ops.destroy    = Destroy_Woodbury;
-  ct->ops.checkpoint = Checkpoint_Woodbury;
+  ct->data            = wb;
+  ct->ops.setup       = SetUp_Woodbury;
+  ct->ops.apply       = Apply_Woodbury;
+  ct->ops.apply2      = Apply2_Woodbury;
+  ct->ops.apply_modes = ApplyModes_Woodbury;
+  ct->ops.destroy     = Destroy_Woodbury;
+  ct->ops.checkpoint  = Checkpoint_Woodbury;
   PetscFunctionReturn(0);
 }

@@ -40,6 +40,9 @@
  *    with a fresh operator's to 1e-10. All of it for the double basis, and
  *    for the single one with its bounds (1e-5 exact, 1e-6 rescaled against
  *    fresh; bit-identity of the blocks holds in both).
+ * 7. woodbury and nystrom (exact operator and SPD surrogate, projected and
+ *    not) on mode-space coefficients: ApplyModes(F v) = F Apply(v) to
+ *    1e-12 relative (F is orthogonal: equal up to rounding).
  * Runs on 1 and 2 ranks (the zone solve is replicated). */
 #include <snapoff/contact.h>
 #include <petscksp.h>
@@ -187,6 +190,35 @@ static PetscErrorCode InverseDefect(SnapModel m, Op *op, Vec v, PetscReal *rel)
   *rel = nd / nv;
   PetscCall(VecDestroy(&Av));
   PetscCall(VecDestroy(&PAv));
+  PetscFunctionReturn(0);
+}
+
+/* The preconditioner on mode-space coefficients (SnapContactPCApplyModes,
+ * the static minimiser's CG) against the field form: F is orthogonal, so
+ * ApplyModes(F v) = F Apply(v) exactly in exact arithmetic. rel: the max
+ * difference over the max of F Apply(v). */
+static PetscErrorCode ModesAgree(SnapModel m, SnapContact ct, Vec v, PetscReal *rel)
+{
+  Vec       y, vh, yh1, yh2;
+  PetscReal d, n1;
+
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(v, &y));
+  PetscCall(SnapSpectralCreateModeVec(m->sp, &vh));
+  PetscCall(VecDuplicate(vh, &yh1));
+  PetscCall(VecDuplicate(vh, &yh2));
+  PetscCall(SnapContactPCApply(ct, v, y));
+  PetscCall(SnapSpectralToModes(m->sp, y, yh1));
+  PetscCall(SnapSpectralToModes(m->sp, v, vh));
+  PetscCall(SnapContactPCApplyModes(ct, vh, yh2));
+  PetscCall(VecNorm(yh1, NORM_INFINITY, &n1));
+  PetscCall(VecAXPY(yh2, -1.0, yh1));
+  PetscCall(VecNorm(yh2, NORM_INFINITY, &d));
+  *rel = d / n1;
+  PetscCall(VecDestroy(&y));
+  PetscCall(VecDestroy(&vh));
+  PetscCall(VecDestroy(&yh1));
+  PetscCall(VecDestroy(&yh2));
   PetscFunctionReturn(0);
 }
 
@@ -432,6 +464,26 @@ static PetscErrorCode TestDim(PetscInt dim)
                KSPConvergedReasons[why], (int)its);
     PetscCall(
         PetscPrintf(PETSC_COMM_WORLD, "%dD nystrom SPD surrogate (%s): CG iterations %d\n", (int)dim, up ? "unprojected" : "projected", (int)its));
+    /* 7. the zone types on mode-space coefficients: the field form's values
+     * up to rounding (one FFT pair instead of three) */
+    PetscCall(ModesAgree(m, op.ct, v, &rel));
+    SNAP_CHECK(rel <= 1e-12, "%dD nystrom SPD (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
+               (double)rel);
+    PetscCall(SnapContactSetSPDPCType(op.ct, "woodbury"));
+    PetscCall(SnapContactPCSetUpSPD(op.ct, op.a));
+    PetscCall(ModesAgree(m, op.ct, v, &rel));
+    SNAP_CHECK(rel <= 1e-12, "%dD woodbury SPD (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
+               (double)rel);
+    PetscCall(SnapContactPCSetUp(op.ct, op.a)); /* the exact operator's (pc_type woodbury) */
+    PetscCall(ModesAgree(m, op.ct, v, &rel));
+    SNAP_CHECK(rel <= 1e-12, "%dD woodbury (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
+               (double)rel);
+    PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
+    PetscCall(SnapContactPCSetUp(op.ct, op.a));
+    PetscCall(ModesAgree(m, op.ct, v, &rel));
+    SNAP_CHECK(rel <= 1e-12, "%dD nystrom (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
+               (double)rel);
+    PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
     op.spd = PETSC_FALSE;
   }
   PetscCall(SnapContactSetUnprojected(op.ct, PETSC_FALSE));
