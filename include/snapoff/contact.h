@@ -77,7 +77,8 @@ typedef struct {
   char      type[32], spdtype[32]; /* -contact_pc_type, -contact_spd_pc_type */
   PetscInt  coarse_p, wb_max, ny_rmax;
   PetscReal wb_refactor, wb_aratio, ny_eps, ny_maxfrac;
-  PetscBool ny_single; /* -contact_nystrom_single */
+  PetscReal spd_refactor; /* -contact_spd_refactor */
+  PetscBool ny_single;    /* -contact_nystrom_single */
 } SnapContactParams;
 /* deftype: the caller's default -contact_pc_type (NULL: nystrom, the
  * DAE's); the option, when given, overrides it for every caller. */

@@ -85,14 +85,15 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
   PetscFunctionBegin;
   PetscCall(PetscStrncpy(p->type, deftype ? deftype : "nystrom", sizeof(p->type)));
   PetscCall(PetscStrncpy(p->spdtype, "auto", sizeof(p->spdtype)));
-  p->coarse_p    = 8;
-  p->wb_max      = 4000;
-  p->wb_refactor = 3;
-  p->wb_aratio   = 2.0;
-  p->ny_eps      = 0.3;
-  p->ny_rmax     = 200;
-  p->ny_maxfrac  = 0.2;
-  p->ny_single   = PETSC_TRUE;
+  p->coarse_p     = 8;
+  p->wb_max       = 4000;
+  p->wb_refactor  = 3;
+  p->spd_refactor = 15;
+  p->wb_aratio    = 2.0;
+  p->ny_eps       = 0.3;
+  p->ny_rmax      = 200;
+  p->ny_maxfrac   = 0.2;
+  p->ny_single    = PETSC_TRUE;
   PetscCall(SnapContactPCTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
   PetscCall(PetscOptionsString("-contact_pc_type",
@@ -121,6 +122,12 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
                              "solves since the last set-up needed at most this many Krylov iterations each on average; 0: refactorise at every "
                              "set-up [count]",
                              NULL, p->wb_refactor, &p->wb_refactor, NULL));
+  PetscCall(PetscOptionsReal("-contact_spd_refactor",
+                             "woodbury, nystrom as the SPD surrogate (the static solver's trust-region CG): the same rule with this many "
+                             "Krylov iterations; its solves take ~9 CG iterations with a fresh factorisation, so the exact operator's 3 "
+                             "would refactorise at every set-up (R0 = 8 -mode static: 2786 factorisations, 98 s, against 189 and 32 s at 15) "
+                             "[count]",
+                             NULL, p->spd_refactor, &p->spd_refactor, NULL));
   PetscCall(PetscOptionsReal("-contact_woodbury_aratio",
                              "woodbury, nystrom: rebuild when the multiplier a(q) of the Newton matrix (the DAE's alpha) moved by more than this "
                              "factor since the factorisation [dimensionless, > 1]",
@@ -154,6 +161,8 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
   PetscCheck(p->wb_max >= 0, comm, PETSC_ERR_USER, "option -contact_woodbury_max: value %" PetscInt_FMT " is not allowed; must be >= 0", p->wb_max);
   PetscCheck(p->wb_refactor >= 0 && p->wb_refactor < 1e300, comm, PETSC_ERR_USER,
              "option -contact_woodbury_refactor: value %g is not allowed; must be >= 0", (double)p->wb_refactor);
+  PetscCheck(p->spd_refactor >= 0 && p->spd_refactor < 1e300, comm, PETSC_ERR_USER,
+             "option -contact_spd_refactor: value %g is not allowed; must be >= 0", (double)p->spd_refactor);
   {
     void (*f)(void) = NULL;
     PetscCall(SnapContactPCRegisterAll());
@@ -464,9 +473,10 @@ PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, P
 PetscErrorCode SnapContactFactorsStale(SnapContact ct, const PetscReal *af, PetscInt64 applies, PetscBool *stale)
 {
   const PetscReal kps = ct->quality >= 0 ? ct->quality : (PetscReal)(applies - 1); /* Krylov iterations per linear solve */
+  const PetscReal lim = ct->spd ? ct->par.spd_refactor : ct->par.wb_refactor;
 
   PetscFunctionBegin;
-  if (ct->par.wb_refactor == 0 || kps > ct->par.wb_refactor) *stale = PETSC_TRUE;
+  if (lim == 0 || kps > lim) *stale = PETSC_TRUE;
   else PetscCall(SnapContactMultiplierMoved(ct, af, stale));
   PetscFunctionReturn(0);
 }
