@@ -466,23 +466,20 @@ static PetscErrorCode TestDim(PetscInt dim)
         PetscPrintf(PETSC_COMM_WORLD, "%dD nystrom SPD surrogate (%s): CG iterations %d\n", (int)dim, up ? "unprojected" : "projected", (int)its));
     /* 7. the zone types on mode-space coefficients: the field form's values
      * up to rounding (one FFT pair instead of three) */
-    PetscCall(ModesAgree(m, op.ct, v, &rel));
-    SNAP_CHECK(rel <= 1e-12, "%dD nystrom SPD (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
-               (double)rel);
-    PetscCall(SnapContactSetSPDPCType(op.ct, "woodbury"));
-    PetscCall(SnapContactPCSetUpSPD(op.ct, op.a));
-    PetscCall(ModesAgree(m, op.ct, v, &rel));
-    SNAP_CHECK(rel <= 1e-12, "%dD woodbury SPD (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
-               (double)rel);
-    PetscCall(SnapContactPCSetUp(op.ct, op.a)); /* the exact operator's (pc_type woodbury) */
-    PetscCall(ModesAgree(m, op.ct, v, &rel));
-    SNAP_CHECK(rel <= 1e-12, "%dD woodbury (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
-               (double)rel);
-    PetscCall(SnapContactSetPCType(op.ct, "nystrom"));
-    PetscCall(SnapContactPCSetUp(op.ct, op.a));
-    PetscCall(ModesAgree(m, op.ct, v, &rel));
-    SNAP_CHECK(rel <= 1e-12, "%dD nystrom (%s) on modes: max rel. diff %.3g from the field form", (int)dim, up ? "unprojected" : "projected",
-               (double)rel);
+    {
+      /* nystrom SPD (set up above), woodbury SPD, woodbury and nystrom (the exact operator's) */
+      const char *const type[4] = {"nystrom", "woodbury", "woodbury", "nystrom"};
+      for (PetscInt k = 0; k < 4; k++) {
+        const PetscBool spd = k < 2 ? PETSC_TRUE : PETSC_FALSE;
+        if (k == 1) PetscCall(SnapContactSetSPDPCType(op.ct, type[k]));
+        if (k == 3) PetscCall(SnapContactSetPCType(op.ct, type[k]));
+        if (k == 1) PetscCall(SnapContactPCSetUpSPD(op.ct, op.a));
+        if (k >= 2) PetscCall(SnapContactPCSetUp(op.ct, op.a));
+        PetscCall(ModesAgree(m, op.ct, v, &rel));
+        SNAP_CHECK(rel <= 1e-12, "%dD %s%s (%s) on modes: max rel. diff %.3g from the field form", (int)dim, type[k], spd ? " SPD" : "",
+                   up ? "unprojected" : "projected", (double)rel);
+      }
+    }
     PetscCall(SnapContactSetPCType(op.ct, "woodbury"));
     op.spd = PETSC_FALSE;
   }

@@ -14,6 +14,7 @@
 #include <snapoff/spectral.h>
 #include <snapoff/model.h>
 #include "snaptest.h"
+#include "snaptest_vec.h"
 
 /* Fills the local part of v with f(2 pi n j/N), j global. */
 static PetscErrorCode FillMode(Vec v, PetscInt N, PetscInt n, PetscBool sine, PetscReal amp)
@@ -29,19 +30,6 @@ static PetscErrorCode FillMode(Vec v, PetscInt N, PetscInt n, PetscBool sine, Pe
     a[j - lo]         = amp * (sine ? PetscSinReal(t) : PetscCosReal(t));
   }
   PetscCall(VecRestoreArray(v, &a));
-  PetscFunctionReturn(0);
-}
-
-/* max_j |y_j - s x_j| */
-static PetscErrorCode MaxDiffScaled(Vec y, PetscReal s, Vec x, PetscReal *d)
-{
-  Vec w;
-
-  PetscFunctionBegin;
-  PetscCall(VecDuplicate(x, &w));
-  PetscCall(VecWAXPY(w, -s, x, y));
-  PetscCall(VecNorm(w, NORM_INFINITY, d));
-  PetscCall(VecDestroy(&w));
   PetscFunctionReturn(0);
 }
 
@@ -85,7 +73,7 @@ static PetscErrorCode TestSpectral(void)
       PetscCall(SnapSpectralApply(sp, mult, x, y));
       pairs++;
       PetscCall(VecNorm(x, NORM_INFINITY, &nx));
-      PetscCall(MaxDiffScaled(y, mult[n], x, &d));
+      PetscCall(SnapTestMaxDiffScaled(y, mult[n], x, &d));
       SNAP_CHECK(d <= 1e-12 * mult[n] * nx, "%s(2 pi %d x/L): max |y - m(n) x| = %.3g > 1e-12 m(n) max|x| = %.3g", s ? "sin" : "cos", (int)n,
                  (double)d, (double)(1e-12 * mult[n] * nx));
       SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs", (double)SnapSpectralPairs(sp), (double)pairs);
@@ -116,7 +104,7 @@ static PetscErrorCode TestSpectral(void)
     PetscCall(SnapSpectralApply(sp, mult, acc, acc)); /* in place */
     pairs++;
     PetscCall(VecNorm(want, NORM_INFINITY, &nw));
-    PetscCall(MaxDiffScaled(acc, 1.0, want, &d));
+    PetscCall(SnapTestMaxDiffScaled(acc, 1.0, want, &d));
     SNAP_CHECK(d <= 1e-12 * nw, "sum of modes: max |y - sum m(n) x_n| = %.3g > 1e-12 max|want| = %.3g", (double)d, (double)(1e-12 * nw));
     SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs", (double)SnapSpectralPairs(sp), (double)pairs);
     PetscCall(VecDestroy(&mode));
@@ -142,7 +130,7 @@ static PetscErrorCode TestSpectral(void)
       PetscCall(SnapSpectralApply2(sp, mult, x, m2, x2, place == 0 ? y : (place == 1 ? x : x2)));
       pairs += 1.5;
       PetscCall(VecNorm(want, NORM_INFINITY, &nw));
-      PetscCall(MaxDiffScaled(place == 0 ? y : (place == 1 ? x : x2), 1.0, want, &d));
+      PetscCall(SnapTestMaxDiffScaled(place == 0 ? y : (place == 1 ? x : x2), 1.0, want, &d));
       SNAP_CHECK(d <= 1e-12 * nw, "SnapSpectralApply2 (output %s): max |y - m1 x1 - m2 x2| = %.3g > 1e-12 max|want|",
                  place == 0 ? "separate" : (place == 1 ? "= x1" : "= x2"), (double)d);
       SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g pairs (Apply2 counts 1.5)", (double)SnapSpectralPairs(sp), (double)pairs);
@@ -236,7 +224,7 @@ static PetscErrorCode TestModelElasticStress(void)
     PetscCall(FillMode(u, N, n, PETSC_FALSE, 0.01));
     PetscCall(SnapModelElasticStress(m, E, u, sigma));
     PetscCall(VecNorm(u, NORM_INFINITY, &nu));
-    PetscCall(MaxDiffScaled(sigma, want, u, &d));
+    PetscCall(SnapTestMaxDiffScaled(sigma, want, u, &d));
     SNAP_CHECK(d <= 1e-12 * want * nu, "SnapModelElasticStress on cos mode %d: max |sigma - m u| = %.3g", (int)n, (double)d);
   }
   PetscCall(VecDestroy(&u));

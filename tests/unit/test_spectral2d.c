@@ -20,6 +20,7 @@
 #include <snapoff/spectral.h>
 #include <snapoff/model.h>
 #include "snaptest.h"
+#include "snaptest_vec.h"
 
 /* Fills the local part of v with amp f(2 pi (a ix + b iy)/n), point k = iy n + ix. */
 static PetscErrorCode FillMode2(Vec v, PetscInt n, PetscInt a, PetscInt b, PetscBool sine, PetscReal amp)
@@ -37,18 +38,6 @@ static PetscErrorCode FillMode2(Vec v, PetscInt n, PetscInt a, PetscInt b, Petsc
     va[k - lo]         = amp * (sine ? PetscSinReal(t) : PetscCosReal(t));
   }
   PetscCall(VecRestoreArray(v, &va));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode MaxDiffScaled(Vec y, PetscReal s, Vec x, PetscReal *d)
-{
-  Vec w;
-
-  PetscFunctionBegin;
-  PetscCall(VecDuplicate(x, &w));
-  PetscCall(VecWAXPY(w, -s, x, y));
-  PetscCall(VecNorm(w, NORM_INFINITY, d));
-  PetscCall(VecDestroy(&w));
   PetscFunctionReturn(0);
 }
 
@@ -107,7 +96,7 @@ static PetscErrorCode TestSpectral2D(const char *dist)
       PetscCall(SnapSpectralApply(sp, mult, x, y));
       pairs++;
       PetscCall(VecNorm(x, NORM_INFINITY, &nx));
-      PetscCall(MaxDiffScaled(y, mq, x, &d));
+      PetscCall(SnapTestMaxDiffScaled(y, mq, x, &d));
       SNAP_CHECK(d <= 1e-12 * mq * nx, "%s mode (%d, %d): max |y - |q| E/2 x| = %.3g > 1e-12 m max|x|", s ? "sin" : "cos", (int)a, (int)b, (double)d);
       SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter %g after %g", (double)SnapSpectralPairs(sp), (double)pairs);
     }
@@ -123,7 +112,7 @@ static PetscErrorCode TestSpectral2D(const char *dist)
     PetscCall(SnapSpectralApply2(sp, mult, x, m2, x2, x));
     pairs += 1.5;
     PetscCall(VecNorm(want, NORM_INFINITY, &nw));
-    PetscCall(MaxDiffScaled(x, 1.0, want, &d));
+    PetscCall(SnapTestMaxDiffScaled(x, 1.0, want, &d));
     SNAP_CHECK(d <= 1e-12 * nw, "Apply2 2-D: max |y - m1 x1 - m2 x2| = %.3g", (double)d);
     SNAP_CHECK(SnapSpectralPairs(sp) == pairs, "pair counter after Apply2");
   }
@@ -215,7 +204,7 @@ static PetscErrorCode TestSphereModel(void)
     PetscCall(FillMode2(u, n, a, b, PETSC_FALSE, 0.01));
     PetscCall(SnapModelElasticStress(m, E, u, sigma));
     PetscCall(VecNorm(u, NORM_INFINITY, &nu));
-    PetscCall(MaxDiffScaled(sigma, want, u, &d));
+    PetscCall(SnapTestMaxDiffScaled(sigma, want, u, &d));
     SNAP_CHECK(d <= 1e-12 * want * nu, "sphere model: SnapModelElasticStress on cos mode (%d, %d): max |sigma - |q| E/2 u| = %.3g", (int)a, (int)b,
                (double)d);
   }
