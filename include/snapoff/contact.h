@@ -96,6 +96,7 @@ PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[]);
  * (which is fourier again where the zone is wide, R0 = 1). */
 PetscBool   SnapContactSPDAuto(SnapContact ct);
 const char *SnapContactPCType(SnapContact ct);
+const char *SnapContactSPDPCType(SnapContact ct);
 
 /* f_int = -P V'(g(u; z)) into f (or added to f when add is true); V'(g) and
  * V''(g) stay in the model's work vectors m->s, m->c. */

@@ -121,10 +121,8 @@ PetscErrorCode SnapDAEStoredEnergy(SnapDAE dae, Vec Y, PetscReal *E_el);
 /* Dissipation rates [stress*length^2/time] at (Y, Ydot): the rheology's
  * dashpots (visc) and the regularisation dashpot eta (reg). */
 PetscErrorCode SnapDAEDissipationRate(SnapDAE dae, Vec Y, Vec Ydot, PetscReal *visc, PetscReal *reg);
-/* Their time derivatives at (Ydot, Yddot) (the state's first and second time
- * derivatives): 1 FFT pair per internal variable. */
-PetscErrorCode SnapDAEDissipationRateDerivative(SnapDAE dae, Vec Ydot, Vec Yddot, PetscReal *dvisc, PetscReal *dreg);
-/* Both at once (the end-point quadrature): m FFT pairs instead of 3m/2. */
+/* The rates with their time derivatives at (Ydot, Yddot) (the state's
+ * first and second time derivatives): 1 FFT pair per internal variable. */
 PetscErrorCode SnapDAEDissipationRatesAndDerivatives(SnapDAE dae, Vec Ydot, Vec Yddot, PetscReal *visc, PetscReal *reg, PetscReal *dvisc,
                                                      PetscReal *dreg);
 /* sigma = K(a u + sum_i b_i w_i): the viscoelastic surface stress of the

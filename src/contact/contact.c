@@ -75,6 +75,7 @@ PetscErrorCode SnapContactSetSPDPCType(SnapContact ct, const char type[])
 }
 
 const char *SnapContactPCType(SnapContact ct) { return ct->pc[0].type; }
+const char *SnapContactSPDPCType(SnapContact ct) { return ct->pc[1].type; }
 
 PetscBool SnapContactSPDAuto(SnapContact ct) { return strcmp(ct->par.spdtype, "auto") ? PETSC_FALSE : PETSC_TRUE; }
 

@@ -626,47 +626,15 @@ PetscErrorCode SnapDAEDissipationRate(SnapDAE d, Vec Y, Vec Ydot, PetscReal *vis
   PetscFunctionReturn(0);
 }
 
-/* Time derivatives of the dissipation rates, from the state's first and
- * second time derivatives: d/dt (mu tau <w', K w'>) = 2 mu tau <w', K w''>
- * by polarisation, (q(w' + w'') - q(w' - w''))/2 (two half pairs per
- * internal variable), and d/dt (eta |u'|^2) = 2 eta <u', u''>. For the
- * end-point (corrected trapezoid) quadrature of the dissipation
- * (src/observe/energy.c). S and T are scratch here (no residual is being
- * evaluated while the observers run). */
-PetscErrorCode SnapDAEDissipationRateDerivative(SnapDAE d, Vec Ydot, Vec Yddot, PetscReal *dvisc, PetscReal *dreg)
-{
-  SnapModel    m  = d->m;
-  SnapRheology rh = d->rh;
-  PetscReal    dv = 0, qp, qm;
-  PetscScalar  uu = 0;
-
-  PetscFunctionBegin;
-  PetscCall(BlocksGetRead(d, Ydot, &d->B));
-  PetscCall(BlocksGetRead(d, Yddot, &d->C));
-  for (PetscInt i = 0; i < d->nb - 1; i++) {
-    PetscReal C, mu;
-    ArmEnergyCoefficients(rh, i, &C, &mu);
-    if (mu == 0) continue;
-    PetscCall(VecWAXPY(d->S, 1.0, d->C.b[1 + i], d->B.b[1 + i]));
-    PetscCall(VecWAXPY(d->T, -1.0, d->C.b[1 + i], d->B.b[1 + i]));
-    PetscCall(SnapSpectralQuadForm(m->sp, d->kmult, d->S, &qp));
-    PetscCall(SnapSpectralQuadForm(m->sp, d->kmult, d->T, &qm));
-    dv += 0.5 * mu * rh->tau[i] * (qp - qm);
-  }
-  if (d->eta > 0) PetscCall(VecDot(d->B.b[0], d->C.b[0], &uu));
-  PetscCall(BlocksRestore(d, &d->C));
-  PetscCall(BlocksRestore(d, &d->B));
-  *dvisc = m->dA * dv;
-  *dreg  = 2.0 * m->dA * d->eta * PetscRealPart(uu);
-  PetscFunctionReturn(0);
-}
-
-/* The rates and their time derivatives together, as the end-point
- * quadrature needs them at the same time: with the orthonormal Fourier
+/* The rates and their time derivatives, from the state's first and second
+ * time derivatives, for the end-point (corrected trapezoid) quadrature of
+ * the dissipation (src/observe/energy.c): with the orthonormal Fourier
  * coefficients a = F w', b = F w'' (include/snapoff/spectral.h, mode space)
- * <w', K w'> = a . (k a) and d/dt = 2 b . (k a): one transform of each, m
- * FFT pairs in all, where the two calls above take m/2 + m. The same
- * numbers up to rounding (Parseval; the sums in another order). */
+ * <w', K w'> = a . (k a) and d/dt (mu tau <w', K w'>) = 2 mu tau b . (k a);
+ * d/dt (eta |u'|^2) = 2 eta <u', u''>. One forward transform of each, m FFT
+ * pairs in all (session 9: the rate by SnapSpectralQuadForm, m/2, and the
+ * derivative by polarisation, m more). The rates are SnapDAEDissipationRate's
+ * up to rounding (Parseval; the sums in another order). */
 PetscErrorCode SnapDAEDissipationRatesAndDerivatives(SnapDAE d, Vec Ydot, Vec Yddot, PetscReal *visc, PetscReal *reg, PetscReal *dvisc,
                                                      PetscReal *dreg)
 {

@@ -173,8 +173,8 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, PetscBool light, SnapOb
 {
   SnapModel          m = c->m;
   Vec                u;
-  const PetscScalar *ua, *uda, *ha;
-  PetscScalar       *ga, *sa, *ca, *gda, s, cd;
+  const PetscScalar *ua, *uda = NULL, *ha;
+  PetscScalar       *ga, *sa, *ca = NULL, *gda = NULL, s, cd;
   const PetscReal    z = SnapDAEHeight(c->dae, t), vp = c->vp;
   PetscReal          gmin = PETSC_MAX_REAL, gmin_all;
   PetscInt           n;
@@ -187,35 +187,27 @@ static PetscErrorCode Observe(SnapObsCtx c, PetscReal t, PetscBool light, SnapOb
   PetscCall(VecGetArrayRead(m->h, &ha));
   PetscCall(VecGetArrayWrite(m->g, &ga));
   PetscCall(VecGetArrayWrite(m->s, &sa));
-  if (light) { /* g, V'(g) and gmin only (no Yd, no V'') */
-    PetscReal gm = gmin;
+  if (!light) { /* light: g, V'(g) and gmin only (no Yd, no V'', no dg/dt) */
+    PetscCall(VecGetArrayWrite(m->c, &ca));
+    PetscCall(VecGetArrayWrite(c->gd, &gda));
+    /* Yd's u block: the DAE's view is in use for Y, so the block is found by offset (local layout [u | w_1 .. w_m]) */
+    PetscCall(VecGetArrayRead(c->Yd, &uda));
+  }
+  {
+    PetscReal gm = gmin; /* in a register: gmin is address-taken by the reduction below */
     for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
       const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
       for (PetscInt i = i0; i < i0 + nc; i++) {
         ga[i] = (ha[i] - ua[i]) + z;
         gm    = PetscMin(gm, ga[i]);
       }
-      SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, NULL);
+      if (!light)
+        for (PetscInt i = i0; i < i0 + nc; i++) gda[i] = vp - uda[i];
+      SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, light ? NULL : ca + i0);
     }
     gmin = gm;
-  } else {
-    PetscCall(VecGetArrayWrite(m->c, &ca));
-    PetscCall(VecGetArrayWrite(c->gd, &gda));
-    /* Yd's u block: the DAE's view is in use for Y, so the block is found by offset (local layout [u | w_1 .. w_m]) */
-    PetscCall(VecGetArrayRead(c->Yd, &uda));
-    {
-      PetscReal gm = gmin; /* in a register: gmin is address-taken by the reduction below */
-      for (PetscInt i0 = 0; i0 < n; i0 += OBS_CHUNK) {
-        const PetscInt nc = PetscMin(OBS_CHUNK, n - i0);
-        for (PetscInt i = i0; i < i0 + nc; i++) {
-          ga[i]  = (ha[i] - ua[i]) + z;
-          gda[i] = vp - uda[i];
-          gm     = PetscMin(gm, ga[i]);
-        }
-        SnapCZMEval(m->czm, nc, ga + i0, NULL, sa + i0, ca + i0);
-      }
-      gmin = gm;
-    }
+  }
+  if (!light) {
     PetscCall(VecRestoreArrayRead(c->Yd, &uda));
     PetscCall(VecRestoreArrayWrite(c->gd, &gda));
     PetscCall(VecRestoreArrayWrite(m->c, &ca));
@@ -377,10 +369,15 @@ PetscErrorCode SnapObsDissipationDerivative(SnapObsCtx c, SnapObsPoint *r)
              "dissipation derivative requested without a dense output");
   PetscCall(SnapObsLoad(c, r));
   PetscCall(SnapIntegratorInterpolate(c->in, r->t, 2, c->Ydd));
-  if (!r->have_diss) { /* the rates with their derivatives: m FFT pairs, not 3m/2 */
-    PetscCall(SnapDAEDissipationRatesAndDerivatives(c->dae, c->Yd, c->Ydd, &r->Pvisc, &r->Preg, &r->dPvisc, &r->dPreg));
-    r->have_diss = PETSC_TRUE;
-  } else PetscCall(SnapDAEDissipationRateDerivative(c->dae, c->Yd, c->Ydd, &r->dPvisc, &r->dPreg));
+  {
+    PetscReal Pv, Pr; /* the rates come with the derivatives at no extra cost; a point's earlier values are kept */
+    PetscCall(SnapDAEDissipationRatesAndDerivatives(c->dae, c->Yd, c->Ydd, &Pv, &Pr, &r->dPvisc, &r->dPreg));
+    if (!r->have_diss) {
+      r->Pvisc     = Pv;
+      r->Preg      = Pr;
+      r->have_diss = PETSC_TRUE;
+    }
+  }
   r->have_ddiss = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

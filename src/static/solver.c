@@ -3,6 +3,7 @@
 #include <petsctao.h>
 #include <snapoff/static.h>
 #include <snapoff/contact.h>
+#include <string.h>
 
 struct _p_SnapStatic {
   SnapModel        m;
@@ -1148,8 +1149,9 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscFunctionBegin;
   PetscCall(PetscMemzero(res, sizeof(*res)));
   /* -contact_spd_pc_type auto: the continuation's trust-region steps with
-   * the nystrom zone inverse (the force-free state before it with fourier) */
-  if (SnapContactSPDAuto(st->ct)) PetscCall(SnapContactSetSPDPCType(st->ct, "nystrom"));
+   * the nystrom zone inverse (the force-free state before it with fourier);
+   * once, so that a second continuation keeps the factorisation */
+  if (SnapContactSPDAuto(st->ct) && strcmp(SnapContactSPDPCType(st->ct), "nystrom")) PetscCall(SnapContactSetSPDPCType(st->ct, "nystrom"));
   PetscCall(SnapGeometryDScale(m->geo, st->E, m->scene.dgamma, &dscale));
   dz   = st->p.dz > 0 ? st->p.dz : dscale / 40.0;
   ztol = st->p.ztol > 0 ? st->p.ztol : 1e-6 * dscale;

@@ -218,8 +218,11 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
   /* 4. the dissipation rates' time derivative (the end-point quadrature of
    * E_diss, -pull_quadrature hermite): the rates are quadratic in Ydot, so
    * the central difference of P along Ydot + s Yddot is exact up to
-   * rounding: dP/ds(0) = SnapDAEDissipationRateDerivative(Ydot, Yddot).
-   * Yddot has many modes (Bumpy), Ydot one (ModeYd). */
+   * rounding: dP/ds(0) = the derivative of
+   * SnapDAEDissipationRatesAndDerivatives(Ydot, Yddot), whose rates are
+   * SnapDAEDissipationRate's by a second method (the quadratic form on the
+   * field's half spectrum against the orthonormal mode coefficients,
+   * Parseval: 1e-12). Yddot has many modes (Bumpy), Ydot one (ModeYd). */
   {
     Vec       Ydd, Yds;
     PetscReal Pv[2], Pr[2], dPv, dPr, h = 1e-3, fdv, fdr, sc_v, sc_r;
@@ -231,7 +234,13 @@ static PetscErrorCode TestRheology(const char *rheo, PetscReal eta)
       PetscCall(VecWAXPY(Yds, k == 0 ? h : -h, Ydd, Yd));
       PetscCall(SnapDAEDissipationRate(dae, Y, Yds, &Pv[k], &Pr[k]));
     }
-    PetscCall(SnapDAEDissipationRateDerivative(dae, Yd, Ydd, &dPv, &dPr));
+    {
+      PetscReal Pv0, Pr0, Pv1, Pr1;
+      PetscCall(SnapDAEDissipationRatesAndDerivatives(dae, Yd, Ydd, &Pv1, &Pr1, &dPv, &dPr));
+      PetscCall(SnapDAEDissipationRate(dae, Y, Yd, &Pv0, &Pr0));
+      SNAP_CHECK_CLOSE(Pv1, Pv0, 1e-12, 0.0, "%s eta=%g: D_visc of the mode coefficients against the field's quadratic form", rheo, (double)eta);
+      SNAP_CHECK_CLOSE(Pr1, Pr0, 1e-12, 0.0, "%s eta=%g: D_reg of both", rheo, (double)eta);
+    }
     fdv  = (Pv[0] - Pv[1]) / (2 * h);
     fdr  = (Pr[0] - Pr[1]) / (2 * h);
     sc_v = PetscAbsReal(Pv[0]) + PetscAbsReal(Pv[1]);
