@@ -41,6 +41,11 @@ typedef struct {
   PetscErrorCode (*step)(SnapIntegrator, SnapStepInfo *info);
   /* out = d^k Y/dt^k at t in the last accepted step (k = 0, 1) */
   PetscErrorCode (*interpolate)(SnapIntegrator, PetscReal t, PetscInt k, Vec out);
+  /* the u block of out (each rank's first local block, layout [u | w_1 .. w_m])
+   * = u(t), the rest of out left as it was; NULL: interpolate(t, 0) fills all.
+   * For evaluations that need u only (the observers' light evaluations):
+   * half the history vectors' length streamed */
+  PetscErrorCode (*interpolate_u)(SnapIntegrator, PetscReal t, Vec out);
   PetscErrorCode (*getstats)(SnapIntegrator, SnapIntegratorStats *);
   /* saves or restores (SnapCheckpointLoading) the state reached after the
    * last accepted step, after a set-up with the initial state; NULL: the
@@ -86,6 +91,7 @@ PetscErrorCode SnapIntegratorCreate(const char type[], SnapIntegrator *intg);
 PetscErrorCode SnapIntegratorSetUp(SnapIntegrator intg, SnapDAE dae, PetscReal t0, Vec Y0, Vec Ydot0, PetscReal tstop);
 PetscErrorCode SnapIntegratorStep(SnapIntegrator intg, SnapStepInfo *info);
 PetscErrorCode SnapIntegratorInterpolate(SnapIntegrator intg, PetscReal t, PetscInt k, Vec out);
+PetscErrorCode SnapIntegratorInterpolateU(SnapIntegrator intg, PetscReal t, Vec out); /* u block only where the type can (else all) */
 PetscErrorCode SnapIntegratorGetStats(SnapIntegrator intg, SnapIntegratorStats *stats);
 PetscErrorCode SnapIntegratorDestroy(SnapIntegrator *intg);
 /* Checkpoint of the integrator after an accepted step (its counters too):

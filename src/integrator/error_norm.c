@@ -27,8 +27,25 @@ static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
   PetscCallAbort(comm, VecGetArrayRead(xv, &a));
   PetscCallAbort(comm, VecGetArrayRead(wv, &b));
   if (iv) PetscCallAbort(comm, VecGetArrayRead(iv, &c));
-  for (PetscInt i = 0; i < n; i++)
-    if (!c || PetscRealPart(c[i]) > 0) s = PetscMax(s, PetscAbsScalar(a[i] * b[i]));
+  /* four running maxima: one maximum is a chain of dependent compares (latency
+   * bound, ~4 cycles per point: 5 % of a step at N = 262144); four chains
+   * make the loop memory bound. The maximum is the same in any order, NaN
+   * included (PetscMax(s, NaN) keeps s in every chain, as in one). */
+  {
+    PetscReal m[4] = {0, 0, 0, 0};
+    PetscInt  i    = 0;
+    if (!c) {
+      for (; i + 4 <= n; i += 4)
+        for (int k = 0; k < 4; k++) m[k] = PetscMax(m[k], PetscAbsScalar(a[i + k] * b[i + k]));
+    } else {
+      for (; i + 4 <= n; i += 4)
+        for (int k = 0; k < 4; k++)
+          if (PetscRealPart(c[i + k]) > 0) m[k] = PetscMax(m[k], PetscAbsScalar(a[i + k] * b[i + k]));
+    }
+    for (; i < n; i++)
+      if (!c || PetscRealPart(c[i]) > 0) m[0] = PetscMax(m[0], PetscAbsScalar(a[i] * b[i]));
+    s = PetscMax(PetscMax(m[0], m[1]), PetscMax(m[2], m[3]));
+  }
   if (iv) PetscCallAbort(comm, VecRestoreArrayRead(iv, &c));
   PetscCallAbort(comm, VecRestoreArrayRead(wv, &b));
   PetscCallAbort(comm, VecRestoreArrayRead(xv, &a));

@@ -22,6 +22,7 @@
 #include <snapoff/checkpoint.h>
 #include <snapoff/reduce.h>
 #include "nvec_lean.h"
+#include "gmres_lean.h"
 #include "error_norm.h"
 #include <stdio.h>
 #include <string.h>
@@ -54,6 +55,9 @@ typedef struct {
   SUNLinearSolver LS;
   Vec             Yv, Ypv, idv, dkyv;
   N_Vector        y, yp, id, dky;
+  Vec             dkyuv; /* u-block-sized wrapper without an array (lean ops only): Interpolate_U_IDA */
+  N_Vector        dkyu;
+  PetscInt        nlu; /* local length of the u block */
   SnapDAE         dae;
   PetscReal       tlast; /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
   PetscBool       have_last;
@@ -179,6 +183,19 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
     PetscCall(SnapNVecLean(d->id));
     PetscCall(SnapNVecLean(d->dky));
   }
+  if (d->lean_vec) {
+    /* dense output of the u block alone: the lean linear combination takes
+     * its length from the output vector and reads that prefix of each history
+     * vector, which is each rank's u block (local layout [u | w_1 .. w_m]) */
+    Vec u;
+    PetscCall(SnapDAEGetU(dae, Y0, &u));
+    PetscCall(VecGetLocalSize(u, &d->nlu));
+    PetscCall(SnapDAERestoreU(dae, Y0, &u));
+    PetscCall(VecCreateMPIWithArray(comm, 1, d->nlu, PETSC_DECIDE, NULL, &d->dkyuv));
+    d->dkyu = N_VMake_Petsc(d->dkyuv, d->ctx);
+    PetscCheck(d->dkyu, comm, PETSC_ERR_LIB, "SUNDIALS call N_VMake_Petsc failed");
+    PetscCall(SnapNVecLean(d->dkyu));
+  }
   if (!strcmp(d->norm, "max")) { /* after the lean ops, which would replace the norms again */
     PetscCall(SnapNVecMaxNorm(d->y));
     PetscCall(SnapNVecMaxNorm(d->yp));
@@ -207,8 +224,9 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   SnapIDACall(IDASetMaxConvFails(d->mem, (int)d->max_conv_fails));
   SnapIDACall(IDASetStopTime(d->mem, tstop));
   if (!strcmp(d->linsol, "spfgmr")) d->LS = SUNLinSol_SPFGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
-  else d->LS = SUNLinSol_SPGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
-  PetscCheck(d->LS, comm, PETSC_ERR_LIB, "SUNDIALS call SUNLinSol_%s failed", d->linsol);
+  else if (!strcmp(d->linsol, "spgmr")) d->LS = SUNLinSol_SPGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
+  else d->LS = SnapGMRESLean(d->y, (int)d->maxl, d->ctx); /* gmres: SPGMR's arithmetic without its copies */
+  PetscCheck(d->LS, comm, PETSC_ERR_LIB, "creating the Krylov solver -ida_linsol %s failed (out of memory?)", d->linsol);
   SnapIDACall(IDASetLinearSolver(d->mem, d->LS, NULL));
   SnapIDACall(IDASetJacTimes(d->mem, NULL, JacTimes));
   SnapIDACall(IDASetPreconditioner(d->mem, PSetup, PSolve));
@@ -284,6 +302,35 @@ static PetscErrorCode Interpolate_IDA(SnapIntegrator in, PetscReal t, PetscInt k
     SnapIDACall(IDAGetDky(d->mem, t, (int)k, d->dky));
     PetscCall(VecCopy(d->dkyv, out));
   }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Interpolate_U_IDA(SnapIntegrator in, PetscReal t, Vec out)
+{
+  IDAData     *d = (IDAData *)in->data;
+  PetscScalar *a;
+  int          flag;
+
+  PetscFunctionBegin;
+  if (!d->dkyu) {
+    PetscCall(Interpolate_IDA(in, t, 0, out));
+    PetscFunctionReturn(0);
+  }
+  d->errmsg[0] = 0;
+  PetscCall(VecGetArray(out, &a));
+  if (d->have_last && t == d->tlast) { /* the step end: IDASolve's y, as in Interpolate_IDA */
+    const PetscScalar *y;
+    PetscCall(VecGetArrayRead(d->Yv, &y));
+    PetscCall(PetscArraycpy(a, y, d->nlu));
+    PetscCall(VecRestoreArrayRead(d->Yv, &y));
+    PetscCall(VecRestoreArray(out, &a));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecPlaceArray(d->dkyuv, a));
+  flag = IDAGetDky(d->mem, t, 0, d->dkyu);
+  PetscCall(VecResetArray(d->dkyuv));
+  PetscCall(VecRestoreArray(out, &a));
+  SnapIDACall(flag); /* IDAGetDky */
   PetscFunctionReturn(0);
 }
 
@@ -613,6 +660,8 @@ static PetscErrorCode Destroy_IDA(SnapIntegrator in)
   if (d->yp) N_VDestroy(d->yp);
   if (d->id) N_VDestroy(d->id);
   if (d->dky) N_VDestroy(d->dky);
+  if (d->dkyu) N_VDestroy(d->dkyu);
+  PetscCall(VecDestroy(&d->dkyuv));
   PetscCall(VecDestroy(&d->Yv));
   PetscCall(VecDestroy(&d->Ypv));
   PetscCall(VecDestroy(&d->idv));
@@ -645,7 +694,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->max_conv_fails     = 20;
   d->suppress_alg       = PETSC_FALSE;
   d->lean_vec           = PETSC_TRUE;
-  PetscCall(PetscStrncpy(d->linsol, "spgmr", sizeof(d->linsol)));
+  PetscCall(PetscStrncpy(d->linsol, "gmres", sizeof(d->linsol)));
   PetscCall(PetscStrncpy(d->norm, "rms", sizeof(d->norm)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
   PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
@@ -665,8 +714,10 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                             d->max_err_test_fails, &d->max_err_test_fails, NULL));
   PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails",
                             d->max_conv_fails, &d->max_conv_fails, NULL));
-  PetscCall(PetscOptionsString("-ida_linsol", "Krylov solver of the Newton systems: spgmr or spfgmr", "SUNLinSol_SPGMR", d->linsol, d->linsol,
-                               sizeof(d->linsol), &flg));
+  PetscCall(PetscOptionsString("-ida_linsol",
+                               "Krylov solver of the Newton systems: gmres (snapoff's: SPGMR's algorithm and arithmetic, left preconditioning, "
+                               "modified Gram-Schmidt, without SPGMR's vector copies; src/integrator/gmres_lean.c), spgmr or spfgmr (SUNDIALS')",
+                               "SUNLinSol_SPGMR", d->linsol, d->linsol, sizeof(d->linsol), &flg));
   PetscCall(PetscOptionsString("-ida_error_norm",
                                "Norm of the local error and Newton convergence tests [dimensionless, weighted by 1/(rtol |y| + atol)]: rms (IDA's, "
                                "over all unknowns) or max (every grid point within the tolerance; chosen by -pull_accuracy)",
@@ -696,8 +747,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              d->max_err_test_fails);
   PetscCheck(d->max_conv_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_conv_fails: value %" PetscInt_FMT " is not allowed; must be >= 1",
              d->max_conv_fails);
-  PetscCheck(!strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
-             "option -ida_linsol: value '%s' is not allowed; must be spgmr or spfgmr", d->linsol);
+  PetscCheck(!strcmp(d->linsol, "gmres") || !strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
+             "option -ida_linsol: value '%s' is not allowed; must be gmres, spgmr or spfgmr", d->linsol);
   PetscCheck(!strcmp(d->norm, "rms") || !strcmp(d->norm, "max"), comm, PETSC_ERR_USER,
              "option -ida_error_norm: value '%s' is not allowed; must be rms or max", d->norm);
   (void)flg;
@@ -710,6 +761,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   in->ops.setup          = SetUp_IDA;
   in->ops.step           = Step_IDA;
   in->ops.interpolate    = Interpolate_IDA;
+  in->ops.interpolate_u  = Interpolate_U_IDA;
   in->ops.getstats       = GetStats_IDA;
   in->ops.checkpoint     = Checkpoint_IDA;
   in->ops.accuracy       = Accuracy_IDA;

@@ -82,6 +82,14 @@ PetscErrorCode SnapIntegratorInterpolate(SnapIntegrator in, PetscReal t, PetscIn
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapIntegratorInterpolateU(SnapIntegrator in, PetscReal t, Vec out)
+{
+  PetscFunctionBegin;
+  if (in->ops.interpolate_u) PetscCall(in->ops.interpolate_u(in, t, out));
+  else PetscCall(in->ops.interpolate(in, t, 0, out));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapIntegratorGetStats(SnapIntegrator in, SnapIntegratorStats *s)
 {
   PetscFunctionBegin;

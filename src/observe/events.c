@@ -71,17 +71,76 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
   PetscFunctionReturn(0);
 }
 
-/* Golden-section search for the maximum of F(t) on [a, b] (dense output):
- * light evaluations (F only, bit-identical) inside, the full one at the end. */
-static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, SnapObsPoint *best)
+/* Search for the maximum of F(t) on [a, b] (dense output; Fa, Fb: F at the
+ * ends): light evaluations (F only, bit-identical) inside, the full one at
+ * the point found. Golden section until the bracket is 1e-2 of the step:
+ * that phase chooses among the maxima of a step that is not unimodal (kinks
+ * where a point crosses g_c, dips at lattice hops), as the golden section to
+ * the end did. Then, where the best point lies inside its bracket (a local
+ * maximum at that scale), successive parabolic interpolation through the
+ * bracketing triple, to 1e-5 of the step: on the smooth cap of a maximum it
+ * converges in 2-4 evaluations where the golden section needed 14 more
+ * (24 evaluations per search before session 11; R0 = 64, v_p = 0.01 made
+ * 6477 light evaluations in 4436 steps, ~10 % of the run). */
+static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, PetscReal Fa, PetscReal Fb, SnapObsPoint *best)
 {
-  const PetscReal gr = 0.6180339887498949;
-  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), tol = 1e-5 * (b - a);
+  const PetscReal gr = 0.6180339887498949, tol = 1e-5 * (b - a), tolg = 1e-2 * (b - a);
+  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), xm;
   SnapObsPoint    r1, r2;
 
   PetscFunctionBegin;
   PetscCall(SnapObsEvalLight(c, x1, &r1));
   PetscCall(SnapObsEvalLight(c, x2, &r2));
+  while (b - a > tolg) {
+    if (r1.F >= r2.F) {
+      b  = x2;
+      Fb = r2.F;
+      x2 = x1;
+      r2 = r1;
+      x1 = b - gr * (b - a);
+      PetscCall(SnapObsEvalLight(c, x1, &r1));
+    } else {
+      a  = x1;
+      Fa = r1.F;
+      x1 = x2;
+      r1 = r2;
+      x2 = a + gr * (b - a);
+      PetscCall(SnapObsEvalLight(c, x2, &r2));
+    }
+  }
+  {
+    /* the bracketing triple around the better interior point */
+    PetscReal xl, xr, Fl, Fm, Fr;
+    if (r1.F >= r2.F) {
+      xl = a, Fl = Fa, xm = x1, Fm = r1.F, xr = x2, Fr = r2.F;
+    } else {
+      xl = x1, Fl = r1.F, xm = x2, Fm = r2.F, xr = b, Fr = Fb;
+    }
+    if (Fm >= Fl && Fm >= Fr) {
+      for (PetscInt it = 0; it < 20 && xr - xl > tol; it++) {
+        const PetscReal p = (xm - xl) * (Fm - Fr), q = (xm - xr) * (Fm - Fl), den = 2 * (p - q);
+        PetscReal       u = den != 0 ? xm - ((xm - xl) * p - (xm - xr) * q) / den : xm;
+        SnapObsPoint    ru;
+        PetscBool       done;
+        /* safeguards: inside the bracket, at least tol/2 from its ends and from xm */
+        if (!(u > xl + 0.5 * tol && u < xr - 0.5 * tol)) u = (xm - xl > xr - xm) ? 0.5 * (xl + xm) : 0.5 * (xm + xr);
+        done = PetscAbsReal(u - xm) < 0.5 * tol ? PETSC_TRUE : PETSC_FALSE; /* the vertex is xm to the tolerance */
+        if (done) u = (xm - xl > xr - xm) ? xm - 0.5 * tol : xm + 0.5 * tol;
+        PetscCall(SnapObsEvalLight(c, u, &ru));
+        if (u > xm) {
+          if (ru.F >= Fm) xl = xm, Fl = Fm, xm = u, Fm = ru.F;
+          else xr = u, Fr = ru.F;
+        } else {
+          if (ru.F >= Fm) xr = xm, Fr = Fm, xm = u, Fm = ru.F;
+          else xl = u, Fl = ru.F;
+        }
+        if (done) break;
+      }
+      PetscCall(SnapObsEval(c, xm, SNAP_POINT_OTHER, best));
+      PetscFunctionReturn(0);
+    }
+  }
+  /* the best point at an end of its bracket: the golden section to the end */
   while (b - a > tol) {
     if (r1.F >= r2.F) {
       b  = x2;
@@ -156,7 +215,7 @@ static PetscErrorCode Step_FMax(SnapObserver o, SnapObsCtx ctx)
     const PetscReal margin = 0.05 * (PetscAbsReal(e->F - ctx->start.F) + h * (PetscAbsReal(ctx->start.dFdt) + PetscAbsReal(e->dFdt)));
     if (CubicMax(h, ctx->start.F, ctx->start.dFdt, e->F, e->dFdt) >= d->max.F - margin) {
       SnapObsPoint best;
-      PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, &best));
+      PetscCall(GoldenMax(ctx, ctx->t_prev, ctx->si.t, ctx->start.F, e->F, &best));
       PetscCall(MaxCandidate(ctx, d, &best, PETSC_FALSE));
     }
   }

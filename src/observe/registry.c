@@ -253,8 +253,11 @@ static PetscErrorCode EvalAt(SnapObsCtx c, PetscReal t, PetscBool light, SnapPoi
   if (light) c->n_evals_light++;
   else c->n_evals++;
   PetscCall(PetscLogEventBegin(EV_Interp, 0, 0, 0, 0));
-  PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
-  if (!light) PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
+  if (light) PetscCall(SnapIntegratorInterpolateU(c->in, t, c->Y)); /* u only: Observe reads nothing else of Y here */
+  else {
+    PetscCall(SnapIntegratorInterpolate(c->in, t, 0, c->Y));
+    PetscCall(SnapIntegratorInterpolate(c->in, t, 1, c->Yd));
+  }
   PetscCall(PetscLogEventEnd(EV_Interp, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(EV_Observe, 0, 0, 0, 0));
   PetscCall(Observe(c, t, light, p));
@@ -274,7 +277,7 @@ PetscErrorCode SnapObsEvalLight(SnapObsCtx c, PetscReal t, SnapObsPoint *p)
 {
   PetscFunctionBegin;
   PetscCall(EvalAt(c, t, PETSC_TRUE, SNAP_POINT_OTHER, p));
-  /* the loaded Yd, c and dg/dt are not this state's: no point owns it */
+  /* Y's internal variables (only u was interpolated), Yd, c and dg/dt are not this state's: no point owns it */
   p->dFdt   = 0;
   c->cur_id = ++c->next_id;
   p->id     = -1;
