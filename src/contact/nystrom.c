@@ -564,21 +564,33 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
  * four columns at a time (t, nz doubles, stays in cache) */
 static void ZoneProductT(PetscInt nz, PetscInt r, const float *U, const PetscReal *t, PetscReal *v)
 {
+  /* eight columns per pass: each column's sum is still added in point order
+   * (the same numbers as one column at a time), but eight independent chains
+   * of additions hide the adder's latency, which bound the four-column loop
+   * (R0 = 8 static: 22 % of the run in ZoneSolve) */
   PetscInt k = 0;
-  for (; k + 4 <= r; k += 4) {
-    const float *u0 = U + (size_t)k * nz, *u1 = u0 + nz, *u2 = u1 + nz, *u3 = u2 + nz;
-    PetscReal    s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (; k + 8 <= r; k += 8) {
+    const float *u0 = U + (size_t)k * nz, *u1 = u0 + nz, *u2 = u1 + nz, *u3 = u2 + nz, *u4 = u3 + nz, *u5 = u4 + nz, *u6 = u5 + nz, *u7 = u6 + nz;
+    PetscReal    s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0;
     for (PetscInt j = 0; j < nz; j++) {
       const PetscReal tj = t[j];
       s0 += u0[j] * tj;
       s1 += u1[j] * tj;
       s2 += u2[j] * tj;
       s3 += u3[j] * tj;
+      s4 += u4[j] * tj;
+      s5 += u5[j] * tj;
+      s6 += u6[j] * tj;
+      s7 += u7[j] * tj;
     }
     v[k]     = s0;
     v[k + 1] = s1;
     v[k + 2] = s2;
     v[k + 3] = s3;
+    v[k + 4] = s4;
+    v[k + 5] = s5;
+    v[k + 6] = s6;
+    v[k + 7] = s7;
   }
   for (; k < r; k++) {
     const float *u0 = U + (size_t)k * nz;
