@@ -287,17 +287,27 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
                                      : PETSC_FALSE; /* auto: distributed for every 2-D grid (a rule of n alone: 1 and P ranks take the same path) */
   PetscCallMPI(MPI_Comm_size(comm, &sp->size));
   PetscCallMPI(MPI_Comm_rank(comm, &sp->rank));
-  if (dim == 2) {
-    /* FFTW-MPI's slabs: rows of the n x n field and columns of the n x (n/2+1)
-     * spectrum (complex = 2 doubles); used for the Vec layout of both 2-D
-     * paths, so that switching the transform changes nothing else */
+  /* FFTW-MPI's solvers registered in every process, 1-D and 2-D alike: a
+   * wisdom file records a signature of the planner's registered solvers and
+   * FFTW refuses to import one written under another set. Registering them
+   * only for 2-D grids made the line contact's and the sphere's processes
+   * refuse each other's files, each replacing the file by its own wisdom: a
+   * sphere run wiped the cylinder's N = 262144 plans (measured: 2647 B of
+   * wisdom became 1867 B, the next R0 = 64 run planned again, 9 s). The MPI
+   * solvers apply only to MPI problems: serial plans are unchanged. */
+  {
     static PetscBool fftw_mpi_ready = PETSC_FALSE;
-    const ptrdiff_t  dims[2]        = {(ptrdiff_t)n, (ptrdiff_t)(n / 2 + 1)};
-    ptrdiff_t        alloc;
     if (!fftw_mpi_ready) {
       fftw_mpi_init();
       fftw_mpi_ready = PETSC_TRUE;
     }
+  }
+  if (dim == 2) {
+    /* FFTW-MPI's slabs: rows of the n x n field and columns of the n x (n/2+1)
+     * spectrum (complex = 2 doubles); used for the Vec layout of both 2-D
+     * paths, so that switching the transform changes nothing else */
+    const ptrdiff_t dims[2] = {(ptrdiff_t)n, (ptrdiff_t)(n / 2 + 1)};
+    ptrdiff_t       alloc;
     alloc =
         fftw_mpi_local_size_many_transposed(2, dims, 2, FFTW_MPI_DEFAULT_BLOCK, FFTW_MPI_DEFAULT_BLOCK, comm, &sp->ln0, &sp->l0s, &sp->ln1, &sp->l1s);
     sp->nlocal = (PetscInt)sp->ln0 * n;

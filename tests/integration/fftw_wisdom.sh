@@ -22,6 +22,15 @@
 #     wisdom: measured with the old binary, one of the two checks fails.) If
 #     the runs happen not to overlap, the checks still hold (plain
 #     accumulation).
+#  6. the line contact and the sphere share one FILE: a 1-D run writes it, a
+#     2-D run (the distributed 2-D transform, FFTW-MPI) reads it (the -info
+#     line says "read from", not "not valid wisdom") and adds its plans, and
+#     a second 1-D run then finds all its plans there (FILE unchanged). Before
+#     session 11 FFTW-MPI's solvers were registered only in 2-D processes;
+#     wisdom carries a signature of the registered solvers, so each kind of
+#     process refused the other's file and replaced it by its own (measured
+#     with the old binary: the 2-D run logs "not valid wisdom" and FILE loses
+#     the 1-D plans).
 # Usage: fftw_wisdom.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1 src=$2
@@ -69,4 +78,11 @@ cp wc wc.both
 check 'cmp -s wc wc.both' "two runs at once: the small run's wisdom survived ($(wc -c < wc.both) bytes)"
 "$exe" "${big[@]}" -fftw_wisdom "$tmp/wc" > big2.log 2>&1 || true
 check 'cmp -s wc wc.both' "two runs at once: the large run's wisdom survived"
+sph=(-options_file "$src/options/sphere-R1.opts" -mode pull -dx 0.015625 -vp 10 -quiet)
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/wm" -summary m1.json
+"$exe" "${sph[@]}" -fftw_wisdom "$tmp/wm" -summary m2.json -info > m2.info 2>&1
+check 'grep -q "FFTW wisdom read from" m2.info && ! grep -q "not valid wisdom" m2.info' "the 2-D run read the 1-D run's wisdom file"
+cp wm wm.both
+"$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/wm" -summary m3.json
+check 'cmp -s wm wm.both' "after the 2-D run the 1-D run found all its plans in the file ($(wc -c < wm.both) bytes)"
 exit $fail
