@@ -71,6 +71,33 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
   PetscFunctionReturn(0);
 }
 
+#define GOLDEN 0.6180339887498949
+
+/* One golden-section step on the bracket [a, b] with interior points x1 < x2
+ * (F values in r1, r2; F at the ends in Fa, Fb): the bracket shrinks toward
+ * the better interior point and one new light evaluation fills the gap. */
+static PetscErrorCode GoldenStep(SnapObsCtx c, PetscReal *a, PetscReal *b, PetscReal *Fa, PetscReal *Fb, PetscReal *x1, PetscReal *x2,
+                                 SnapObsPoint *r1, SnapObsPoint *r2)
+{
+  PetscFunctionBegin;
+  if (r1->F >= r2->F) {
+    *b  = *x2;
+    *Fb = r2->F;
+    *x2 = *x1;
+    *r2 = *r1;
+    *x1 = *b - GOLDEN * (*b - *a);
+    PetscCall(SnapObsEvalLight(c, *x1, r1));
+  } else {
+    *a  = *x1;
+    *Fa = r1->F;
+    *x1 = *x2;
+    *r1 = *r2;
+    *x2 = *a + GOLDEN * (*b - *a);
+    PetscCall(SnapObsEvalLight(c, *x2, r2));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* Search for the maximum of F(t) on [a, b] (dense output; Fa, Fb: F at the
  * ends): light evaluations (F only, bit-identical) inside, the full one at
  * the point found. Golden section until the bracket is 1e-2 of the step:
@@ -84,30 +111,14 @@ static PetscErrorCode Point_FMax(SnapObserver o, SnapObsCtx ctx, SnapObsPoint *p
  * 6477 light evaluations in 4436 steps, ~10 % of the run). */
 static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, PetscReal Fa, PetscReal Fb, SnapObsPoint *best)
 {
-  const PetscReal gr = 0.6180339887498949, tol = 1e-5 * (b - a), tolg = 1e-2 * (b - a);
-  PetscReal       x1 = b - gr * (b - a), x2 = a + gr * (b - a), xm;
+  const PetscReal tol = 1e-5 * (b - a), tolg = 1e-2 * (b - a);
+  PetscReal       x1 = b - GOLDEN * (b - a), x2 = a + GOLDEN * (b - a), xm;
   SnapObsPoint    r1, r2;
 
   PetscFunctionBegin;
   PetscCall(SnapObsEvalLight(c, x1, &r1));
   PetscCall(SnapObsEvalLight(c, x2, &r2));
-  while (b - a > tolg) {
-    if (r1.F >= r2.F) {
-      b  = x2;
-      Fb = r2.F;
-      x2 = x1;
-      r2 = r1;
-      x1 = b - gr * (b - a);
-      PetscCall(SnapObsEvalLight(c, x1, &r1));
-    } else {
-      a  = x1;
-      Fa = r1.F;
-      x1 = x2;
-      r1 = r2;
-      x2 = a + gr * (b - a);
-      PetscCall(SnapObsEvalLight(c, x2, &r2));
-    }
-  }
+  while (b - a > tolg) PetscCall(GoldenStep(c, &a, &b, &Fa, &Fb, &x1, &x2, &r1, &r2));
   {
     /* the bracketing triple around the better interior point */
     PetscReal xl, xr, Fl, Fm, Fr;
@@ -141,21 +152,7 @@ static PetscErrorCode GoldenMax(SnapObsCtx c, PetscReal a, PetscReal b, PetscRea
     }
   }
   /* the best point at an end of its bracket: the golden section to the end */
-  while (b - a > tol) {
-    if (r1.F >= r2.F) {
-      b  = x2;
-      x2 = x1;
-      r2 = r1;
-      x1 = b - gr * (b - a);
-      PetscCall(SnapObsEvalLight(c, x1, &r1));
-    } else {
-      a  = x1;
-      x1 = x2;
-      r1 = r2;
-      x2 = a + gr * (b - a);
-      PetscCall(SnapObsEvalLight(c, x2, &r2));
-    }
-  }
+  while (b - a > tol) PetscCall(GoldenStep(c, &a, &b, &Fa, &Fb, &x1, &x2, &r1, &r2));
   PetscCall(SnapObsEval(c, 0.5 * (a + b), SNAP_POINT_OTHER, best));
   PetscFunctionReturn(0);
 }
