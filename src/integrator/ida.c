@@ -1,6 +1,7 @@
 /* -integrator ida: the pull-off DAE by SUNDIALS IDA (variable-order,
- * variable-step BDF), Newton with a matrix-free Krylov solver (SPGMR or
- * SPFGMR), the DAE's exact Jacobian action (IDASetJacTimes) and its
+ * variable-step BDF), Newton with a matrix-free Krylov solver (snapoff's lean
+ * GMRES, src/integrator/gmres_lean.c, or SUNDIALS' SPGMR, SPFGMR), the DAE's
+ * exact Jacobian action (IDASetJacTimes) and its
  * Fourier-diagonal preconditioner (IDASetPreconditioner, left).
  *
  * The state lives in PETSc Vecs wrapped by nvecpetsc (N_VMake_Petsc); IDA's
@@ -424,8 +425,8 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
  * the step before being read), the IC and root-finding fields (unused
  * here), the options (identical: the same set-up, checked below). The
  * Newton solver holds no state across steps (its jcur is false after every
- * successful solve, as after its initialisation); SPGMR starts every solve
- * from a zero guess; idaLsPerf's marks are reset at every IDASolve call.
+ * successful solve, as after its initialisation); the Krylov solver (gmres,
+ * SPGMR) starts every solve from a zero guess; idaLsPerf's marks are reset at every IDASolve call.
  * The fields are written after IDAInit of the same problem; IDAInitialSetup
  * (what IDASolve does at its first call: error weights, linit: SPGMR's
  * allocation, the nonlinear solver's initialisation) is then called by hand,
