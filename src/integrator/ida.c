@@ -467,7 +467,11 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   c->max_err_test_fails = d->max_err_test_fails;
   c->max_conv_fails     = d->max_conv_fails;
   c->suppress_alg       = d->suppress_alg;
-  memcpy(c->linsol, d->linsol, sizeof(c->linsol));
+  {
+    /* gmres is SPGMR's arithmetic (test pull_gmres_lean): a checkpoint of one restarts with the other */
+    const char *ls = strcmp(d->linsol, "gmres") ? d->linsol : "spgmr";
+    strncpy(c->linsol, ls, sizeof(c->linsol) - 1); /* c is zeroed: terminated */
+  }
   memcpy(c->norm, d->norm, sizeof(c->norm));
 }
 

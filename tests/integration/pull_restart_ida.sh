@@ -9,7 +9,8 @@
 # the stop). Cases:
 #  1. R0 = 1 (options/cylinder-R1.opts, v_p = 1e-2; the nystrom type leaves
 #     this run to fourier), stopped at k = 700 (before the force maximum)
-#     and k = 2100 (after it);
+#     and k = 2100 (after it); and a checkpoint written with -ida_linsol
+#     spgmr (k = 700) restarted with the default gmres, SPGMR's arithmetic;
 #  2. R0 = 8, dx = 1/128 (v_p = 0.1): nystrom builds box bases and
 #     factorises (measured 8 and 14 times), k = 500; the same with
 #     -contact_pc_type woodbury (factors reused between set-ups);
@@ -88,6 +89,10 @@ for k in 700 2100; do
   "$exe" "${r1[@]}" -summary "r1_$k.rs.json" -output "r1_$k.rs.csv" -pull_restart "r1_$k.ck"
   same r1_full.json "r1_$k.rs.json" r1_full.csv "r1_$k.rs.csv" "R0 = 1, v_p = 1e-2, restarted after $k steps"
 done
+# a checkpoint of -ida_linsol spgmr restarts with the default gmres (the same arithmetic: pull_gmres_lean)
+stopped r1_spgmr 700 "$exe" "${r1[@]}" -ida_linsol spgmr
+"$exe" "${r1[@]}" -summary r1_spgmr.rs.json -output r1_spgmr.rs.csv -pull_restart r1_spgmr.ck
+same r1_full.json r1_spgmr.rs.json r1_full.csv r1_spgmr.rs.csv "R0 = 1, v_p = 1e-2, checkpoint of -ida_linsol spgmr restarted with gmres"
 
 # 2. R0 = 8: nystrom (the DAE's default; its real path) and woodbury (the
 # static solver keeps its fourier default unless -contact_pc_type is given)
