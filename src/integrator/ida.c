@@ -469,8 +469,9 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   c->suppress_alg       = d->suppress_alg;
   {
     /* gmres is SPGMR's arithmetic (test pull_gmres_lean): a checkpoint of one restarts with the other */
-    const char *ls = strcmp(d->linsol, "gmres") ? d->linsol : "spgmr";
-    strncpy(c->linsol, ls, sizeof(c->linsol) - 1); /* c is zeroed: terminated */
+    const char  *ls = strcmp(d->linsol, "gmres") ? d->linsol : "spgmr";
+    const size_t n  = PetscMin(strlen(ls), sizeof(c->linsol) - 1); /* c is zeroed: terminated */
+    memcpy(c->linsol, ls, n);
   }
   memcpy(c->norm, d->norm, sizeof(c->norm));
 }
