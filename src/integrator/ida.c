@@ -46,6 +46,8 @@ typedef struct {
   /* options */
   PetscReal rtol, atol, init_step, max_step, eplifac;
   PetscReal atol_used, tstop; /* in use after the set-up (absolute tolerance [length], stop time [time]) */
+  PetscReal rel_cap;          /* -ida_relative_cap [units of the state scale g_c]; 0: none */
+  PetscReal ycap;             /* rel_cap g_c [length] after the set-up (0: none) */
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg, lean_vec;
   char      linsol[16];
@@ -86,7 +88,12 @@ static void ErrHandler(int code, const char *module, const char *function, char 
  * the state (N_VAbs, N_VScale, N_VAddConst, N_VMin, N_VInv); this is one, with
  * the same arithmetic in the same order, so the weights are bit-identical.
  * atol > 0 (checked at set-up), so no weight can be zero or negative and the
- * N_VMin test (a reduction) is not needed. */
+ * N_VMin test (a reduction) is not needed.
+ * -ida_relative_cap C (off by default): the relative part uses
+ * min(|y_i|, C g_c). The error of u is the error of the gap, which sets the
+ * cohesive force on the scale g_c; a weight relative to |u| loosens that
+ * control with the indentation, which grows with R0 (docs/convergence.md
+ * section 7.3). */
 static int ErrorWeights(N_Vector y, N_Vector ewt, void *ud)
 {
   IDAData           *d    = (IDAData *)ud;
@@ -97,7 +104,14 @@ static int ErrorWeights(N_Vector y, N_Vector ewt, void *ud)
 
   if (VecGetLocalSize(N_VGetVector_Petsc(y), &n) || VecGetArrayRead(N_VGetVector_Petsc(y), &ya) || VecGetArrayWrite(N_VGetVector_Petsc(ewt), &wa))
     return -1;
-  for (PetscInt i = 0; i < n; i++) wa[i] = 1.0 / (rtol * PetscAbsScalar(ya[i]) + atol);
+  if (d->ycap > 0) {
+    const PetscReal cap = d->ycap;
+    for (PetscInt i = 0; i < n; i++) {
+      const PetscReal a = PetscAbsScalar(ya[i]);
+      wa[i]             = 1.0 / (rtol * (a < cap ? a : cap) + atol);
+    }
+  } else
+    for (PetscInt i = 0; i < n; i++) wa[i] = 1.0 / (rtol * PetscAbsScalar(ya[i]) + atol);
   if (VecRestoreArrayWrite(N_VGetVector_Petsc(ewt), &wa) || VecRestoreArrayRead(N_VGetVector_Petsc(y), &ya)) return -1;
   return 0;
 }
@@ -156,6 +170,7 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   d->dae       = dae;
   atol         = d->atol > 0 ? d->atol : d->rtol * SnapDAEStateScale(dae);
   d->atol_used = atol;
+  d->ycap      = d->rel_cap > 0 ? d->rel_cap * SnapDAEStateScale(dae) : 0;
   d->tstop     = tstop;
   {
     int flag = SUNContext_Create((void *)&comm, &d->ctx);
@@ -446,7 +461,7 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
 #if SNAP_IDA_EXACT
 /* The options the continuation depends on: an exact restart needs them equal. */
 typedef struct {
-  PetscReal rtol, atol, max_step, eplifac, tstop;
+  PetscReal rtol, atol, max_step, eplifac, tstop, ycap;
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg;
   char      linsol[16];
@@ -458,6 +473,7 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   memset(c, 0, sizeof(*c)); /* padding too: the record's bytes are compared */
   c->rtol               = d->rtol;
   c->atol               = d->atol_used;
+  c->ycap               = d->ycap;
   c->max_step           = d->max_step;
   c->eplifac            = d->eplifac;
   c->tstop              = d->tstop;
@@ -476,7 +492,7 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   memcpy(c->norm, d->norm, sizeof(c->norm));
 }
 
-#define SNAP_IDA_HISTORY_LAYOUT 640102 /* 6.4.1 field set, version 2 of this record (the error norm in IDAConfig) */
+#define SNAP_IDA_HISTORY_LAYOUT 640103 /* 6.4.1 field set, version 3 of this record (the error norm, then the weights' cap in IDAConfig) */
 
 typedef struct {
   int       layout, maxcol;
@@ -728,6 +744,12 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                                "Norm of the local error and Newton convergence tests [dimensionless, weighted by 1/(rtol |y| + atol)]: rms (IDA's, "
                                "over all unknowns) or max (every grid point within the tolerance; chosen by -pull_accuracy)",
                                "N_VWrmsNorm", d->norm, d->norm, sizeof(d->norm), NULL));
+  PetscCall(PetscOptionsReal("-ida_relative_cap",
+                             "Cap of the relative part of the error weights, 1/(rtol min(|y|, C gc) + atol), in units of gc [dimensionless]: the "
+                             "error of u (of the gap) is then held to rtol (C + 1) gc however deep the indentation (docs/convergence.md 7.3: "
+                             "with -pull_accuracy 1e-3 and C = 5, R0 = 64 at v_p = 0.1 errs 2e-4 instead of up to 1.1e-3, for 3.9x the steps); "
+                             "0: IDA's weights 1/(rtol |y| + atol)",
+                             "IDAWFtolerances", d->rel_cap, &d->rel_cap, NULL));
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
   PetscCall(PetscOptionsBool("-ida_lean_vec",
@@ -745,6 +767,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              (double)d->max_step);
   PetscCheck(d->maxl >= 1 && d->maxl <= 1000, comm, PETSC_ERR_USER, "option -ida_maxl: value %" PetscInt_FMT " is not allowed; must be 1 to 1000",
              d->maxl);
+  PetscCheck(d->rel_cap >= 0, comm, PETSC_ERR_USER, "option -ida_relative_cap: value %g is not allowed; must be >= 0 (0 = no cap)",
+             (double)d->rel_cap);
   PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]",
              (double)d->eplifac);
   PetscCheck(d->max_nonlin_iters >= 1, comm, PETSC_ERR_USER, "option -ida_max_nonlin_iters: value %" PetscInt_FMT " is not allowed; must be >= 1",
