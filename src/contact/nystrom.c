@@ -561,7 +561,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
 }
 
 /* v = U^T t for the float basis, accumulated in double: one pass over U,
- * four columns at a time (t, nz doubles, stays in cache) */
+ * eight columns at a time (t, nz doubles, stays in cache) */
 static void ZoneProductT(PetscInt nz, PetscInt r, const float *U, const PetscReal *t, PetscReal *v)
 {
   /* eight columns per pass: each column's sum is still added in point order
