@@ -33,6 +33,9 @@ typedef struct {
   PetscBool snap_tao;                  /* snaps by TAO energy minimisation (else pseudo-transient) */
   PetscBool fold_predict;              /* after a snap, the next solve starts with the minimiser */
   PetscBool tao_modes;                 /* the minimiser works on the Fourier coefficients (no transform for the fourier preconditioner) */
+  PetscBool shift_predict;             /* line contacts: predictor that moves each contact edge by whole cells (ShiftPredictor) */
+  PetscInt  shift_margin;              /* cells fewer than the edges' last move, so that the prediction keeps more contact than the branch */
+  PetscBool sep_shortcut;              /* the final snap: take the separated state once the slide has left the branch (SeparatedShortcut) */
   PetscInt  fine_n;                    /* points of the fine scan around the maximum */
   PetscInt  newton_stall;              /* Newton gives up after this many non-contracting iterations (0: never) */
   char      state[PETSC_MAX_PATH_LEN]; /* force-free state cache file ("" none) */
@@ -121,6 +124,7 @@ typedef struct {
   /* parts of newton_its/krylov_its: in Newton solves that failed (a fold: the
    * minimiser follows), and in the trust-region minimiser itself */
   PetscInt  newton_failed, krylov_failed, tao_its, tao_krylov;
+  PetscBool separated_shortcut; /* the final snap was taken to the separated state at once (SeparatedShortcut) */
   PetscBool separated;
   PetscBool start_past_max; /* near_max: F did not rise after the start (the start may lie past the maximum) */
   PetscReal F_start;        /* force at the start of the continuation */

@@ -394,6 +394,7 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
  * checks. Below EPS = 1e-4 that stall (the kink of the cohesive law at
  * g = gc, docs/convergence.md 7.1) is the error: the rule is not offered
  * there. The tolerances it chooses must not be given too. */
+#define SNAP_ACCURACY_RELATIVE_CAP 20.0 /* -pull_accuracy's cap of the relative error weights [gc] */
 static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
 {
   IDAData           *d      = (IDAData *)in->data;
@@ -408,6 +409,18 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
   }
   d->rtol = eps * PetscSqrtReal(eps);
   d->atol = 0; /* rtol * gc */
+  {
+    /* the relative part of the weights capped at 20 gc unless -ida_relative_cap
+     * is given (0 there turns it off): measured at R0 = 64, v_p = 0.1, EPS =
+     * 1e-3 over FFTW plan variants, F_p errs +2.5e-4 ... +1.6e-3 without a cap
+     * (the weights relative to |u| loosen the gap's control as the
+     * indentation grows), +1.1e-4 and +2.4e-4 with it, for 2.2x the steps;
+     * |u| stays below 20 gc at R0 = 1, where the rule was calibrated
+     * (bit-identical there) and at R0 = 8, v_p = 1 (docs/convergence.md 7.3) */
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-ida_relative_cap", &set));
+    if (!set) d->rel_cap = SNAP_ACCURACY_RELATIVE_CAP;
+  }
   PetscCall(PetscStrncpy(d->norm, "max", sizeof(d->norm)));
   in->rtol = d->rtol;
   PetscFunctionReturn(0);
@@ -746,9 +759,9 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                                "N_VWrmsNorm", d->norm, d->norm, sizeof(d->norm), NULL));
   PetscCall(PetscOptionsReal("-ida_relative_cap",
                              "Cap of the relative part of the error weights, 1/(rtol min(|y|, C gc) + atol), in units of gc [dimensionless]: the "
-                             "error of u (of the gap) is then held to rtol (C + 1) gc however deep the indentation (docs/convergence.md 7.3: "
-                             "with -pull_accuracy 1e-3 and C = 5, R0 = 64 at v_p = 0.1 errs 2e-4 instead of up to 1.1e-3, for 3.9x the steps); "
-                             "0: IDA's weights 1/(rtol |y| + atol)",
+                             "error of u (of the gap) is then held to rtol (C + 1) gc however deep the indentation; 0: IDA's weights "
+                             "1/(rtol |y| + atol), the default, except with -pull_accuracy, which sets C = 20 (docs/convergence.md 7.3: "
+                             "R0 = 64 at v_p = 0.1, EPS = 1e-3 errs 1-2e-4 instead of up to 1.6e-3, for 2.2x the steps)",
                              "IDAWFtolerances", d->rel_cap, &d->rel_cap, NULL));
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));

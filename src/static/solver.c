@@ -30,7 +30,9 @@ struct _p_SnapStatic {
   PetscInt      maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
   PetscReal     fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
   PetscInt      stalled;                                           /* consecutive non-contracting Newton iterations */
-  PetscBool     snapped;                                           /* the last solve needed the minimiser (it crossed a fold) */
+  PetscInt      tao_cap, tao_maxit; /* iteration cap of the next minimisation (0: -static_tao_max_it), that option's value */
+  PetscBool     tao_capped;         /* the last minimisation stopped at tao_cap */
+  PetscBool     snapped;            /* the last solve needed the minimiser (it crossed a fold) */
   PetscLogEvent ev_solve;
 };
 
@@ -46,6 +48,9 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->snap_tao      = PETSC_TRUE;
   p->fold_predict  = PETSC_TRUE;
   p->tao_modes     = PETSC_TRUE;
+  p->shift_predict = PETSC_TRUE;
+  p->shift_margin  = 1;
+  p->sep_shortcut  = PETSC_TRUE;
   p->fine_n        = 64;
   p->newton_stall  = 0; /* off: see NewtonConverged */
   p->state[0]      = 0;
@@ -79,6 +84,19 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                              "same iterates up to rounding, and the Fourier-diagonal preconditioner costs no transform there (one FFT pair per "
                              "CG iteration instead of two)",
                              NULL, p->tao_modes, &p->tao_modes, NULL));
+  PetscCall(PetscOptionsBool("-static_shift_predict",
+                             "Line contacts: predict the next continuation state by moving each contact edge's gap profile by the whole number "
+                             "of cells it moved in the last step (less -static_shift_margin), instead of the secant alone, which leaves the edges "
+                             "where they were and lets the minimiser slide them across every lattice well",
+                             NULL, p->shift_predict, &p->shift_predict, NULL));
+  PetscCall(PetscOptionsInt("-static_shift_margin",
+                            "-static_shift_predict: move the edges this many cells less than in the last step, so that the prediction keeps "
+                            "more contact than the branch and the solve ends on the branch's outermost trapped state [cells]",
+                            NULL, p->shift_margin, &p->shift_margin, NULL));
+  PetscCall(PetscOptionsBool("-static_separated_shortcut",
+                             "At the final snap, once the minimiser has slid the contact edges well past the branch and the undeformed surface "
+                             "is out of the cohesive range, take the separated state (u = 0, exact) instead of sliding on across every lattice well",
+                             NULL, p->sep_shortcut, &p->sep_shortcut, NULL));
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
@@ -128,6 +146,8 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCheck(p->stop_drop > 0 && p->stop_drop < 0.5, comm, PETSC_ERR_USER, "option -static_stop_drop: value %g is not allowed; must be in (0, 0.5)",
              (double)p->stop_drop);
   if (p->state[0]) PetscCall(SnapCheckWritable("-static_state", p->state));
+  PetscCheck(p->shift_margin >= 0, comm, PETSC_ERR_USER, "option -static_shift_margin: value %" PetscInt_FMT " is not allowed; must be >= 0",
+             p->shift_margin);
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->newton_stall >= 0, comm, PETSC_ERR_USER, "option -static_newton_stall: value %" PetscInt_FMT " is not allowed; must be >= 0",
              p->newton_stall);
@@ -436,6 +456,7 @@ static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
     PetscCall(SnapSpectralToModes(st->m->sp, u, st->uh));
     PetscCall(TaoSetSolution(st->tao, st->uh));
   } else PetscCall(TaoSetSolution(st->tao, u));
+  PetscCall(TaoSetMaximumIterations(st->tao, st->tao_cap > 0 ? PetscMin(st->tao_cap, st->tao_maxit) : st->tao_maxit));
   PetscCall(TaoSolve(st->tao));
   if (st->p.tao_modes) PetscCall(SnapSpectralFromModes(st->m->sp, st->uh, u));
   PetscCall(TaoGetConvergedReason(st->tao, &reason));
@@ -446,7 +467,8 @@ static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
   st->ptc_steps += its;
   st->tao_its += its;
   st->tao_krylov += lits;
-  *ok = (reason > 0) ? PETSC_TRUE : PETSC_FALSE;
+  *ok            = (reason > 0) ? PETSC_TRUE : PETSC_FALSE;
+  st->tao_capped = (reason == TAO_DIVERGED_MAXITS && st->tao_cap > 0 && st->tao_cap < st->tao_maxit) ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -554,6 +576,7 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     PetscCall(PCShellSetApply(tpc, p->tao_modes ? PCApplyContactModes : PCApplyContact));
     PetscCall(PCShellSetName(tpc, "snapoff contact preconditioner, SPD surrogate (-contact_pc_type)"));
     PetscCall(TaoSetFromOptions(st->tao));
+    PetscCall(TaoGetMaximumIterations(st->tao, &st->tao_maxit));
   }
   PetscCall(PetscClassIdRegister("SnapStatic", &cid));
   PetscCall(PetscLogEventRegister("SnapStaticSolve", cid, &st->ev_solve));
@@ -1136,6 +1159,79 @@ static PetscErrorCode FacePredictor(SnapStatic st, PetscReal dz, Vec u)
   PetscFunctionReturn(0);
 }
 
+/* The final snap. Past the end of the branch the minimiser slides the
+ * contact edges inward across every lattice well down to separation (R0 = 8:
+ * ~370 trust-region iterations, a fifth of the whole continuation). Where
+ * the indenter is then high enough for the undeformed surface to be out of
+ * range (h + z >= g_c everywhere: V' = 0, u = 0 is an exact equilibrium with
+ * zero energy) and the slide has already narrowed the contact by more than
+ * three times the last step's narrowing dw_prev (so it has left the branch,
+ * whose edges move ~10 cells per step at R0 = 8, the slide ~4 per
+ * iteration), the separated state is taken at once. Returns whether it was. */
+static PetscErrorCode SeparatedShortcut(SnapStatic st, PetscReal z, PetscReal w_prev, PetscReal dw_prev, Vec u, PetscBool *taken)
+{
+  SnapModel       m = st->m;
+  SnapObservables o;
+  PetscReal       hmin;
+  PetscBool       ok;
+
+  PetscFunctionBegin;
+  *taken = PETSC_FALSE;
+  PetscCall(VecMin(m->h, NULL, &hmin));
+  if (hmin + z < m->czm->gc) PetscFunctionReturn(0);
+  PetscCall(SnapModelObserve(m, z, u, &o));
+  if (o.contact && w_prev - o.w <= 3.0 * PetscMax(dw_prev, m->dx)) PetscFunctionReturn(0);
+  PetscCall(VecCopy(u, st->ubak));
+  PetscCall(VecSet(u, 0.0));
+  PetscCall(NewtonSolve(st, u, st->maxit, &ok));
+  if (ok) *taken = PETSC_TRUE;
+  else PetscCall(VecCopy(st->ubak, u));
+  PetscFunctionReturn(0);
+}
+
+/* Edge-shift predictor (-static_shift_predict; line contacts). On the
+ * receding branch each contact edge sits in a lattice well until it becomes
+ * unstable and hops; in one continuation step it moves ~10 cells (R0 = 8).
+ * The secant u_k + (u_k - u_{k-1}) leaves the edges where they were (the
+ * difference of two edge profiles ten cells apart is not a moved profile),
+ * so the minimiser then slides each edge across every well, one per
+ * iteration. Here the gap profile of state k is moved instead: on each side
+ * of the contact's centre, g(x) = g_k(x - n dx) with n the whole number of
+ * cells that edge moved in the last step, less the margin (the prediction
+ * keeps a little more contact than the branch, so that the solve slides
+ * inward to the outermost trapped state, the one displacement control
+ * reaches). Where either that or the secant's gap exceeds 2 g_c the secant
+ * is blended in (fully beyond 4 g_c, where V = 0): far from the edges the
+ * field changes smoothly and the secant is the better guess. gk is the
+ * gathered gap of state k at zk; u holds the secant prediction on entry. */
+static PetscErrorCode ShiftPredictor(SnapStatic st, const PetscReal *gk, PetscReal znew, PetscReal xmid, PetscInt nl, PetscInt nr, Vec u)
+{
+  SnapModel          m  = st->m;
+  const PetscReal    gc = m->czm->gc;
+  const PetscScalar *ha, *ga;
+  PetscScalar       *ua, mean;
+  const PetscInt     jmid = (PetscInt)PetscFloorReal((xmid + 0.5 * m->L) / m->dx);
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelGap(m, znew, u, m->g)); /* the secant's gap */
+  PetscCall(VecGetArrayRead(m->h, &ha));
+  PetscCall(VecGetArrayRead(m->g, &ga));
+  PetscCall(VecGetArray(u, &ua));
+  for (PetscInt i = 0; i < m->nlocal; i++) {
+    const PetscInt  j = m->rstart + i, n = (j <= jmid) ? nl : nr, js = PetscMin(PetscMax(j - n, 0), m->N - 1);
+    const PetscReal gs = gk[js], gsec = PetscRealPart(ga[i]), gmn = PetscMin(gs, gsec);
+    const PetscReal w = gmn <= 2 * gc ? 1.0 : (gmn >= 4 * gc ? 0.0 : (4 * gc - gmn) / (2 * gc));
+    const PetscReal g = w * gs + (1 - w) * gsec;
+    ua[i]             = PetscRealPart(ha[i]) + znew - g;
+  }
+  PetscCall(VecRestoreArray(u, &ua));
+  PetscCall(VecRestoreArrayRead(m->g, &ga));
+  PetscCall(VecRestoreArrayRead(m->h, &ha));
+  PetscCall(VecSum(u, &mean)); /* <u> = 0 (the q = 0 row); the gap moves by the mean, ~1e-4 g_c */
+  PetscCall(VecShift(u, -PetscRealPart(mean) / (PetscReal)m->N));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapStaticMonitor *monitor, SnapStaticResult *res)
 {
   SnapModel       m = st->m;
@@ -1143,7 +1239,10 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscReal       dscale, dz, ztol, dmax, z, F, Fprev, Fprev2 = -PETSC_MAX_REAL, zprev, zprev2 = z0, bestF = -PETSC_MAX_REAL;
   PetscReal       ba = 0, bbk = 0, bc = 0, Fbk = 0, W = 0, W_ba = 0, F_ba = 0;
   Vec             uold, uold2, ua, ub, ux, du;
-  PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc;
+  PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc, shift;
+  PetscInt        tao_step_max = 0, tao0;
+  PetscReal       w_prev       = 0;                                    /* contact width of the state before the last one */
+  PetscReal      *gk = NULL, xl = 0, xr = 0, xl_prev = 0, xr_prev = 0; /* -static_shift_predict: gap and edges of the last state, edges before */
   PetscInt        snaps0;
 
   PetscFunctionBegin;
@@ -1164,6 +1263,14 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscCall(VecDuplicate(u, &du));
   z = z0;
   PetscCall(Row(st, monitor, z, z0, u, &o));
+  shift = st->p.shift_predict && m->dim == 1 && !m->geo->flat_face;
+  if (shift) {
+    PetscCall(PetscMalloc1(m->N, &gk));
+    PetscCall(SnapModelGap(m, z, u, m->g));
+    PetscCall(SnapSpectralGather(m->sp, m->g, gk));
+    xl_prev = xl = o.x_lc;
+    xr_prev = xr = o.x_rc;
+  }
   F            = o.F;
   Fprev        = F;
   zprev        = z;
@@ -1179,8 +1286,27 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     PetscCall(VecCopy(u, uold));
     if (res->steps > 1 || (res->steps == 1 && !m->geo->flat_face)) PetscCall(VecAXPY(u, 1.0, du));
     else if (m->geo->flat_face) PetscCall(FacePredictor(st, dz, u)); /* steps 0, 1: the secant has no history yet (du = 0 at step 1) */
+    if (shift && res->steps > 1 && o.contact) {
+      const PetscInt nl = (PetscInt)PetscFloorReal((xl - xl_prev) / m->dx + 0.5) - st->p.shift_margin;
+      const PetscInt nr = (PetscInt)PetscFloorReal((xr - xr_prev) / m->dx + 0.5) + st->p.shift_margin;
+      if (nl > 0 && nr < 0) PetscCall(ShiftPredictor(st, gk, z + dz, 0.5 * (xl + xr), nl, nr, u));
+    }
     z += dz;
+    /* a cap on the minimiser, for the final snap (SeparatedShortcut): twice
+     * the most any earlier step needed, and at least 40 */
+    st->tao_cap = (st->p.sep_shortcut && res->steps > 1) ? PetscMax(40, 2 * tao_step_max) : 0;
+    tao0        = st->tao_its;
     PetscCall(SnapStaticSolve(st, z, u, &ok));
+    while (!ok && st->tao_capped && st->tao_its - tao0 < st->tao_maxit) { /* in all at most -static_tao_max_it, as without the cap */
+      PetscBool taken;
+      PetscCall(SeparatedShortcut(st, z, o.w, w_prev - o.w, u, &taken));
+      if (taken) {
+        ok                      = PETSC_TRUE;
+        res->separated_shortcut = PETSC_TRUE;
+      } else PetscCall(SnapStaticSolve(st, z, u, &ok)); /* on from where the minimiser stopped, with the same cap */
+    }
+    st->tao_cap  = 0;
+    tao_step_max = PetscMax(tao_step_max, st->tao_its - tao0);
     if (!ok) { /* the predictor may have overshot a snap: restart from the last state */
       PetscCall(VecCopy(uold, u));
       PetscCall(SnapStaticSolve(st, z, u, &ok));
@@ -1188,7 +1314,16 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g (d = %g) during the pull-off", (double)z,
                (double)(z - z0));
     if (st->ptc_steps > ptc) res->snaps++;
+    w_prev = o.w;
     PetscCall(Row(st, monitor, z, z0, u, &o));
+    if (shift) {
+      PetscCall(SnapModelGap(m, z, u, m->g));
+      PetscCall(SnapSpectralGather(m->sp, m->g, gk));
+      xl_prev = xl;
+      xr_prev = xr;
+      xl      = o.x_lc;
+      xr      = o.x_rc;
+    }
     F = o.F;
     W += 0.5 * (F + Fprev) * dz;
     /* a sampled local maximum at zprev: bracket (zprev2, zprev, z) */
@@ -1289,6 +1424,7 @@ done:
   res->krylov_failed = st->krylov_failed;
   res->tao_its       = st->tao_its;
   res->tao_krylov    = st->tao_krylov;
+  PetscCall(PetscFree(gk));
   PetscCall(VecDestroy(&uold));
   PetscCall(VecDestroy(&uold2));
   PetscCall(VecDestroy(&ua));
