@@ -1164,15 +1164,19 @@ static PetscErrorCode FacePredictor(SnapStatic st, PetscReal dz, Vec u)
  * ~370 trust-region iterations, a fifth of the whole continuation). Where
  * the indenter is then high enough for the undeformed surface to be out of
  * range (h + z >= g_c everywhere: V' = 0, u = 0 is an exact equilibrium with
- * zero energy) and the slide has already narrowed the contact by more than
- * three times the last step's narrowing dw_prev (so it has left the branch,
- * whose edges move ~10 cells per step at R0 = 8, the slide ~4 per
- * iteration), the separated state is taken at once. Returns whether it was. */
-static PetscErrorCode SeparatedShortcut(SnapStatic st, PetscReal z, PetscReal w_prev, PetscReal dw_prev, Vec u, PetscBool *taken)
+ * zero energy) and the slide has narrowed the contact by more than three
+ * times the last step's narrowing dw_prev in all, and by more than dw_prev
+ * since the previous cap (so it has left the branch, whose edges move ~10
+ * cells per step at R0 = 8, and is still sliding, ~4 cells per iteration),
+ * the separated state is taken at once. Never at the first cap (w_cap < 0
+ * on entry): a step on the branch that needs more iterations than the cap
+ * does not both pass the cap twice and keep narrowing this fast. Updates
+ * *w_cap to the width now; returns whether the shortcut was taken. */
+static PetscErrorCode SeparatedShortcut(SnapStatic st, PetscReal z, PetscReal w_prev, PetscReal dw_prev, PetscReal *w_cap, Vec u, PetscBool *taken)
 {
   SnapModel       m = st->m;
   SnapObservables o;
-  PetscReal       hmin;
+  PetscReal       hmin, w_last = *w_cap, dw = PetscMax(dw_prev, m->dx);
   PetscBool       ok;
 
   PetscFunctionBegin;
@@ -1180,7 +1184,10 @@ static PetscErrorCode SeparatedShortcut(SnapStatic st, PetscReal z, PetscReal w_
   PetscCall(VecMin(m->h, NULL, &hmin));
   if (hmin + z < m->czm->gc) PetscFunctionReturn(0);
   PetscCall(SnapModelObserve(m, z, u, &o));
-  if (o.contact && w_prev - o.w <= 3.0 * PetscMax(dw_prev, m->dx)) PetscFunctionReturn(0);
+  *w_cap = o.contact ? o.w : 0;
+  /* still sliding: narrowed by more than a whole step's narrowing since the
+   * last cap too (never at the first cap: w_last < 0 there) */
+  if (o.contact && (w_last < 0 || w_last - o.w <= dw || w_prev - o.w <= 3.0 * dw)) PetscFunctionReturn(0);
   PetscCall(VecCopy(u, st->ubak));
   PetscCall(VecSet(u, 0.0));
   PetscCall(NewtonSolve(st, u, st->maxit, &ok));
@@ -1241,7 +1248,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   Vec             uold, uold2, ua, ub, ux, du;
   PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc, shift;
   PetscInt        tao_step_max = 0, tao0;
-  PetscReal       w_prev       = 0;                                    /* contact width of the state before the last one */
+  PetscReal       w_prev       = 0, w_cap;                             /* contact width of the state before the last one; at the last cap */
   PetscReal      *gk = NULL, xl = 0, xr = 0, xl_prev = 0, xr_prev = 0; /* -static_shift_predict: gap and edges of the last state, edges before */
   PetscInt        snaps0;
 
@@ -1297,9 +1304,10 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     st->tao_cap = (st->p.sep_shortcut && res->steps > 1) ? PetscMax(40, 2 * tao_step_max) : 0;
     tao0        = st->tao_its;
     PetscCall(SnapStaticSolve(st, z, u, &ok));
+    w_cap = -1;
     while (!ok && st->tao_capped && st->tao_its - tao0 < st->tao_maxit) { /* in all at most -static_tao_max_it, as without the cap */
       PetscBool taken;
-      PetscCall(SeparatedShortcut(st, z, o.w, w_prev - o.w, u, &taken));
+      PetscCall(SeparatedShortcut(st, z, o.w, w_prev - o.w, &w_cap, u, &taken));
       if (taken) {
         ok                      = PETSC_TRUE;
         res->separated_shortcut = PETSC_TRUE;

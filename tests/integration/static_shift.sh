@@ -14,8 +14,15 @@
 # the hundred continuation states end one cell inward of the old run's:
 # W_static -2.7e-5, F_p unchanged; docs/numerics.md.)
 # Cost: the trust-region iterations must fall to < 0.85 of the old run's
-# (measured 0.78), and the shortcut must be taken and save iterations.
-# Usage: static_shift.sh SNAPOFF SOURCE_DIR
+# (measured 0.80).
+# The final-snap shortcut needs a slide longer than two caps (R0 = 1's is
+# shorter: not taken there, so the 'new' run equals 'shift' but for the
+# capped restarts): with a second argument 'R8' the test also runs the
+# R0 = 8 scene (2 x ~20 s) with and without it: the same F_p, Fp_tooth,
+# W_static, d_sep (the separated state is the slide's end either way;
+# tolerances as above), final_snap 'separated_shortcut', and >= 50
+# trust-region iterations fewer (measured 3 caps of 78, 1823 against 1958).
+# Usage: static_shift.sh SNAPOFF SOURCE_DIR [R8]
 set -euo pipefail
 exe=$1 src=$2
 tmp=$(mktemp -d)
@@ -24,9 +31,15 @@ run() { "$exe" -options_file "$src/options/cylinder-R1.opts" -mode static -quiet
 run old -static_shift_predict false -static_separated_shortcut false
 run shift -static_separated_shortcut false
 run new
-python3 - "$tmp" <<'PY'
-import json, sys
-d = {k: json.load(open(f"{sys.argv[1]}/{k}.json")) for k in ("old", "shift", "new")}
+r8=${3:-}
+if [ "$r8" = R8 ]; then
+  run8() { "$exe" -options_file "$src/options/cylinder-R8.opts" -mode static -quiet -fftw_measure false -summary "$tmp/$1.json" "${@:2}"; }
+  run8 r8_noshort -static_separated_shortcut false
+  run8 r8_new
+fi
+python3 - "$tmp" "$r8" <<'PY'
+import json, sys, os
+d = {k: json.load(open(f"{sys.argv[1]}/{k}.json")) for k in ("old", "shift", "new", "r8_noshort", "r8_new") if os.path.exists(f"{sys.argv[1]}/{k}.json")}
 fail = 0
 def check(name, ok, msg):
     global fail
@@ -39,8 +52,13 @@ for a in ("shift", "new"):
         check(f"{a} {key}", rel <= tol, f"{x:.15g} against {y:.15g} (old): rel. diff {rel:.2g} (tol {tol:g})")
 t = {k: d[k]["tao_iters"] for k in d}
 check("trust-region iterations", t["new"] < 0.85 * t["old"], f"{t['new']} against {t['old']} (< 0.85x)")
-check("shortcut saves iterations", t["new"] < t["shift"], f"{t['new']} against {t['shift']} without it")
-check("final snap", d["new"]["final_snap"] == "separated_shortcut" and d["shift"]["final_snap"] == "minimiser",
-      f"{d['new']['final_snap']}, {d['shift']['final_snap']} without the shortcut")
+if sys.argv[2] == "R8":
+    a, b = d["r8_new"], d["r8_noshort"]
+    for key, tol in (("Fp", 1e-12), ("Fp_tooth", 1e-12), ("W_static", 1e-12), ("d_sep", 1e-12)):
+        rel = abs(a[key] - b[key]) / abs(b[key])
+        check(f"R0 = 8 shortcut {key}", rel <= tol, f"{a[key]:.15g} against {b[key]:.15g} without it: rel. diff {rel:.2g} (tol {tol:g})")
+    check("R0 = 8 final snap", a["final_snap"] == "separated_shortcut" and b["final_snap"] == "minimiser",
+          f"{a['final_snap']}, {b['final_snap']} without the shortcut")
+    check("R0 = 8 shortcut saves iterations", a["tao_iters"] <= b["tao_iters"] - 50, f"{a['tao_iters']} against {b['tao_iters']} without it")
 sys.exit(1 if fail else 0)
 PY
