@@ -14,8 +14,9 @@
  * number of ranks. */
 #include "error_norm.h"
 #include <nvector/nvector_petsc.h>
+#include <snapoff/simd.h>
 
-static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
+SNAP_SIMD_CLONES static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
 {
   Vec                xv = N_VGetVector_Petsc(x), wv = N_VGetVector_Petsc(w), iv = id ? N_VGetVector_Petsc(id) : NULL;
   const PetscScalar *a = NULL, *b = NULL, *c = NULL;

@@ -27,6 +27,7 @@
 #include <nvector/nvector_petsc.h>
 #include <petscsys.h>
 #include "nvec_lean.h"
+#include <snapoff/simd.h>
 
 #define LEAN_N(v) (((N_VectorContent_Petsc)((v)->content))->local_length)
 #define LEAN_VEC(v) (((N_VectorContent_Petsc)((v)->content))->pvec)
@@ -49,7 +50,7 @@ static inline const PetscScalar *Rd(N_Vector v)
 static inline void RdEnd(N_Vector v, const PetscScalar **a) { PetscCallAbort(PETSC_COMM_SELF, VecRestoreArrayRead(LEAN_VEC(v), a)); }
 
 /* ---------------------------------------------------------------- element-wise */
-static void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+SNAP_SIMD_CLONES static void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
 {
   const sunindextype n = LEAN_N(z);
   if (z == y && z == x) {
@@ -79,7 +80,7 @@ static void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z
   }
 }
 
-static void Const(realtype c, N_Vector z)
+SNAP_SIMD_CLONES static void Const(realtype c, N_Vector z)
 {
   const sunindextype n  = LEAN_N(z);
   PetscScalar       *zd = Wr(z);
@@ -89,7 +90,7 @@ static void Const(realtype c, N_Vector z)
 
 /* z = f(x, y) element-wise, z may be x or y */
 #define LEAN_BINARY(NAME, EXPR)                                                                                                                      \
-  static void NAME(N_Vector x, N_Vector y, N_Vector z)                                                                                               \
+  SNAP_SIMD_CLONES static void NAME(N_Vector x, N_Vector y, N_Vector z)                                                                              \
   {                                                                                                                                                  \
     const sunindextype n  = LEAN_N(z);                                                                                                               \
     PetscScalar       *zd = Wr(z);                                                                                                                   \
@@ -103,7 +104,7 @@ LEAN_BINARY(Prod, xd[i] * yd[i])
 LEAN_BINARY(Div, xd[i] / yd[i])
 
 #define LEAN_UNARY(NAME, ARGS, EXPR)                                                                                                                 \
-  static void NAME ARGS                                                                                                                              \
+  SNAP_SIMD_CLONES static void NAME ARGS                                                                                                             \
   {                                                                                                                                                  \
     const sunindextype n  = LEAN_N(z);                                                                                                               \
     PetscScalar       *zd = Wr(z);                                                                                                                   \
@@ -148,7 +149,7 @@ static realtype WrmsNormMask(N_Vector x, N_Vector w, N_Vector id)
 
 /* ---------------------------------------------------------------- fused */
 /* z = sum_i c_i X_i in one pass (z may be X_0) */
-static int LinearCombination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+SNAP_SIMD_CLONES static int LinearCombination(int nvec, realtype *c, N_Vector *X, N_Vector z)
 {
   const sunindextype n = LEAN_N(z);
   const PetscScalar *xd[LEAN_MAXVEC];
