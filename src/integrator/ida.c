@@ -89,7 +89,7 @@ static void ErrHandler(int code, const char *module, const char *function, char 
  * the same arithmetic in the same order, so the weights are bit-identical.
  * atol > 0 (checked at set-up), so no weight can be zero or negative and the
  * N_VMin test (a reduction) is not needed.
- * -ida_relative_cap C (off by default): the relative part uses
+ * -ida_relative_cap C (off by default; -pull_accuracy sets 20): the relative part uses
  * min(|y_i|, C g_c). The error of u is the error of the gap, which sets the
  * cohesive force on the scale g_c; a weight relative to |u| loosens that
  * control with the indentation, which grows with R0 (docs/convergence.md
@@ -104,14 +104,16 @@ static int ErrorWeights(N_Vector y, N_Vector ewt, void *ud)
 
   if (VecGetLocalSize(N_VGetVector_Petsc(y), &n) || VecGetArrayRead(N_VGetVector_Petsc(y), &ya) || VecGetArrayWrite(N_VGetVector_Petsc(ewt), &wa))
     return -1;
-  if (d->ycap > 0) {
-    const PetscReal cap = d->ycap;
+  {
+    /* no cap: an infinite one, min(|y|, inf) = |y| exactly; written as
+     * a > cap ? cap : a so that a NaN in y stays a NaN weight (the error
+     * test then fails) instead of becoming the cap's weight */
+    const PetscReal cap = d->ycap > 0 ? d->ycap : PETSC_INFINITY;
     for (PetscInt i = 0; i < n; i++) {
       const PetscReal a = PetscAbsScalar(ya[i]);
-      wa[i]             = 1.0 / (rtol * (a < cap ? a : cap) + atol);
+      wa[i]             = 1.0 / (rtol * (a > cap ? cap : a) + atol);
     }
-  } else
-    for (PetscInt i = 0; i < n; i++) wa[i] = 1.0 / (rtol * PetscAbsScalar(ya[i]) + atol);
+  }
   if (VecRestoreArrayWrite(N_VGetVector_Petsc(ewt), &wa) || VecRestoreArrayRead(N_VGetVector_Petsc(y), &ya)) return -1;
   return 0;
 }
