@@ -63,6 +63,7 @@ typedef struct {
   PetscInt64 fallbacks;                        /* woodbury: set-ups handed to fourier (zone too large) */
   PetscInt64 basis_builds;                     /* nystrom: box bases built (rank FFT pairs each) */
   PetscInt64 basis_rescales;                   /* nystrom: box bases rescaled instead (a(q) moved by a uniform factor: no transform) */
+  PetscInt64 refreshes;                        /* SnapContactPCRefresh calls (set-ups at a Newton iterate, factors recomputed) */
   PetscInt64 blocks_recomputed, blocks_reused; /* nystrom: blocks of the reduced matrix recomputed / kept at factorisations */
   PetscInt   rank;                             /* nystrom: rank of the last basis */
   PetscInt   zone_last;                        /* zone size of the last set-up [points] */
@@ -77,8 +78,10 @@ typedef struct {
   char      type[32], spdtype[32]; /* -contact_pc_type, -contact_spd_pc_type */
   PetscInt  coarse_p, wb_max, ny_rmax;
   PetscReal wb_refactor, wb_aratio, ny_eps, ny_maxfrac;
-  PetscReal spd_refactor; /* -contact_spd_refactor */
-  PetscBool ny_single;    /* -contact_nystrom_single */
+  PetscReal ny_maxfrac_exact; /* the same rule for the exact operator: 1 (never) unless -contact_nystrom_max_fraction is given */
+  PetscReal spd_refactor;     /* -contact_spd_refactor */
+  PetscBool ny_single;        /* -contact_nystrom_single */
+  PetscBool ny_trim;          /* -contact_nystrom_trim: line contacts use the leading basis functions the current a(q) asks for */
 } SnapContactParams;
 /* deftype: the caller's default -contact_pc_type (NULL: nystrom, the
  * DAE's); the option, when given, overrides it for every caller. */
@@ -132,6 +135,21 @@ PetscErrorCode SnapContactPCSetUp(SnapContact ct, const PetscReal *a);
  * set-up interval minus one stand in (one linear solve per set-up, as in the
  * static Newton iteration). Consumed by the next set-up. */
 PetscErrorCode SnapContactPCSetQuality(SnapContact ct, PetscReal krylov_per_solve);
+/* A refresh: the set-up at a new linearisation point (SnapContactLinearise
+ * since the last set-up) with the factors recomputed whatever the quality
+ * rule says, and nystrom's box basis rescaled to a even where a moved by
+ * less than -contact_woodbury_aratio (the rescale is free; a rebuild still
+ * follows the usual rule). The caller (the DAE, at each Newton iterate:
+ * SnapDAEPCRefresh) weighs its cost, SnapContactPCRefreshCost, against the
+ * Krylov iterations a stale preconditioner costs. */
+PetscErrorCode SnapContactPCRefresh(SnapContact ct, const PetscReal *a);
+/* The work of a refresh of the last set-up's preconditioner, in units of
+ * N log2 N (N grid points: about one FFT pair's butterflies): nystrom's
+ * reduced matrix U^T C U costs n_Z r^2 multiply-adds. PETSC_MAX_REAL where
+ * a refresh is of no use (fourier: the grid mean of V'' hardly moves in a
+ * Newton iteration; nystrom on its fourier fallback; woodbury, whose dense
+ * refactorisation is never cheap). */
+PetscErrorCode SnapContactPCRefreshCost(SnapContact ct, PetscReal *cost);
 /* The same for the symmetric positive definite surrogate with max(c, 0). */
 PetscErrorCode SnapContactPCSetUpSPD(SnapContact ct, const PetscReal *a);
 /* Same linearisation, new multiplier a (the DAE's alpha changed between

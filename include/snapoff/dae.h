@@ -42,7 +42,8 @@ typedef struct {
   PetscInt64 jac_vecs;       /* J v */
   PetscInt64 pc_setups;
   PetscInt64 pc_solves;
-  PetscReal  fft_pairs; /* transform pairs spent by the four operations above (single transforms / 2) */
+  PetscInt64 pc_refreshes; /* SnapDAEPCRefresh set-ups (not in pc_setups) */
+  PetscReal  fft_pairs;    /* transform pairs spent by the four operations above (single transforms / 2) */
 } SnapDAECounters;
 
 /* eta < 0 is not allowed; z(t) = z0 + vp t. */
@@ -72,6 +73,17 @@ PetscErrorCode SnapDAEJacobianApply(SnapDAE dae, PetscReal t, Vec Y, PetscReal a
  * (include/snapoff/contact.h, -contact_pc_type) for the u block's Schur
  * complement at alpha (internal variables eliminated, below). */
 PetscErrorCode SnapDAEPCSetup(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha);
+/* At a Newton iterate Y (IDA's psolve; a no-op for the second and later
+ * solves at the same Y): sets the preconditioner up afresh at Y and alpha
+ * (SnapContactPCRefresh: V''(g) of this iterate, factors recomputed) when
+ * the last linear solve needed k >= kmin Krylov iterations and the
+ * refresh costs at most k maxcost (SnapContactPCRefreshCost, units of
+ * N log2 N: the more iterations the stale preconditioner took, the more a
+ * refresh saves). IDA keeps a preconditioner for several steps; between its
+ * set-ups the cohesive zone's curvature moves with every iterate and GMRES
+ * pays for the difference (R0 = 8: 1.9 Krylov iterations per Newton
+ * iteration, about 1 with the refresh: docs/numerics.md). */
+PetscErrorCode SnapDAEPCRefresh(SnapDAE dae, PetscReal t, Vec Y, PetscReal alpha, PetscInt kmin, PetscReal maxcost);
 /* z = P(alpha)^-1 r (r and z distinct). */
 PetscErrorCode SnapDAEPCApply(SnapDAE dae, PetscReal alpha, Vec r, Vec z);
 /* The contact operator (its preconditioner statistics). */

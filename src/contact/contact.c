@@ -81,7 +81,8 @@ PetscBool SnapContactSPDAuto(SnapContact ct) { return strcmp(ct->par.spdtype, "a
 
 PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[], SnapContactParams *p)
 {
-  char types[128];
+  char      types[128];
+  PetscBool set;
 
   PetscFunctionBegin;
   PetscCall(PetscStrncpy(p->type, deftype ? deftype : "nystrom", sizeof(p->type)));
@@ -95,6 +96,8 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
   p->ny_rmax      = 200;
   p->ny_maxfrac   = 0.2;
   p->ny_single    = PETSC_TRUE;
+  p->ny_trim      = PETSC_TRUE;
+  set             = PETSC_FALSE;
   PetscCall(SnapContactPCTypes(types, sizeof(types)));
   PetscOptionsBegin(comm, NULL, "Contact operator: preconditioner of the elastic + cohesive Newton matrix (static solver and DAE)", NULL);
   PetscCall(PetscOptionsString("-contact_pc_type",
@@ -145,11 +148,19 @@ PetscErrorCode SnapContactParamsFromOptions(MPI_Comm comm, const char deftype[],
                              "approximation, which differs from the double one by ~1e-7 relative): the apply reads half the bytes (R0 = 64: "
                              "15 % less time per step); false: double, exact at full rank",
                              NULL, p->ny_single, &p->ny_single, NULL));
+  PetscCall(PetscOptionsBool("-contact_nystrom_trim",
+                             "nystrom, line contacts, exact operator (the pull's DAE): factorise and apply only the leading basis functions "
+                             "the current a(q) asks for (the basis keeps the largest rank any earlier a(q) asked for; R0 = 8, v_p = 0.01: "
+                             "~28 of ~80); false: every function of the basis",
+                             NULL, p->ny_trim, &p->ny_trim, NULL));
   PetscCall(PetscOptionsReal("-contact_nystrom_max_fraction",
                              "nystrom: if the interacting zone at the first set-up (the widest contact of the run) is larger than this "
-                             "fraction of the cell, the run is preconditioned by fourier (the grid mean of V'' is then a good stand-in: R0 = 1) "
-                             "[dimensionless]",
-                             NULL, p->ny_maxfrac, &p->ny_maxfrac, NULL));
+                             "fraction of the cell, the run is preconditioned by fourier (the grid mean of V'' is then a good stand-in: R0 = 1). "
+                             "By default the rule applies to the static solver's SPD surrogate only; the pull's DAE, whose preconditioner "
+                             "is refreshed at Newton iterates (-ida_pc_refresh_krylov), keeps nystrom at any zone size (R0 = 1: 10.7 "
+                             "instead of 12.7 FFT pairs per step at v_p = 0.01); given, it applies to both [dimensionless]",
+                             NULL, p->ny_maxfrac, &p->ny_maxfrac, &set));
+  p->ny_maxfrac_exact = set ? p->ny_maxfrac : 1.0;
   PetscOptionsEnd();
   PetscCheck(p->ny_maxfrac > 0 && p->ny_maxfrac <= 1, comm, PETSC_ERR_USER,
              "option -contact_nystrom_max_fraction: value %g is not allowed; must be in (0, 1]", (double)p->ny_maxfrac);
@@ -341,6 +352,26 @@ static PetscErrorCode SetUp(SnapContact ct, const PetscReal *a, PetscBool spd)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SnapContactPCRefresh(SnapContact ct, const PetscReal *a)
+{
+  PetscFunctionBegin;
+  PetscCheck(!ct->spd, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "SnapContactPCRefresh: the last set-up was the SPD surrogate");
+  ct->quality    = PETSC_MAX_REAL; /* the factors are stale by definition: the linearisation moved */
+  ct->refreshing = PETSC_TRUE;
+  PetscCall(SetUp(ct, a, PETSC_FALSE));
+  ct->refreshing = PETSC_FALSE;
+  ct->st.refreshes++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactPCRefreshCost(SnapContact ct, PetscReal *cost)
+{
+  PetscFunctionBegin;
+  *cost = PETSC_MAX_REAL;
+  if (ct->ops.refresh_cost) PetscCall((*ct->ops.refresh_cost)(ct, cost));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactSetUnprojected(SnapContact ct, PetscBool unprojected)
 {
   PetscFunctionBegin;
@@ -468,6 +499,16 @@ PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, P
   for (PetscInt k = 0; k < ct->nm && !*moved; k++)
     if (ct->a[k] > r * af[k] || af[k] > r * ct->a[k]) *moved = PETSC_TRUE;
   PetscCall(SnapSpectralModesOr(ct->m->sp, moved)); /* this rank's modes only: every rank decides alike */
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapContactMultiplierChanged(SnapContact ct, const PetscReal *af, PetscBool *changed)
+{
+  PetscFunctionBegin;
+  *changed = PETSC_FALSE;
+  for (PetscInt k = 0; k < ct->nm && !*changed; k++)
+    if (ct->a[k] != af[k]) *changed = PETSC_TRUE;
+  PetscCall(SnapSpectralModesOr(ct->m->sp, changed));
   PetscFunctionReturn(0);
 }
 

@@ -21,6 +21,8 @@ typedef struct {
    * ct->cpc, ct->a and the operator form alone, and SnapContactCheckpoint
    * rebuilds it at load */
   PetscErrorCode (*checkpoint)(SnapContact ct, SnapCheckpoint ck);
+  /* optional: SnapContactPCRefreshCost of the last set-up; NULL: PETSC_MAX_REAL */
+  PetscErrorCode (*refresh_cost)(SnapContact ct, PetscReal *cost);
 } SnapContactPCOps;
 
 typedef struct {
@@ -52,6 +54,7 @@ struct _p_SnapContact {
   SnapContactStats  st;
   PetscBool         unprojected; /* operator F_a + C (no projection; SnapContactSetUnprojected) */
   PetscBool         rebuild;     /* the form changed since this preconditioner's last set-up: rebuild everything */
+  PetscBool         refreshing;  /* the set-up is a SnapContactPCRefresh */
 };
 
 /* The zone box's Green's matrix by transforms of the box's size
@@ -88,6 +91,8 @@ PetscErrorCode SnapContactFactorsStale(SnapContact ct, const PetscReal *af, Pets
  * the operator's form (projected or not) changed since the last set-up.
  * Both are collective: the modes are distributed in 2-D. */
 PetscErrorCode SnapContactMultiplierMoved(SnapContact ct, const PetscReal *af, PetscBool *moved);
+/* Whether a differs from af at all (SnapContactPCRefresh's rescale); collective. */
+PetscErrorCode SnapContactMultiplierChanged(SnapContact ct, const PetscReal *af, PetscBool *changed);
 /* The last step of both zone types: y -= K~^-1 E_Z w for the zone points
  * idx (global grid indices, nz of them) and the multiplier kinv (0 at
  * q = 0); e and work are scratch fields. One FFT pair. */

@@ -36,11 +36,14 @@
  * docs/numerics.md). */
 #include "contact_impl.h"
 #include <petscblaslapack.h>
+#include <snapoff/simd.h>
 
 typedef struct {
   /* box basis */
   PetscInt   lo[2], hi[2]; /* box, grid indices per axis (inclusive) */
   PetscInt   nb, r;        /* box points, rank */
+  PetscInt   ra;           /* rank in use: the leading ra basis functions (RankInUse), ra <= r */
+  PetscInt   rac;          /* the rank in use of the cached blocks */
   PetscInt  *bidx;         /* box points: global indices */
   PetscReal *UB;           /* G_BB W as built, nb x r, column major (the basis in use is s UB) */
   PetscReal *S;            /* W^T G_BB W as built, r x r (in use: s S) */
@@ -330,15 +333,52 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   PetscCall(SnapBoxConvDestroy(&bc));
   ny->basis_valid = PETSC_TRUE;
   ny->factored    = PETSC_FALSE;
+  ny->ra          = r;
   ct->st.basis_builds++;
   ct->st.rank = r;
   PetscFunctionReturn(0);
 }
 
 /* T = S + U^T C U for the current zone, LU-factorised; U and C U kept. */
+/* M = A^T B for A (k x m) and B (k x n), column major, M (m x n, leading
+ * dimension m): the reference BLAS's dgemm("T", "N") with alpha = 1, beta
+ * = 0, bit for bit (each M_ij summed from 0 over l = 0 .. k-1 in that
+ * order, a product and an add per term: no FMA on the baseline or in the
+ * AVX2 clone), but with eight independent sums at a time where dgemm's one
+ * chain of dependent adds runs at the adder's latency (the reduced matrix's
+ * blocks: 8 % of an R0 = 64 pull, most of a per-iterate refresh at R0 = 8). */
+SNAP_SIMD_CLONES static void GramTN(PetscInt k, PetscInt m, PetscInt n, const PetscReal *A, const PetscReal *B, PetscReal *M)
+{
+  for (PetscInt j = 0; j < n; j++) {
+    const PetscReal *b = B + (size_t)j * (size_t)k;
+    PetscInt         i = 0;
+    for (; i + 4 <= m; i += 4) {
+      const PetscReal *a0 = A + (size_t)i * (size_t)k, *a1 = a0 + k, *a2 = a1 + k, *a3 = a2 + k;
+      PetscReal        s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+      for (PetscInt l = 0; l < k; l++) {
+        const PetscReal bl = b[l];
+        s0                 = s0 + a0[l] * bl;
+        s1                 = s1 + a1[l] * bl;
+        s2                 = s2 + a2[l] * bl;
+        s3                 = s3 + a3[l] * bl;
+      }
+      M[i + j * m]     = s0;
+      M[i + 1 + j * m] = s1;
+      M[i + 2 + j * m] = s2;
+      M[i + 3 + j * m] = s3;
+    }
+    for (; i < m; i++) {
+      const PetscReal *a0 = A + (size_t)i * (size_t)k;
+      PetscReal        s0 = 0;
+      for (PetscInt l = 0; l < k; l++) s0 = s0 + a0[l] * b[l];
+      M[i + j * m] = s0;
+    }
+  }
+}
+
 static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
 {
-  const PetscInt nz = ny->nz, r = ny->r, nb = ny->nb;
+  const PetscInt nz = ny->nz, r = ny->ra, nb = ny->nb, rs = ny->r; /* rs: the stride of S */
   PetscBLASInt   bz, br, info;
 
   PetscFunctionBegin;
@@ -346,8 +386,8 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   if (nz > ny->nzmax) {
     PetscCall(PetscFree(ny->Uzf));
     PetscCall(PetscFree(ny->Uzd));
-    if (ny->single) PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->Uzf));
-    else PetscCall(PetscMalloc1((size_t)nz * (size_t)r, &ny->Uzd));
+    if (ny->single) PetscCall(PetscMalloc1((size_t)nz * (size_t)rs, &ny->Uzf)); /* room for every column: ra may grow to r */
+    else PetscCall(PetscMalloc1((size_t)nz * (size_t)rs, &ny->Uzd));
     ny->nzmax = nz;
   }
   for (PetscInt c = 0; c < r; c++)
@@ -370,6 +410,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   for (PetscInt j = 0; j < nz; j++) ny->boff[ny->zrow[j] / ny->bsz + 1]++;
   for (PetscInt b = 0; b < ny->nblk; b++) ny->boff[b + 1] += ny->boff[b];
   for (PetscInt k = 0; k < r * r; k++) ny->T[k] = 0;
+  if (ny->rac != r) ny->nzc = -1; /* the cached blocks are of another rank in use */
   PetscCall(PetscMalloc2((size_t)ny->bsz * (size_t)r, &Ub, (size_t)ny->bsz * (size_t)r, &CUb));
   for (PetscInt b = 0; b < ny->nblk; b++) {
     const PetscInt j0 = ny->boff[b], nj = ny->boff[b + 1] - j0;
@@ -383,21 +424,19 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
         if (ny->zrow[j0 + j] != ny->zrowc[jc + j] || ny->cz[j0 + j] != ny->czc[jc + j]) same = PETSC_FALSE;
     }
     if (!same) {
-      const PetscScalar one = 1.0, zero = 0.0;
-      PetscBLASInt      bj;
-      PetscCall(PetscBLASIntCast(nj, &bj));
       for (PetscInt c = 0; c < r; c++)
         for (PetscInt j = 0; j < nj; j++) {
           Ub[j + c * nj]  = ny->UB[ny->zrow[j0 + j] + c * nb];
           CUb[j + c * nj] = ny->cz[j0 + j] * Ub[j + c * nj];
         }
-      PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bj, &one, Ub, &bj, CUb, &bj, &zero, M, &br));
+      GramTN(nj, r, r, Ub, CUb, M);
       ct->st.blocks_recomputed++;
     } else ct->st.blocks_reused++;
     for (PetscInt k = 0; k < r * r; k++) ny->T[k] += M[k];
   }
   PetscCall(PetscFree2(Ub, CUb));
-  for (PetscInt k = 0; k < r * r; k++) ny->T[k] = ny->s * ny->S[k] + ny->s * ny->s * ny->T[k];
+  for (PetscInt c = 0; c < r; c++)
+    for (PetscInt k = 0; k < r; k++) ny->T[k + c * r] = ny->s * ny->S[k + c * rs] + ny->s * ny->s * ny->T[k + c * r];
   /* the cache: this zone's lists */
   if (nz > ny->nzccap) {
     PetscCall(PetscFree2(ny->zrowc, ny->czc));
@@ -408,6 +447,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   PetscCall(PetscArraycpy(ny->czc, ny->cz, nz));
   PetscCall(PetscArraycpy(ny->boffc, ny->boff, ny->nblk + 1));
   ny->nzc = nz;
+  ny->rac = r;
   PetscCallBLAS("LAPACKgetrf", LAPACKgetrf_(&br, &br, ny->T, &br, ny->piv, &info));
   PetscCheck(info >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrf info %d", (int)info);
   if (info > 0) { /* singular reduced matrix (on a fold): fourier for this set-up */
@@ -433,7 +473,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
  * r = 180, n_B = 17000); the reduced matrix is refactorised. Rebuilt
  * instead when the factor is not uniform to 1 %, or when the new a(q) asks
  * for more than 10 % more basis functions. */
-static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild)
+static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool rank_short_ok, PetscBool *rebuild)
 {
   SnapModel      m    = ct->m;
   const PetscInt mean = SnapSpectralMeanMode(m->sp), d = m->dim;
@@ -455,7 +495,7 @@ static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild
   /* more basis functions wanted: rebuilt only beyond 10 % more (a rank that
    * creeps up, 196 -> 199 at R0 = 64, is not worth a build of r FFT pairs;
    * the functions left out are the least important, eigenvalues near eps) */
-  if (PetscMin(rn, ny->nb) > ny->r + ny->r / 10) PetscFunctionReturn(0);
+  if (!rank_short_ok && PetscMin(rn, ny->nb) > ny->r + ny->r / 10) PetscFunctionReturn(0);
   rho = PetscSqrtReal(-lo * nhi);
   ny->s /= rho;     /* U_B and S in use scale by 1/rho (the stored ones stay as built: Factorise's blocks stay valid) */
   ny->delta /= rho; /* the SPD bound scales with G */
@@ -468,6 +508,38 @@ static PetscErrorCode TryRescale(SnapContact ct, Nystrom *ny, PetscBool *rebuild
   ny->factored = PETSC_FALSE;
   ct->st.basis_rescales++;
   *rebuild = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+/* The rank in use for the current a(q) (-contact_nystrom_trim): the basis
+ * is kept while a(q) moves (TryRescale), and its rank is the largest any
+ * earlier a(q) asked for (a rebuild is for more functions, never fewer). In
+ * the pull's DAE a long step (small alpha: E_eff near the relaxed E0) asks
+ * for ~3x the functions a short one does (R0 = 8, v_p = 0.01: r ~ 80 kept
+ * where ~28 are wanted), and every factorisation (n_Z r^2) and apply (2 n_Z r)
+ * pays for them. On a line the basis functions are the box's cosines in
+ * ascending wavenumber, so the wanted ones are the leading ra columns: U_B's
+ * first ra columns and S's leading ra x ra block are exactly the basis the
+ * rank ra would build (the Nystrom approximation of that basis), at no cost.
+ * The rank in use follows the wanted rank when that grows (up to r) and when
+ * it falls below 4/5 of the rank in use; the SPD surrogate keeps every function (its
+ * bound delta is of the whole basis), and so does a 2-D box (functions
+ * ordered by row, not by |q|). */
+static PetscErrorCode RankInUse(SnapContact ct, Nystrom *ny)
+{
+  PetscInt  nax[2] = {1, 1}, kcap[2], rn;
+  PetscReal qstar;
+
+  PetscFunctionBegin;
+  if (ct->spd || ct->m->dim != 1 || !ct->par.ny_trim) {
+    ny->ra = ny->r;
+    PetscFunctionReturn(0);
+  }
+  nax[0] = ny->hi[0] - ny->lo[0] + 1;
+  PetscCall(BasisRank(ct, ny, nax, &rn, kcap, &qstar));
+  rn = PetscMax(1, PetscMin(rn, ny->r));
+  if (rn > ny->ra || 4 * ny->ra > 5 * rn) ny->ra = rn;
+  ct->st.rank = ny->ra;
   PetscFunctionReturn(0);
 }
 
@@ -499,9 +571,11 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     /* once, at the first set-up with a zone (the widest contact of a static
      * solve or a pull): a zone this large a share of the cell leaves the grid
      * mean of V'' undiluted, and fourier is good enough at less cost (R0 = 1);
-     * deciding once keeps such runs on fourier throughout, as before */
+     * deciding once keeps such runs on fourier throughout, as before. The
+     * exact operator (the DAE's) ignores the rule unless it was asked for:
+     * refreshed at Newton iterates, nystrom beats fourier there too */
     ny->decided      = PETSC_TRUE;
-    ny->fourier_only = nz > ct->par.ny_maxfrac * N ? PETSC_TRUE : PETSC_FALSE;
+    ny->fourier_only = nz > (ct->spd ? ct->par.ny_maxfrac : ct->par.ny_maxfrac_exact) * N ? PETSC_TRUE : PETSC_FALSE;
   }
   if (ny->fourier_only) {
     PetscCall(SnapContactFourierFallback(ct));
@@ -525,7 +599,18 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   if (!rebuild) {
     PetscBool moved;
     PetscCall(SnapContactMultiplierMoved(ct, ny->af, &moved));
-    if (moved) PetscCall(TryRescale(ct, ny, &rebuild));
+    if (moved) PetscCall(TryRescale(ct, ny, PETSC_FALSE, &rebuild));
+    else if (ct->refreshing) {
+      /* a refresh takes a free rescale to the current a(q) (IDA's alpha moves
+       * at every step, within aratio most of the time: the Fourier stage and
+       * the zone's G of a stale alpha cost Krylov iterations), also where
+       * the new a(q) would want a few more basis functions (a smaller
+       * alpha: a rebuild follows the usual rule when a moved beyond aratio);
+       * where a(q) moved non-uniformly the basis of a nearby a(q) is kept */
+      PetscBool changed, rb;
+      PetscCall(SnapContactMultiplierChanged(ct, ny->af, &changed));
+      if (changed) PetscCall(TryRescale(ct, ny, PETSC_TRUE, &rb));
+    }
   }
   if (rebuild) {
     const PetscInt nside = d == 2 ? n : N;
@@ -556,6 +641,7 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
     ny->cz[ny->nz]    = ct->spd ? c / (1.0 + ny->delta * c) : c;                                          /* SPD: C_d (ResidualBound) */
     ny->nz++;
   }
+  PetscCall(RankInUse(ct, ny));
   PetscCall(Factorise(ct, ny));
   PetscFunctionReturn(0);
 }
@@ -629,14 +715,14 @@ static PetscErrorCode ZoneSolve(SnapContact ct, PetscReal *t)
 
   PetscFunctionBegin;
   PetscCall(PetscBLASIntCast(nz, &bz));
-  PetscCall(PetscBLASIntCast(ny->r, &br));
-  if (ny->single) ZoneProductT(nz, ny->r, ny->Uzf, t, ny->v); /* v = U^T t (U as built) */
+  PetscCall(PetscBLASIntCast(ny->ra, &br));
+  if (ny->single) ZoneProductT(nz, ny->ra, ny->Uzf, t, ny->v); /* v = U^T t (U as built) */
   else PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uzd, &bz, t, &inc, &zero, ny->v, &inc));
-  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s; /* the basis in use is s U */
+  for (PetscInt k = 0; k < ny->ra; k++) ny->v[k] *= ny->s; /* the basis in use is s U */
   PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
   PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
-  for (PetscInt k = 0; k < ny->r; k++) ny->v[k] *= ny->s;
-  if (ny->single) ZoneProductC(nz, ny->r, ny->Uzf, ny->cz, ny->v, ny->zw, t); /* t -= C U v */
+  for (PetscInt k = 0; k < ny->ra; k++) ny->v[k] *= ny->s;
+  if (ny->single) ZoneProductC(nz, ny->ra, ny->Uzf, ny->cz, ny->v, ny->zw, t); /* t -= C U v */
   else {
     PetscCallBLAS("BLASgemv", BLASgemv_("N", &bz, &br, &one, ny->Uzd, &bz, ny->v, &inc, &zero, ny->zw, &inc));
     for (PetscInt j = 0; j < nz; j++) t[j] -= ny->cz[j] * ny->zw[j];
@@ -714,6 +800,22 @@ static PetscErrorCode Apply2_Nystrom(SnapContact ct, Vec r, const PetscReal *m2,
   PetscFunctionReturn(0);
 }
 
+/* A refresh recomputes the reduced matrix's changed blocks, n_Z r^2
+ * multiply-adds at most (the cohesive zone's curvature changes in every
+ * Newton iteration, and so does the contact core's where g > 0), and
+ * refactorises it (r^3/3). */
+static PetscErrorCode RefreshCost_Nystrom(SnapContact ct, PetscReal *cost)
+{
+  Nystrom        *ny = (Nystrom *)ct->data;
+  const PetscReal N = (PetscReal)ct->m->N, r = (PetscReal)ny->ra;
+
+  PetscFunctionBegin;
+  *cost = PETSC_MAX_REAL;
+  if (ny->fallback || ny->fourier_only || !ny->factored || ny->nz == 0 || ct->spd) PetscFunctionReturn(0);
+  *cost = ((PetscReal)ny->nz * r * r + r * r * r / 3.0) / (N * PetscLog2Real(N));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Destroy_Nystrom(SnapContact ct)
 {
   Nystrom *ny = (Nystrom *)ct->data;
@@ -737,7 +839,7 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
 
 /* The scalars of the preconditioner's state (SnapContactCheckpoint). */
 typedef struct {
-  PetscInt   lo[2], hi[2], nb, r, nz, nzmax, nzcap;
+  PetscInt   lo[2], hi[2], nb, r, ra, nz, nzmax, nzcap;
   PetscReal  delta, afinv0, s;
   PetscBool  basis_valid, factored, fallback, spd_f, decided, fourier_only, single;
   PetscInt64 applies;
@@ -763,6 +865,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     }
     st.nb           = ny->bidx ? ny->nb : 0;
     st.r            = ny->bidx ? ny->r : 0;
+    st.ra           = ny->bidx ? ny->ra : 0;
     st.nz           = ny->nz;
     st.nzmax        = ny->nzmax;
     st.nzcap        = ny->zrow ? PetscMax(ny->nz, ny->nzmax) : 0; /* the zone arrays hold at least this many */
@@ -789,6 +892,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     }
     ny->nb           = st.nb;
     ny->r            = st.r;
+    ny->ra           = st.ra;
     ny->nz           = st.nz;
     ny->nzmax        = st.nzmax;
     ny->delta        = st.delta;
@@ -829,8 +933,8 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.bidx", (size_t)st.nb * sizeof(PetscInt), ny->bidx));
     PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.UB", (size_t)st.nb * r * sizeof(PetscReal), ny->UB));
     PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.S", r * r * sizeof(PetscReal), ny->S));
-    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.T", r * r * sizeof(PetscReal), ny->T));
-    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.piv", r * sizeof(PetscBLASInt), ny->piv));
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.T", (size_t)st.ra * (size_t)st.ra * sizeof(PetscReal), ny->T)); /* the LU in use: ra x ra */
+    PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.piv", (size_t)st.ra * sizeof(PetscBLASInt), ny->piv));
   }
   if (st.nzcap > 0) { /* the zone of the last factorisation (nz points; the capacity may be larger) */
     const size_t nz = (size_t)PetscMin(st.nz, st.nzcap);
@@ -838,8 +942,8 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.zidx", nz * sizeof(PetscInt), ny->zidx));
     PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.cz", nz * sizeof(PetscReal), ny->cz));
   }
-  if (st.nzmax > 0) { /* nz x r, leading dimension nz */
-    const size_t nzr = (size_t)PetscMin(st.nz, st.nzmax) * (size_t)st.r;
+  if (st.nzmax > 0) { /* nz x ra (the columns in use), leading dimension nz */
+    const size_t nzr = (size_t)PetscMin(st.nz, st.nzmax) * (size_t)st.ra;
     if (ny->single) PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzf", nzr * sizeof(float), ny->Uzf));
     else PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzd", nzr * sizeof(PetscReal), ny->Uzd));
   }
@@ -858,12 +962,13 @@ PetscErrorCode SnapContactPCCreate_Nystrom(SnapContact ct)
   PetscCall(PetscMalloc3(ct->nm, &ny->af, ct->nm, &ny->afinv, ct->nm, &ny->kfinv));
   PetscCall(SnapModelCreateVec(ct->m, &ny->e));
   PetscCall(SnapModelCreateVec(ct->m, &ny->yv));
-  ct->data            = ny;
-  ct->ops.setup       = SetUp_Nystrom;
-  ct->ops.apply       = Apply_Nystrom;
-  ct->ops.apply2      = Apply2_Nystrom;
-  ct->ops.apply_modes = ApplyModes_Nystrom;
-  ct->ops.destroy     = Destroy_Nystrom;
-  ct->ops.checkpoint  = Checkpoint_Nystrom;
+  ct->data             = ny;
+  ct->ops.setup        = SetUp_Nystrom;
+  ct->ops.apply        = Apply_Nystrom;
+  ct->ops.apply2       = Apply2_Nystrom;
+  ct->ops.apply_modes  = ApplyModes_Nystrom;
+  ct->ops.destroy      = Destroy_Nystrom;
+  ct->ops.checkpoint   = Checkpoint_Nystrom;
+  ct->ops.refresh_cost = RefreshCost_Nystrom;
   PetscFunctionReturn(0);
 }

@@ -36,6 +36,14 @@ struct _p_SnapDAE {
   Vec              lin_Y;
   PetscObjectState lin_state;
   PetscReal        lin_t;
+  /* the linearisation the preconditioner was set up at (SnapDAEPCRefresh) */
+  Vec              pcl_Y;
+  PetscObjectState pcl_state;
+  PetscReal        pcl_t;
+  Vec              chk_Y; /* the last iterate SnapDAEPCRefresh saw, and the J v count then */
+  PetscObjectState chk_state;
+  PetscReal        chk_t;
+  PetscInt64       chk_jv;
 };
 
 static PetscErrorCode BlocksCreate(SnapDAE d, Blocks *bl)
@@ -354,10 +362,45 @@ PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
     d->ps_mark = d->cnt.pc_solves;
   }
   PetscCall(Curvature(d, t, Y, PETSC_FALSE));
+  d->pcl_Y     = d->lin_Y;
+  d->pcl_state = d->lin_state;
+  d->pcl_t     = d->lin_t;
   SchurMultiplier(d, alpha);
   PetscCall(SnapContactPCSetUp(d->ct, d->amult));
   d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
   d->cnt.pc_setups++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapDAEPCRefresh(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha, PetscInt kmin, PetscReal maxcost)
+{
+  PetscObjectState st;
+  PetscInt64       klast;
+  PetscReal        cost, p0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectStateGet((PetscObject)Y, &st));
+  if (d->chk_Y == Y && d->chk_state == st && d->chk_t == t) PetscFunctionReturn(0);
+  klast        = d->cnt.jac_vecs - d->chk_jv;
+  d->chk_Y     = Y;
+  d->chk_state = st;
+  d->chk_t     = t;
+  d->chk_jv    = d->cnt.jac_vecs;
+  if (d->pcl_Y == Y && d->pcl_state == st && d->pcl_t == t) PetscFunctionReturn(0);
+  if (klast < kmin) PetscFunctionReturn(0);
+  PetscCall(SnapContactPCRefreshCost(d->ct, &cost));
+  /* worth it when it costs less than the iterations it saves: the stale
+   * preconditioner's next solve would take about klast iterations again */
+  if (!(cost <= maxcost * (PetscReal)klast)) PetscFunctionReturn(0);
+  p0 = SnapSpectralPairs(d->m->sp);
+  PetscCall(Curvature(d, t, Y, PETSC_TRUE)); /* the J v of this iterate will reuse it */
+  d->pcl_Y     = d->lin_Y;
+  d->pcl_state = d->lin_state;
+  d->pcl_t     = d->lin_t;
+  SchurMultiplier(d, alpha);
+  PetscCall(SnapContactPCRefresh(d->ct, d->amult));
+  d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
+  d->cnt.pc_refreshes++;
   PetscFunctionReturn(0);
 }
 
@@ -711,6 +754,7 @@ typedef struct {
   PetscReal  pc_alpha;
   PetscInt64 jv_rel, ps_rel; /* the set-up marks relative to the counters (which a restart starts from 0) */
   PetscInt64 setups;         /* preconditioner set-ups of the run so far */
+  PetscInt64 chk_rel;        /* SnapDAEPCRefresh's J v mark relative to the counters */
 } DAEState;
 
 PetscErrorCode SnapDAECheckpoint(SnapDAE d, SnapCheckpoint ck)
@@ -724,6 +768,7 @@ PetscErrorCode SnapDAECheckpoint(SnapDAE d, SnapCheckpoint ck)
     s.jv_rel   = d->jv_mark - d->cnt.jac_vecs;
     s.ps_rel   = d->ps_mark - d->cnt.pc_solves;
     s.setups   = d->cnt.pc_setups + d->setups_before;
+    s.chk_rel  = d->chk_jv - d->cnt.jac_vecs;
   }
   PetscCall(SnapCheckpointBytes(ck, "dae.pc", sizeof(s), &s));
   PetscCall(SnapCheckpointModes(ck, "dae.amult", d->m->sp, d->amult)); /* local modes in 2-D */
@@ -733,6 +778,9 @@ PetscErrorCode SnapDAECheckpoint(SnapDAE d, SnapCheckpoint ck)
     d->ps_mark       = d->cnt.pc_solves + s.ps_rel;
     d->setups_before = s.setups - d->cnt.pc_setups;
     d->lin_Y         = NULL; /* the next J v linearises afresh (the same numbers as the cached ones) */
+    d->chk_jv        = d->cnt.jac_vecs + s.chk_rel;
+    d->chk_Y         = NULL; /* the next psolve is at a new iterate, as it would have been */
+    d->pcl_Y         = NULL;
   }
   PetscCall(SnapContactCheckpoint(d->ct, ck));
   PetscFunctionReturn(0);

@@ -49,6 +49,8 @@ typedef struct {
   PetscReal rel_cap;          /* -ida_relative_cap [units of the state scale g_c]; 0: none */
   PetscReal ycap;             /* rel_cap g_c [length] after the set-up (0: none) */
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
+  PetscInt  refresh_krylov; /* -ida_pc_refresh_krylov (-1: IDA's set-ups only) */
+  PetscReal refresh_cost;   /* -ida_pc_refresh_cost [N log2 N] */
   PetscBool suppress_alg, lean_vec;
   char      linsol[16];
   char      norm[8]; /* error norm of the local error and Newton tests: rms (IDA's) or max */
@@ -149,11 +151,13 @@ static int PSolve(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector rv
 {
   IDAData *d = (IDAData *)ud;
   Vec      r = N_VGetVector_Petsc(rvec), z = N_VGetVector_Petsc(zvec);
-  (void)t;
-  (void)yy;
   (void)yp;
   (void)rr;
   (void)delta;
+  if (d->refresh_krylov >= 0) {
+    d->perr = SnapDAEPCRefresh(d->dae, t, N_VGetVector_Petsc(yy), cj, d->refresh_krylov, d->refresh_cost);
+    if (d->perr) return -1;
+  }
   if (r == z) { /* not done by IDA's Krylov solvers, but allowed by the interface */
     d->perr = VecCopy(r, d->dkyv);
     if (!d->perr) d->perr = SnapDAEPCApply(d->dae, cj, d->dkyv, z);
@@ -731,6 +735,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->max_conv_fails     = 20;
   d->suppress_alg       = PETSC_FALSE;
   d->lean_vec           = PETSC_TRUE;
+  d->refresh_krylov     = 1;
+  d->refresh_cost       = 10;
   PetscCall(PetscStrncpy(d->linsol, "gmres", sizeof(d->linsol)));
   PetscCall(PetscStrncpy(d->norm, "rms", sizeof(d->norm)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
@@ -767,6 +773,17 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                              "IDAWFtolerances", d->rel_cap, &d->rel_cap, NULL));
   PetscCall(PetscOptionsBool("-ida_suppress_alg", "Leave the algebraic variables (u when -reg_eta 0) out of the local error test",
                              "IDASetSuppressAlg", d->suppress_alg, &d->suppress_alg, NULL));
+  PetscCall(PetscOptionsInt("-ida_pc_refresh_krylov",
+                            "Refresh the contact preconditioner at a Newton iterate (SnapDAEPCRefresh: set up at the current V''(g) and alpha, "
+                            "factors recomputed) when the last linear solve needed at least this many Krylov iterations and the refresh is "
+                            "cheap (-ida_pc_refresh_cost); -1: only at IDA's own set-ups, which keep the preconditioner of an earlier "
+                            "iterate for several steps [count]",
+                            "IDASetPreconditioner", d->refresh_krylov, &d->refresh_krylov, NULL));
+  PetscCall(PetscOptionsReal("-ida_pc_refresh_cost",
+                             "Largest work of such a refresh per Krylov iteration of the last linear solve, SnapContactPCRefreshCost "
+                             "(nystrom: n_Z r^2 + r^3/3 for the reduced matrix) in units of N log2 N, about 0.4 FFT pairs "
+                             "[dimensionless]; a refresh costing more is left to IDA's set-ups (fourier and woodbury never refresh)",
+                             "IDASetPreconditioner", d->refresh_cost, &d->refresh_cost, NULL));
   PetscCall(PetscOptionsBool("-ida_lean_vec",
                              "Lean vector operations for IDA (one pass each, fused linear combinations; src/integrator/nvec_lean.c) instead of "
                              "nvecpetsc's Vec calls; bit-identical results",
@@ -782,6 +799,10 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              (double)d->max_step);
   PetscCheck(d->maxl >= 1 && d->maxl <= 1000, comm, PETSC_ERR_USER, "option -ida_maxl: value %" PetscInt_FMT " is not allowed; must be 1 to 1000",
              d->maxl);
+  PetscCheck(d->refresh_krylov >= -1, comm, PETSC_ERR_USER,
+             "option -ida_pc_refresh_krylov: value %" PetscInt_FMT " is not allowed; must be >= 0, or -1 (IDA's set-ups only)", d->refresh_krylov);
+  PetscCheck(d->refresh_cost >= 0, comm, PETSC_ERR_USER, "option -ida_pc_refresh_cost: value %g is not allowed; must be >= 0",
+             (double)d->refresh_cost);
   PetscCheck(d->rel_cap >= 0, comm, PETSC_ERR_USER, "option -ida_relative_cap: value %g is not allowed; must be >= 0 (0 = no cap)",
              (double)d->rel_cap);
   PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]",

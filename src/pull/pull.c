@@ -320,6 +320,7 @@ static PetscErrorCode RunCounters(SnapObsCtx c, const PullRun *run, SnapDAECount
   dc->jac_vecs += run->dc_done.jac_vecs;
   dc->pc_setups += run->dc_done.pc_setups;
   dc->pc_solves += run->dc_done.pc_solves;
+  dc->pc_refreshes += run->dc_done.pc_refreshes;
   dc->fft_pairs += run->dc_done.fft_pairs;
   *pairs = run->pairs_done + (SnapSpectralPairs(c->m->sp) - run->pairs_base);
   PetscFunctionReturn(0);
@@ -392,6 +393,7 @@ static PetscErrorCode Summary(const SnapScene *scene, SnapObsCtx c, const PullRu
   PetscCall(SnapSummaryInt(s, "dense_output_evals_light", (PetscInt)c->n_evals_light));
   PetscCall(SnapSummaryInt(s, "pc_setups", dc.pc_setups));
   PetscCall(SnapSummaryInt(s, "pc_solves", dc.pc_solves));
+  PetscCall(SnapSummaryInt(s, "pc_refreshes", dc.pc_refreshes));
   {
     SnapContactStats cs;
     PetscCall(SnapContactGetStats(SnapDAEContact(c->dae), &cs));

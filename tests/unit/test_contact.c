@@ -620,6 +620,101 @@ static PetscErrorCode TestNystromBlocks(PetscBool single)
   PetscFunctionReturn(0);
 }
 
+/* The rank in use (-contact_nystrom_trim, line contacts): a basis built for
+ * a(q) and kept (rescaled) when a(q) grows six-fold uses only the leading
+ * functions the new a(q) asks for, and that preconditioner is the one a
+ * fresh operator builds at the new a(q) (the same box, the same rank, U_B's
+ * leading columns = G_BB W of that rank up to the rescaling's rounding:
+ * double basis, 1e-10 relative). Without the trim the kept operator keeps
+ * every function (the check that the trim happened). */
+static PetscErrorCode Trimmed(SnapModel m, PetscBool trim, SnapContact *ct)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_single", "false"));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_rmax", "100000"));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_max_fraction", "1"));
+  PetscCall(PetscOptionsSetValue(NULL, "-contact_nystrom_trim", trim ? "true" : "false"));
+  PetscCall(SnapContactCreate(m, "nystrom", ct));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_single"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_rmax"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_max_fraction"));
+  PetscCall(PetscOptionsClearValue(NULL, "-contact_nystrom_trim"));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TestNystromTrim(void)
+{
+  SnapScene        sc;
+  SnapModel        m;
+  SnapContact      ct1, ct2, ct3;
+  Vec              u, v, y1, y2;
+  PetscRandom      rnd;
+  PetscReal        z, d, ny1, *a1, *a6;
+  PetscInt         nm;
+  SnapContactStats s1, s1b, s2, s3;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsClearValue(NULL, "-geometry"));
+  PetscCall(PetscOptionsSetValue(NULL, "-L", "4"));
+  PetscCall(PetscOptionsSetValue(NULL, "-dx", "0.001953125")); /* N = 2048 */
+  PetscCall(PetscOptionsSetValue(NULL, "-gc", "0.01"));
+  PetscCall(PetscOptionsSetValue(NULL, "-dgamma", "0.01"));
+  PetscCall(SnapSceneFromOptions(PETSC_COMM_WORLD, &sc));
+  PetscCall(SnapModelCreate(&sc, &m));
+  nm = SnapSpectralNumModes(m->sp);
+  PetscCall(PetscMalloc2(nm, &a1, nm, &a6));
+  PetscCall(SnapModelCreateVec(m, &u));
+  PetscCall(VecDuplicate(u, &v));
+  PetscCall(VecDuplicate(u, &y1));
+  PetscCall(VecDuplicate(u, &y2));
+  PetscCall(PetscRandomCreate(PETSC_COMM_WORLD, &rnd));
+  PetscCall(PetscRandomSetSeed(rnd, 5));
+  PetscCall(PetscRandomSeed(rnd));
+  PetscCall(VecSetRandom(v, rnd));
+  PetscCall(ContactState(m, 0.01, u, &z));
+  PetscCall(SnapModelStiffnessMultiplier(m, 1.0, 0.0, a1)); /* the relaxed modulus: a high rank */
+  for (PetscInt k = 0; k < nm; k++) a6[k] = 6.0 * a1[k];
+  PetscCall(Trimmed(m, PETSC_TRUE, &ct1));
+  PetscCall(Trimmed(m, PETSC_FALSE, &ct3));
+  PetscCall(SnapContactLinearise(ct1, z, u));
+  PetscCall(SnapContactLinearise(ct3, z, u));
+  PetscCall(SnapContactPCSetUp(ct1, a1));
+  PetscCall(SnapContactPCSetUp(ct3, a1));
+  PetscCall(SnapContactGetStats(ct1, &s1));
+  PetscCall(SnapContactPCSetUp(ct1, a6));
+  PetscCall(SnapContactPCSetUp(ct3, a6));
+  PetscCall(SnapContactGetStats(ct1, &s1b));
+  PetscCall(SnapContactGetStats(ct3, &s3));
+  SNAP_CHECK(s1b.basis_builds == s1.basis_builds && s1b.basis_rescales == s1.basis_rescales + 1, "nystrom trim: x6 multiplier rescales the basis");
+  SNAP_CHECK(s1b.rank < s1.rank && s3.rank == s1.rank, "nystrom trim: rank in use %d after x6 (built %d; %d without the trim): must fall",
+             (int)s1b.rank, (int)s1.rank, (int)s3.rank);
+  PetscCall(Trimmed(m, PETSC_TRUE, &ct2));
+  PetscCall(SnapContactLinearise(ct2, z, u));
+  PetscCall(SnapContactPCSetUp(ct2, a6));
+  PetscCall(SnapContactGetStats(ct2, &s2));
+  SNAP_CHECK(s2.rank == s1b.rank, "nystrom trim: rank in use %d, a fresh build at the same a(q) %d", (int)s1b.rank, (int)s2.rank);
+  PetscCall(SnapContactPCApply(ct1, v, y1));
+  PetscCall(SnapContactPCApply(ct2, v, y2));
+  PetscCall(VecNorm(y1, NORM_INFINITY, &ny1));
+  PetscCall(VecAXPY(y2, -1.0, y1));
+  PetscCall(VecNorm(y2, NORM_INFINITY, &d));
+  SNAP_CHECK(d <= 1e-10 * ny1, "nystrom trim: the leading %d of %d functions against a fresh basis of that rank: max diff %.3g (1e-10 of %.3g)",
+             (int)s1b.rank, (int)s1.rank, (double)d, (double)ny1);
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "nystrom trim: rank %d built, %d in use after x6 (fresh build %d), against the fresh basis %.3g of %.3g\n",
+                        (int)s1.rank, (int)s1b.rank, (int)s2.rank, (double)d, (double)ny1));
+  PetscCall(SnapContactDestroy(&ct1));
+  PetscCall(SnapContactDestroy(&ct2));
+  PetscCall(SnapContactDestroy(&ct3));
+  PetscCall(PetscRandomDestroy(&rnd));
+  PetscCall(VecDestroy(&u));
+  PetscCall(VecDestroy(&v));
+  PetscCall(VecDestroy(&y1));
+  PetscCall(VecDestroy(&y2));
+  PetscCall(PetscFree2(a1, a6));
+  PetscCall(SnapModelDestroy(&m));
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   int status;
@@ -629,6 +724,7 @@ int main(int argc, char **argv)
   PetscCall(TestDim(2));
   PetscCall(TestNystromBlocks(PETSC_FALSE));
   PetscCall(TestNystromBlocks(PETSC_TRUE));
+  PetscCall(TestNystromTrim());
   status = SnapTestFinish("test_contact");
   PetscCall(PetscFinalize());
   return status;
