@@ -70,6 +70,10 @@ PetscErrorCode                 SnapBoxConvApply(SnapBoxConv bc, const PetscReal 
 PetscErrorCode                 SnapBoxConvDCT(SnapBoxConv bc, const PetscReal *x, PetscReal *Y);
 PetscErrorCode                 SnapBoxConvDestroy(SnapBoxConv *bc);
 
+/* b <- A^-1 b for the LU factors (n x n, column major) and pivots of
+ * LAPACK's getrf: the same bits as the reference getrs (src/contact/lu_solve.c) */
+PetscErrorCode SnapLUSolve(PetscInt n, const PetscReal *LU, const PetscBLASInt *piv, PetscReal *b);
+
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
 PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct);
 PetscErrorCode SnapContactPCCreate_Woodbury(SnapContact ct);

@@ -70,6 +70,7 @@ typedef struct {
    * the apply forms C (U v). The apply is memory-bound at large zones (R0 = 64:
    * 15000 x 196, 23.5 MB in double): the float copy halves its traffic. */
   float        *Uzf;
+  float        *Uzr; /* single: the same numbers row by row (nz x ra, row major) for the apply's U^T t (ZoneProductT) */
   PetscReal    *Uzd;
   PetscBool     single;
   PetscReal    *T; /* LU of S + U^T C U, r x r */
@@ -376,6 +377,13 @@ SNAP_SIMD_CLONES static void GramTN(PetscInt k, PetscInt m, PetscInt n, const Pe
   }
 }
 
+/* The row-major copy of the nz x r column-major U (ZoneProductT's layout) */
+static void RowMajor(PetscInt nz, PetscInt r, const float *U, float *Ur)
+{
+  for (PetscInt c = 0; c < r; c++)
+    for (PetscInt j = 0; j < nz; j++) Ur[(size_t)j * (size_t)r + c] = U[j + (size_t)c * (size_t)nz];
+}
+
 static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
 {
   const PetscInt nz = ny->nz, r = ny->ra, nb = ny->nb, rs = ny->r; /* rs: the stride of S */
@@ -384,9 +392,10 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
   PetscFunctionBegin;
   PetscReal *Ub, *CUb; /* one block's zone rows of U and C U (double, for gemm) */
   if (nz > ny->nzmax) {
-    PetscCall(PetscFree(ny->Uzf));
+    PetscCall(PetscFree2(ny->Uzf, ny->Uzr));
     PetscCall(PetscFree(ny->Uzd));
-    if (ny->single) PetscCall(PetscMalloc1((size_t)nz * (size_t)rs, &ny->Uzf)); /* room for every column: ra may grow to r */
+    if (ny->single)
+      PetscCall(PetscMalloc2((size_t)nz * (size_t)rs, &ny->Uzf, (size_t)nz * (size_t)rs, &ny->Uzr)); /* room for every column: ra may grow to r */
     else PetscCall(PetscMalloc1((size_t)nz * (size_t)rs, &ny->Uzd));
     ny->nzmax = nz;
   }
@@ -395,6 +404,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
       if (ny->single) ny->Uzf[j + c * nz] = (float)ny->UB[ny->zrow[j] + c * nb]; /* exact: UB is float-rounded */
       else ny->Uzd[j + c * nz] = ny->UB[ny->zrow[j] + c * nb];
     }
+  if (ny->single) RowMajor(nz, r, ny->Uzf, ny->Uzr);
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(r, &br));
   /* T = s S + s^2 U^T C U with U^T C U = sum_b M_b over the blocks of box
@@ -646,49 +656,26 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
-/* v = U^T t for the float basis, accumulated in double: one pass over U,
- * eight columns at a time (t, nz doubles, stays in cache) */
-static void ZoneProductT(PetscInt nz, PetscInt r, const float *U, const PetscReal *t, PetscReal *v)
+/* v = U^T t for the float basis, accumulated in double, from the row-major
+ * copy: for each zone point j, v += t_j U_j (U_j its row of r floats). Each
+ * v_k is still the sum over j in point order, a product and an add per
+ * term (no FMA: the AVX2 clone enables none), so the numbers are those of
+ * the column-by-column dot products it replaces, but the loop over k is a
+ * vector loop (the dot products were chains of scalar adds: R0 = 8 static,
+ * 18 % of the run in ZoneSolve) */
+SNAP_SIMD_CLONES static void ZoneProductT(PetscInt nz, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
 {
-  /* eight columns per pass: each column's sum is still added in point order
-   * (the same numbers as one column at a time), but eight independent chains
-   * of additions hide the adder's latency, which bound the four-column loop
-   * (R0 = 8 static: 22 % of the run in ZoneSolve) */
-  PetscInt k = 0;
-  for (; k + 8 <= r; k += 8) {
-    const float *u0 = U + (size_t)k * nz, *u1 = u0 + nz, *u2 = u1 + nz, *u3 = u2 + nz, *u4 = u3 + nz, *u5 = u4 + nz, *u6 = u5 + nz, *u7 = u6 + nz;
-    PetscReal    s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0;
-    for (PetscInt j = 0; j < nz; j++) {
-      const PetscReal tj = t[j];
-      s0 += u0[j] * tj;
-      s1 += u1[j] * tj;
-      s2 += u2[j] * tj;
-      s3 += u3[j] * tj;
-      s4 += u4[j] * tj;
-      s5 += u5[j] * tj;
-      s6 += u6[j] * tj;
-      s7 += u7[j] * tj;
-    }
-    v[k]     = s0;
-    v[k + 1] = s1;
-    v[k + 2] = s2;
-    v[k + 3] = s3;
-    v[k + 4] = s4;
-    v[k + 5] = s5;
-    v[k + 6] = s6;
-    v[k + 7] = s7;
-  }
-  for (; k < r; k++) {
-    const float *u0 = U + (size_t)k * nz;
-    PetscReal    s0 = 0;
-    for (PetscInt j = 0; j < nz; j++) s0 += u0[j] * t[j];
-    v[k] = s0;
+  for (PetscInt k = 0; k < r; k++) v[k] = 0;
+  for (PetscInt j = 0; j < nz; j++) {
+    const float    *u  = Ur + (size_t)j * (size_t)r;
+    const PetscReal tj = t[j];
+    for (PetscInt k = 0; k < r; k++) v[k] = v[k] + u[k] * tj;
   }
 }
 
 /* t -= C (U v): w = U v by four columns at a time (w, nz doubles, in cache),
  * then t_j -= c_j w_j */
-static void ZoneProductC(PetscInt nz, PetscInt r, const float *U, const PetscReal *c, const PetscReal *v, PetscReal *w, PetscReal *t)
+SNAP_SIMD_CLONES static void ZoneProductC(PetscInt nz, PetscInt r, const float *U, const PetscReal *c, const PetscReal *v, PetscReal *w, PetscReal *t)
 {
   PetscInt k = 0;
   for (PetscInt j = 0; j < nz; j++) w[j] = 0;
@@ -711,16 +698,15 @@ static PetscErrorCode ZoneSolve(SnapContact ct, PetscReal *t)
   Nystrom          *ny  = (Nystrom *)ct->data;
   const PetscInt    nz  = ny->nz;
   const PetscScalar one = 1.0, zero = 0.0;
-  PetscBLASInt      bz, br, inc = 1, info;
+  PetscBLASInt      bz, br, inc = 1;
 
   PetscFunctionBegin;
   PetscCall(PetscBLASIntCast(nz, &bz));
   PetscCall(PetscBLASIntCast(ny->ra, &br));
-  if (ny->single) ZoneProductT(nz, ny->ra, ny->Uzf, t, ny->v); /* v = U^T t (U as built) */
+  if (ny->single) ZoneProductT(nz, ny->ra, ny->Uzr, t, ny->v); /* v = U^T t (U as built) */
   else PetscCallBLAS("BLASgemv", BLASgemv_("T", &bz, &br, &one, ny->Uzd, &bz, t, &inc, &zero, ny->v, &inc));
   for (PetscInt k = 0; k < ny->ra; k++) ny->v[k] *= ny->s; /* the basis in use is s U */
-  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &br, &inc, ny->T, &br, ny->piv, ny->v, &br, &info));
-  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (nystrom): LAPACK getrs info %d", (int)info);
+  PetscCall(SnapLUSolve(ny->ra, ny->T, ny->piv, ny->v));
   for (PetscInt k = 0; k < ny->ra; k++) ny->v[k] *= ny->s;
   if (ny->single) ZoneProductC(nz, ny->ra, ny->Uzf, ny->cz, ny->v, ny->zw, t); /* t -= C U v */
   else {
@@ -825,7 +811,7 @@ static PetscErrorCode Destroy_Nystrom(SnapContact ct)
   PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
   PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
   PetscCall(PetscFree2(ny->t, ny->zw));
-  PetscCall(PetscFree(ny->Uzf));
+  PetscCall(PetscFree2(ny->Uzf, ny->Uzr));
   PetscCall(PetscFree(ny->Uzd));
   PetscCall(PetscFree3(ny->Mb, ny->boff, ny->boffc));
   PetscCall(PetscFree2(ny->zrowc, ny->czc));
@@ -910,7 +896,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
     PetscCall(PetscFree3(ny->T, ny->piv, ny->v));
     PetscCall(PetscFree3(ny->zrow, ny->zidx, ny->cz));
     PetscCall(PetscFree2(ny->t, ny->zw));
-    PetscCall(PetscFree(ny->Uzf));
+    PetscCall(PetscFree2(ny->Uzf, ny->Uzr));
     PetscCall(PetscFree(ny->Uzd));
     if (st.nb > 0) {
       PetscCall(PetscMalloc3(st.nb, &ny->bidx, (size_t)st.nb * (size_t)st.r, &ny->UB, (size_t)st.r * (size_t)st.r, &ny->S));
@@ -921,7 +907,7 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
       PetscCall(PetscMalloc3(st.nzcap, &ny->zrow, st.nzcap, &ny->zidx, st.nzcap, &ny->cz));
       PetscCall(PetscMalloc2(st.nzcap, &ny->t, st.nzcap, &ny->zw));
     }
-    if (st.nzmax > 0 && ny->single) PetscCall(PetscMalloc1((size_t)st.nzmax * (size_t)st.r, &ny->Uzf));
+    if (st.nzmax > 0 && ny->single) PetscCall(PetscMalloc2((size_t)st.nzmax * (size_t)st.r, &ny->Uzf, (size_t)st.nzmax * (size_t)st.r, &ny->Uzr));
     if (st.nzmax > 0 && !ny->single) PetscCall(PetscMalloc1((size_t)st.nzmax * (size_t)st.r, &ny->Uzd));
   }
   /* (the zone's box rows are computed from lo/hi; the support is gathered afresh at every set-up) */
@@ -944,8 +930,10 @@ static PetscErrorCode Checkpoint_Nystrom(SnapContact ct, SnapCheckpoint ck)
   }
   if (st.nzmax > 0) { /* nz x ra (the columns in use), leading dimension nz */
     const size_t nzr = (size_t)PetscMin(st.nz, st.nzmax) * (size_t)st.ra;
-    if (ny->single) PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzf", nzr * sizeof(float), ny->Uzf));
-    else PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzd", nzr * sizeof(PetscReal), ny->Uzd));
+    if (ny->single) {
+      PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzf", nzr * sizeof(float), ny->Uzf));
+      if (load) RowMajor(PetscMin(st.nz, st.nzmax), st.ra, ny->Uzf, ny->Uzr); /* not stored: the same numbers */
+    } else PetscCall(SnapCheckpointBytes(ck, "contact.nystrom.Uzd", nzr * sizeof(PetscReal), ny->Uzd));
   }
   PetscFunctionReturn(0);
 }

@@ -222,13 +222,10 @@ static PetscErrorCode SetUp_Woodbury(SnapContact ct)
 /* The zone solve in place: t -> w, (I + C_Z G) w = t */
 static PetscErrorCode ZoneSolve(SnapContact ct, PetscReal *t)
 {
-  Slot        *sl = &((Woodbury *)ct->data)->slot;
-  PetscBLASInt n, one = 1, info;
+  Slot *sl = &((Woodbury *)ct->data)->slot;
 
   PetscFunctionBegin;
-  PetscCall(PetscBLASIntCast(sl->nz, &n));
-  PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("N", &n, &one, sl->M, &n, sl->piv, t, &n, &info));
-  PetscCheck(info == 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "contact preconditioner (woodbury): LAPACK getrs info %d", (int)info);
+  PetscCall(SnapLUSolve(sl->nz, sl->M, sl->piv, t));
   PetscFunctionReturn(0);
 }
 
