@@ -2,6 +2,7 @@
 #include <petsc/private/vecimpl.h>
 #include <nvector/nvector_petsc.h>
 #include <snapoff/reduce.h>
+#include <snapoff/simd.h>
 
 /* One registered grid: N points in nchunks chunks of B (the last one may be
  * shorter); this rank owns chunks c0 .. c0+nc-1, i.e. nlocal points. A grid
@@ -103,12 +104,74 @@ typedef enum {
     RESULT = ((s_[0] + s_[1]) + (s_[2] + s_[3])) + ((s_[4] + s_[5]) + (s_[6] + s_[7]));                                                              \
   } while (0)
 
+/* The chunk sums of K_DOT (a b) and K_SQR (b == NULL: a a) on a grid, the
+ * same numbers as CHUNK_SUM: lane k of the eight partial sums of a chunk
+ * takes the points i0 + 8m + k in order, the tail's points lanes 0, 1, ...,
+ * and the lanes are added in CHUNK_SUM's order. The eight lanes are two
+ * four-double vectors held in registers (a product, then an add, per term:
+ * the AVX2 clone enables no FMA), where CHUNK_SUM's indexed array kept them in
+ * memory: that loop cost 3.5 instructions per point and was 18 % of a static
+ * R0 = 1 solve (five dot products per trust-region CG iteration at N = 4096). */
+typedef PetscReal SnapV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
+
+/* four doubles from x (any alignment) into the vector v; a macro, not a
+ * function returning a vector (that would change the ABI by target) */
+#define SNAP_LOADV4(v, x) __builtin_memcpy(&(v), (x), sizeof(SnapV4))
+
+SNAP_SIMD_CLONES static void ChunkDots(PetscInt nb, PetscInt nl, PetscInt B, PetscInt nc, const PetscReal *a, const PetscReal *b, PetscInt stride,
+                                       PetscReal *part)
+{
+  for (PetscInt cc = 0; cc < nc; cc++) {
+    const PetscInt i0 = cc * B, i1 = PetscMin(i0 + B, nl);
+    SnapV4         lo = {0, 0, 0, 0}, hi = {0, 0, 0, 0};
+    PetscReal      s[8];
+    if (nb == 1 && (i1 - i0) % 8 == 0) { /* one block, no tail: every chunk but perhaps the last */
+      const PetscReal *x = a, *y = b ? b : a;
+      for (PetscInt i = i0; i < i1; i += 8) {
+        SnapV4 x0, x1, y0, y1;
+        SNAP_LOADV4(x0, x + i);
+        SNAP_LOADV4(x1, x + i + 4);
+        SNAP_LOADV4(y0, y + i);
+        SNAP_LOADV4(y1, y + i + 4);
+        lo = lo + x0 * y0;
+        hi = hi + x1 * y1;
+      }
+    } else
+      for (PetscInt j = 0; j < nb; j++) {
+        const PetscReal *x = a + j * nl, *y = (b ? b : a) + j * nl;
+        PetscInt         i = i0;
+        for (; i + 8 <= i1; i += 8) {
+          SnapV4 x0, x1, y0, y1;
+          SNAP_LOADV4(x0, x + i);
+          SNAP_LOADV4(x1, x + i + 4);
+          SNAP_LOADV4(y0, y + i);
+          SNAP_LOADV4(y1, y + i + 4);
+          lo = lo + x0 * y0;
+          hi = hi + x1 * y1;
+        }
+        if (i < i1) { /* the tail: lanes 0 .. i1 - i - 1 */
+          PetscReal t[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+          for (PetscInt k = 0; i + k < i1; k++) t[k] = x[i + k] * y[i + k];
+          for (PetscInt k = 0; i + k < i1; k++) {
+            if (k < 4) lo[k] = lo[k] + t[k];
+            else hi[k - 4] = hi[k - 4] + t[k];
+          }
+        }
+      }
+    for (int k = 0; k < 4; k++) {
+      s[k]     = lo[k];
+      s[k + 4] = hi[k];
+    }
+    part[cc * stride] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+  }
+}
+
 /* out[v] = sum over the whole Vec of the kernel (v < nv; nv > 1 only for
  * K_DOT). With a grid: chunk sums, gathered, added in chunk order, on every
  * rank. Without (a Vec of no registered grid): the rank's sum, and with
  * global the MPI sum of those, as PETSc does. */
-static PetscErrorCode Reduce(Vec x, Kernel k, PetscInt nv, const PetscScalar *a, const PetscScalar *const *b, const PetscScalar *c, PetscBool global,
-                             PetscReal out[])
+SNAP_SIMD_CLONES static PetscErrorCode Reduce(Vec x, Kernel k, PetscInt nv, const PetscScalar *a, const PetscScalar *const *b, const PetscScalar *c,
+                                              PetscBool global, PetscReal out[])
 {
   PetscInt nb;
   Grid    *g = FindGrid(x, &nb);
@@ -146,6 +209,10 @@ static PetscErrorCode Reduce(Vec x, Kernel k, PetscInt nv, const PetscScalar *a,
   {
     const PetscInt nl = g->nlocal;
     for (PetscInt v = 0; v < nv; v++) {
+      if (k == K_DOT || k == K_SQR) { /* the common kernels, in registers (the same numbers) */
+        ChunkDots(nb, nl, g->B, g->nc, a, k == K_DOT ? b[v] : NULL, nv, &g->part[v]);
+        continue;
+      }
       for (PetscInt cc = 0; cc < g->nc; cc++) {
         const PetscInt i0 = cc * g->B, i1 = PetscMin(i0 + g->B, nl);
         PetscReal     *r = &g->part[cc * nv + v];

@@ -35,6 +35,7 @@
 #include <fftw3-mpi.h>
 #include <snapoff/spectral.h>
 #include <snapoff/reduce.h>
+#include <snapoff/simd.h>
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -909,7 +910,7 @@ PetscErrorCode SnapSpectralModeRange(SnapSpectral sp, PetscInt *mstart, PetscInt
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
+SNAP_SIMD_CLONES PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
 {
   const fftw_complex *c;
   PetscScalar        *h;
@@ -940,7 +941,7 @@ PetscErrorCode SnapSpectralToModes(SnapSpectral sp, Vec x, Vec xh)
 
 /* x = F^-1 of the coefficients xh; nomean: with the q = 0 coefficient taken
  * as 0 (the projection P, without a copy of xh) */
-static PetscErrorCode FromModes(SnapSpectral sp, Vec xh, PetscBool nomean, Vec x)
+SNAP_SIMD_CLONES static PetscErrorCode FromModes(SnapSpectral sp, Vec xh, PetscBool nomean, Vec x)
 {
   const PetscScalar *h;
   fftw_complex      *c = sp->dist ? sp->tbuf : sp->cbuf;
@@ -979,7 +980,7 @@ PetscErrorCode SnapSpectralFromModesNoMean(SnapSpectral sp, Vec xh, Vec x)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapSpectralModeScale(SnapSpectral sp, const PetscReal *mult, PetscBool add, Vec xh, Vec yh)
+SNAP_SIMD_CLONES PetscErrorCode SnapSpectralModeScale(SnapSpectral sp, const PetscReal *mult, PetscBool add, Vec xh, Vec yh)
 {
   const PetscScalar *h;
   PetscScalar       *y;
