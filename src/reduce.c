@@ -407,6 +407,33 @@ PetscErrorCode SnapReduceSum(Vec v, PetscScalar *sum)
 }
 
 /* VecSum adds the ranks' values of ops->sum with MPI: the local form */
+/* y += alpha x on a grid Vec: PETSc's VECMPI calls the reference BLAS daxpy,
+ * a scalar loop (3.8 instructions per point; 7 % of a static R0 = 1 solve,
+ * whose trust-region CG makes two axpys per iteration). The same operation
+ * per element, y_i + alpha x_i (a product, then an add: the AVX2 clone enables
+ * no FMA), so the same numbers; VecAXPY has returned already for alpha = 0,
+ * as daxpy would, and refuses x = y. */
+SNAP_SIMD_CLONES static void AxpyKernel(PetscInt n, PetscScalar alpha, const PetscScalar *x, PetscScalar *y)
+{
+  for (PetscInt i = 0; i < n; i++) y[i] = y[i] + alpha * x[i];
+}
+
+static PetscErrorCode AXPY(Vec y, PetscScalar alpha, Vec x)
+{
+  const PetscScalar *xa;
+  PetscScalar       *ya;
+
+  PetscFunctionBegin;
+  if (alpha == (PetscScalar)0.0) PetscFunctionReturn(0);
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(VecGetArray(y, &ya));
+  AxpyKernel(y->map->n, alpha, xa, ya);
+  PetscCall(VecRestoreArray(y, &ya));
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  PetscCall(PetscLogFlops(2.0 * y->map->n));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode SumLocal(Vec v, PetscScalar *sum)
 {
   PetscReal r;
@@ -454,6 +481,7 @@ PetscErrorCode SnapReduceAttach(Vec v)
   v->ops->norm_local  = NormLocal;
   v->ops->dotnorm2    = DotNorm2;
   v->ops->sum         = SumLocal;
+  v->ops->axpy        = AXPY; /* not a reduction: the same numbers as VECMPI's, faster (above) */
   PetscFunctionReturn(0);
 }
 

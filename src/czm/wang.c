@@ -7,29 +7,72 @@
  * kmax = (pi/gc)^2 dgamma/2. The tensile stress V' peaks at g = gc/2 with
  * sigma_c = pi dgamma/(2 gc). */
 #include <snapoff/czm.h>
+#include <snapoff/simd.h>
 
-static void WangEval(SnapCZM c, PetscInt n, const PetscReal *g, PetscReal *V, PetscReal *dV, PetscReal *d2V)
+/* One point of the law, as written above (the reference for the vector loop
+ * below, and its tail). */
+static inline void WangPoint(PetscReal dg, PetscReal k, PetscReal gc, PetscReal gi, PetscReal *v, PetscReal *v1, PetscReal *v2)
 {
-  const PetscReal dg = c->dgamma, k = PETSC_PI / c->gc, gc = c->gc;
-  for (PetscInt i = 0; i < n; i++) {
-    const PetscReal gi = g[i];
-    PetscReal       v, v1, v2;
-    if (gi < 0) {
-      v  = -dg * (1.0 - 0.25 * k * k * gi * gi);
-      v1 = 0.5 * dg * k * k * gi;
-      v2 = 0.5 * dg * k * k;
-    } else if (gi < gc) {
-      const PetscReal s = PetscSinReal(k * gi), co = PetscCosReal(k * gi);
-      v  = -0.5 * dg * (1.0 + co);
-      v1 = 0.5 * dg * k * s;
-      v2 = 0.5 * dg * k * k * co;
-    } else {
-      v = v1 = v2 = 0.0;
-    }
+  if (gi < 0) {
+    *v  = -dg * (1.0 - 0.25 * k * k * gi * gi);
+    *v1 = 0.5 * dg * k * k * gi;
+    *v2 = 0.5 * dg * k * k;
+  } else if (gi < gc) {
+    const PetscReal s = PetscSinReal(k * gi), co = PetscCosReal(k * gi);
+    *v  = -0.5 * dg * (1.0 + co);
+    *v1 = 0.5 * dg * k * s;
+    *v2 = 0.5 * dg * k * k * co;
+  } else {
+    *v = *v1 = *v2 = 0.0;
+  }
+}
+
+/* Four points at a time: the repulsive branch and the zeros beyond gc by
+ * vector selects (GCC's vector extensions; the same expressions in the same
+ * order, so the same numbers: the scalar loop with its branches cost ~15
+ * instructions per point, 5 % of a step at R0 = 1), then, in a second pass,
+ * the cohesive branch (0 <= g < gc, the cells of the two cohesive zones)
+ * point by point with libm's sin and cos, as before. A NaN gap falls in neither test: zeros, as
+ * in the scalar form. */
+typedef PetscReal WangV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
+typedef long long WangI4 __attribute__((vector_size(4 * sizeof(long long))));
+
+SNAP_SIMD_CLONES static void WangEval(SnapCZM c, PetscInt n, const PetscReal *g, PetscReal *V, PetscReal *dV, PetscReal *d2V)
+{
+  const PetscReal dg = c->dgamma, k = PETSC_PI / c->gc, gc = c->gc, k2 = 0.5 * dg * k * k; /* V'' of the repulsive branch */
+  const WangV4    k2v = {k2, k2, k2, k2};
+  PetscInt        i   = 0;
+  for (; i + 4 <= n; i += 4) {
+    WangV4 gv, v, v1, v2;
+    WangI4 neg;
+    __builtin_memcpy(&gv, g + i, sizeof(gv));
+    neg = gv < 0;
+    v   = -dg * (1.0 - 0.25 * k * k * gv * gv);
+    v1  = 0.5 * dg * k * k * gv;
+    v2  = k2v;
+    v   = (WangV4)((WangI4)v & neg);
+    v1  = (WangV4)((WangI4)v1 & neg);
+    v2  = (WangV4)((WangI4)v2 & neg);
+    if (V) __builtin_memcpy(V + i, &v, sizeof(v));
+    if (dV) __builtin_memcpy(dV + i, &v1, sizeof(v1));
+    if (d2V) __builtin_memcpy(d2V + i, &v2, sizeof(v2));
+  }
+  for (; i < n; i++) {
+    PetscReal v, v1, v2;
+    WangPoint(dg, k, gc, g[i], &v, &v1, &v2);
     if (V) V[i] = v;
     if (dV) dV[i] = v1;
     if (d2V) d2V[i] = v2;
   }
+  /* the cohesive points of the vector part, in a second pass */
+  for (PetscInt j = 0; j < n - n % 4; j++)
+    if (!(g[j] < 0) && g[j] < gc) {
+      PetscReal v, v1, v2;
+      WangPoint(dg, k, gc, g[j], &v, &v1, &v2);
+      if (V) V[j] = v;
+      if (dV) dV[j] = v1;
+      if (d2V) d2V[j] = v2;
+    }
 }
 
 /* Lattice rule: kmax = (pi/gc)^2 dgamma/2 = pi E0/(20 dx) gives

@@ -4,6 +4,7 @@
 #include <petscksp.h>
 #include <petsc/private/petscimpl.h> /* PetscObjectStateGet (documented, declared only here in 3.18) */
 #include <snapoff/dae.h>
+#include <snapoff/simd.h>
 #include <snapoff/contact.h>
 #include <snapoff/reduce.h>
 #include <snapoff/checkpoint.h>
@@ -404,6 +405,27 @@ PetscErrorCode SnapDAEPCRefresh(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha, 
   PetscFunctionReturn(0);
 }
 
+/* The element-wise stages of SnapDAEPCApply as vector loops (AVX2 clones; no
+ * FMA, the order of the operations as written, so the same numbers as the
+ * loops they replace, which the compiler left scalar: the arms' loop nested
+ * in the points' one, and the outputs possibly aliasing the inputs; 5 % of a
+ * step at R0 = 1). ta_i = sum_k coef_k ra_(k, i), from 0 (0 + x, not x: a -0
+ * term stays +0, as before); zw_i = inv (ck zu_i + rw_i). */
+SNAP_SIMD_CLONES static void SchurRHS(PetscInt n, PetscInt arms, const PetscReal *coef, const PetscScalar *restrict ra, PetscScalar *restrict ta)
+{
+  for (PetscInt i = 0; i < n; i++) ta[i] = 0.0 + coef[0] * ra[i];
+  for (PetscInt k = 1; k < arms; k++) {
+    const PetscScalar *rk = ra + k * n;
+    for (PetscInt i = 0; i < n; i++) ta[i] = ta[i] + coef[k] * rk[i];
+  }
+}
+
+SNAP_SIMD_CLONES static void ArmUpdate(PetscInt n, PetscReal inv, PetscReal ck, const PetscScalar *restrict zu, const PetscScalar *restrict rw,
+                                       PetscScalar *restrict zw)
+{
+  for (PetscInt i = 0; i < n; i++) zw[i] = inv * (ck * zu[i] + rw[i]);
+}
+
 PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
 {
   SnapRheology rh = d->rh;
@@ -424,11 +446,7 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
     PetscReal    coef[SNAP_MAX_ARMS];
     for (PetscInt k = 0; k < d->nb - 1; k++) coef[k] = rh->b[k] / (alpha * rh->tau[k] - rh->d[k]);
     PetscCall(VecGetArrayWrite(d->T, &ta)); /* VecSet and one VecAXPY per arm, in one pass */
-    for (PetscInt i = 0; i < d->nl; i++) {
-      PetscReal v = 0.0;
-      for (PetscInt k = 0; k < d->nb - 1; k++) v += coef[k] * d->A.ra[(1 + k) * d->nl + i];
-      ta[i] = v;
-    }
+    SchurRHS(d->nl, d->nb - 1, coef, d->A.ra + d->nl, ta);
     PetscCall(VecRestoreArrayWrite(d->T, &ta));
     PetscCall(SnapContactPCApply2(d->ct, d->A.b[0], d->kmult, d->T, d->C.b[0]));
   } else PetscCall(SnapContactPCApply(d->ct, d->A.b[0], d->C.b[0]));
@@ -441,7 +459,7 @@ PetscErrorCode SnapDAEPCApply(SnapDAE d, PetscReal alpha, Vec r, Vec z)
       const PetscReal    ck = rh->c[k], inv = 1.0 / (alpha * rh->tau[k] - rh->d[k]);
       const PetscScalar *rw = d->A.ra + (1 + k) * d->nl;
       PetscCall(VecGetArrayWrite(d->C.b[1 + k], &zw));
-      for (PetscInt i = 0; i < d->nl; i++) zw[i] = inv * (ck * zu[i] + rw[i]);
+      ArmUpdate(d->nl, inv, ck, zu, rw, zw);
       PetscCall(VecRestoreArrayWrite(d->C.b[1 + k], &zw));
     }
     PetscCall(VecRestoreArrayRead(d->C.b[0], &zu));

@@ -13,6 +13,7 @@
  * itself. The maximum is exact in any order, so results do not depend on the
  * number of ranks. */
 #include "error_norm.h"
+#include <limits.h>
 #include <nvector/nvector_petsc.h>
 #include <snapoff/simd.h>
 
@@ -31,18 +32,33 @@ SNAP_SIMD_CLONES static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
   /* four running maxima: one maximum is a chain of dependent compares (latency
    * bound, ~4 cycles per point: 5 % of a step at N = 262144); four chains
    * make the loop memory bound. The maximum is the same in any order, NaN
-   * included (PetscMax(s, NaN) keeps s in every chain, as in one). */
+   * included (PetscMax(s, NaN) keeps s in every chain, as in one). The four
+   * chains are the lanes of a vector (GCC's vector extensions: the scalar
+   * form, with its conditional, was not vectorised, 5 instructions per
+   * point): |a b| by clearing the sign bit, as fabs does, and m = x where
+   * m < x (false for a NaN x: m is kept, as by PetscMax). */
   {
-    PetscReal m[4] = {0, 0, 0, 0};
-    PetscInt  i    = 0;
-    if (!c) {
-      for (; i + 4 <= n; i += 4)
-        for (int k = 0; k < 4; k++) m[k] = PetscMax(m[k], PetscAbsScalar(a[i + k] * b[i + k]));
-    } else {
-      for (; i + 4 <= n; i += 4)
-        for (int k = 0; k < 4; k++)
-          if (PetscRealPart(c[i + k]) > 0) m[k] = PetscMax(m[k], PetscAbsScalar(a[i + k] * b[i + k]));
+    typedef PetscReal V4 __attribute__((vector_size(4 * sizeof(PetscReal))));
+    typedef long long I4 __attribute__((vector_size(4 * sizeof(long long))));
+    const I4          sign = {LLONG_MAX, LLONG_MAX, LLONG_MAX, LLONG_MAX};
+    V4                mv   = {0, 0, 0, 0};
+    PetscReal         m[4];
+    PetscInt          i = 0;
+    for (; i + 4 <= n; i += 4) {
+      V4 x, y;
+      I4 take;
+      __builtin_memcpy(&x, a + i, sizeof(V4));
+      __builtin_memcpy(&y, b + i, sizeof(V4));
+      x    = (V4)((I4)(x * y) & sign);
+      take = mv < x;
+      if (c) {
+        V4 cv;
+        __builtin_memcpy(&cv, c + i, sizeof(V4));
+        take = take & (cv > 0);
+      }
+      mv = (V4)(((I4)x & take) | ((I4)mv & ~take));
     }
+    for (int k = 0; k < 4; k++) m[k] = mv[k];
     for (; i < n; i++)
       if (!c || PetscRealPart(c[i]) > 0) m[0] = PetscMax(m[0], PetscAbsScalar(a[i] * b[i]));
     s = PetscMax(PetscMax(m[0], m[1]), PetscMax(m[2], m[3]));
