@@ -1,6 +1,7 @@
 /* The contact operator: interface residual, Newton-matrix action and the
  * preconditioner registry (equations in include/snapoff/contact.h). */
 #include "contact_impl.h"
+#include <petsc/private/petscimpl.h> /* PetscObjectStateGet (documented, declared only here in 3.18) */
 #include <snapoff/registry.h>
 #include <string.h>
 
@@ -221,6 +222,7 @@ PetscErrorCode SnapContactDestroy(SnapContact *ct)
   PetscCall(VecDestroy(&(*ct)->tmp));
   PetscCall(VecDestroy(&(*ct)->rhs));
   PetscCall(VecDestroy(&(*ct)->mh));
+  PetscCall(PetscFree((*ct)->zs_idx));
   PetscCall(PetscFree5((*ct)->a, (*ct)->ainv, (*ct)->finv, (*ct)->kinv, (*ct)->mbuf));
   PetscCall(PetscFree(*ct));
   PetscFunctionReturn(0);
@@ -443,20 +445,54 @@ PetscErrorCode SnapContactPCApply2(SnapContact ct, Vec r, const PetscReal *m2, V
   PetscFunctionReturn(0);
 }
 
+/* e = E_Z (sign w): the zone values scattered into a field that is zero
+ * elsewhere. The field was cleared whole (VecSet: at R0 = 64 a 2 MB write
+ * per preconditioner apply for a zone of 6 % of the cell); now, when e is
+ * the field this function wrote last and nothing has written it since (its
+ * object state is the one recorded then), only the points set then are
+ * cleared. The same field either way. */
+static PetscErrorCode ZoneScatter(SnapContact ct, Vec e, PetscInt nz, const PetscInt *idx, const PetscReal *w, PetscReal sign)
+{
+  SnapModel        m = ct->m;
+  PetscScalar     *ea;
+  PetscObjectState st;
+  PetscInt         n = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectStateGet((PetscObject)e, &st));
+  if (ct->zs_vec == e && st == ct->zs_state) {
+    PetscCall(VecGetArray(e, &ea));
+    for (PetscInt j = 0; j < ct->zs_n; j++) ea[ct->zs_idx[j]] = 0.0;
+  } else {
+    PetscCall(VecSet(e, 0.0));
+    PetscCall(VecGetArray(e, &ea));
+  }
+  if (nz > ct->zs_cap) {
+    PetscCall(PetscFree(ct->zs_idx));
+    ct->zs_cap = PetscMax(nz, 2 * ct->zs_cap);
+    PetscCall(PetscMalloc1(ct->zs_cap, &ct->zs_idx));
+  }
+  for (PetscInt j = 0; j < nz; j++) {
+    const PetscInt i = idx[j] - m->rstart;
+    if (i >= 0 && i < m->nlocal) {
+      ea[i]           = sign * w[j];
+      ct->zs_idx[n++] = i;
+    }
+  }
+  PetscCall(VecRestoreArray(e, &ea));
+  ct->zs_n   = n;
+  ct->zs_vec = e;
+  PetscCall(PetscObjectStateGet((PetscObject)e, &ct->zs_state));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapContactZoneCorrect(SnapContact ct, PetscInt nz, const PetscInt *idx, const PetscReal *w, const PetscReal *kinv, Vec e, Vec work,
                                       Vec y)
 {
-  SnapModel    m = ct->m;
-  PetscScalar *ea;
+  SnapModel m = ct->m;
 
   PetscFunctionBegin;
-  PetscCall(VecSet(e, 0.0));
-  PetscCall(VecGetArray(e, &ea));
-  for (PetscInt j = 0; j < nz; j++) {
-    const PetscInt i = idx[j] - m->rstart;
-    if (i >= 0 && i < m->nlocal) ea[i] = w[j];
-  }
-  PetscCall(VecRestoreArray(e, &ea));
+  PetscCall(ZoneScatter(ct, e, nz, idx, w, 1.0));
   PetscCall(SnapSpectralApply(m->sp, kinv, e, work));
   PetscCall(VecAXPY(y, -1.0, work));
   PetscFunctionReturn(0);
@@ -466,8 +502,7 @@ PetscErrorCode SnapContactZoneApplyModes(SnapContact ct, Vec rh, Vec yh, const P
                                          PetscInt nz, const PetscInt *idx, const PetscReal *cz, PetscReal *t,
                                          PetscErrorCode (*solve)(SnapContact, PetscReal *), Vec e, Vec work)
 {
-  SnapModel    m = ct->m;
-  PetscScalar *ea;
+  SnapModel m = ct->m;
 
   PetscFunctionBegin;
   PetscCall(SnapSpectralModeScale(m->sp, afinv, PETSC_FALSE, rh, yh));
@@ -478,13 +513,7 @@ PetscErrorCode SnapContactZoneApplyModes(SnapContact ct, Vec rh, Vec yh, const P
   PetscCall(SnapSpectralGatherIndices(m->sp, work, nz, idx, t)); /* the field the zone sees */
   for (PetscInt j = 0; j < nz; j++) t[j] *= cz[j];
   PetscCall(solve(ct, t));
-  PetscCall(VecSet(e, 0.0));
-  PetscCall(VecGetArray(e, &ea));
-  for (PetscInt j = 0; j < nz; j++) {
-    const PetscInt i = idx[j] - m->rstart;
-    if (i >= 0 && i < m->nlocal) ea[i] = -t[j];
-  }
-  PetscCall(VecRestoreArray(e, &ea));
+  PetscCall(ZoneScatter(ct, e, nz, idx, t, -1.0));
   PetscCall(SnapSpectralToModes(m->sp, e, ct->mh));
   PetscCall(SnapSpectralModeScale(m->sp, kinv, PETSC_TRUE, ct->mh, yh)); /* yh -= kinv .* F(E_Z w) */
   PetscFunctionReturn(0);

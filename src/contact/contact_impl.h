@@ -55,6 +55,13 @@ struct _p_SnapContact {
   PetscBool         unprojected; /* operator F_a + C (no projection; SnapContactSetUnprojected) */
   PetscBool         rebuild;     /* the form changed since this preconditioner's last set-up: rebuild everything */
   PetscBool         refreshing;  /* the set-up is a SnapContactPCRefresh */
+  /* ZoneScatter's record of the zone field it wrote last: the Vec, its
+   * object state after the write and the local points set, so that the next
+   * write clears those points instead of the whole field */
+  Vec              zs_vec;
+  PetscObjectState zs_state;
+  PetscInt         zs_n, zs_cap;
+  PetscInt        *zs_idx;
 };
 
 /* The zone box's Green's matrix by transforms of the box's size
