@@ -118,6 +118,18 @@ typedef PetscReal SnapV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
  * function returning a vector (that would change the ABI by target) */
 #define SNAP_LOADV4(v, x) __builtin_memcpy(&(v), (x), sizeof(SnapV4))
 
+/* lanes k = 0..3 (lo) and 4..7 (hi) += x_k y_k: eight points */
+static inline __attribute__((always_inline)) void Dot8(const PetscReal *x, const PetscReal *y, SnapV4 *lo, SnapV4 *hi)
+{
+  SnapV4 x0, x1, y0, y1;
+  SNAP_LOADV4(x0, x);
+  SNAP_LOADV4(x1, x + 4);
+  SNAP_LOADV4(y0, y);
+  SNAP_LOADV4(y1, y + 4);
+  *lo = *lo + x0 * y0;
+  *hi = *hi + x1 * y1;
+}
+
 SNAP_SIMD_CLONES static void ChunkDots(PetscInt nb, PetscInt nl, PetscInt B, PetscInt nc, const PetscReal *a, const PetscReal *b, PetscInt stride,
                                        PetscReal *part)
 {
@@ -128,26 +140,14 @@ SNAP_SIMD_CLONES static void ChunkDots(PetscInt nb, PetscInt nl, PetscInt B, Pet
     if (nb == 1 && (i1 - i0) % 8 == 0) { /* one block, no tail: every chunk but perhaps the last */
       const PetscReal *x = a, *y = b ? b : a;
       for (PetscInt i = i0; i < i1; i += 8) {
-        SnapV4 x0, x1, y0, y1;
-        SNAP_LOADV4(x0, x + i);
-        SNAP_LOADV4(x1, x + i + 4);
-        SNAP_LOADV4(y0, y + i);
-        SNAP_LOADV4(y1, y + i + 4);
-        lo = lo + x0 * y0;
-        hi = hi + x1 * y1;
+        Dot8(x + i, y + i, &lo, &hi);
       }
     } else
       for (PetscInt j = 0; j < nb; j++) {
         const PetscReal *x = a + j * nl, *y = (b ? b : a) + j * nl;
         PetscInt         i = i0;
         for (; i + 8 <= i1; i += 8) {
-          SnapV4 x0, x1, y0, y1;
-          SNAP_LOADV4(x0, x + i);
-          SNAP_LOADV4(x1, x + i + 4);
-          SNAP_LOADV4(y0, y + i);
-          SNAP_LOADV4(y1, y + i + 4);
-          lo = lo + x0 * y0;
-          hi = hi + x1 * y1;
+          Dot8(x + i, y + i, &lo, &hi);
         }
         if (i < i1) { /* the tail: lanes 0 .. i1 - i - 1 */
           PetscReal t[8] = {0, 0, 0, 0, 0, 0, 0, 0};
