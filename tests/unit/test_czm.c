@@ -22,6 +22,8 @@
  *    the largest elastic stiffness q_max E0/2 = (pi/dx)/2 with dx = 1/1024. */
 #include <snapoff/czm.h>
 #include "snaptest.h"
+#include <math.h>
+#include <string.h>
 
 static PetscErrorCode Eval1(SnapCZM czm, PetscReal g, PetscReal *V, PetscReal *dV, PetscReal *d2V)
 {
@@ -88,6 +90,41 @@ static PetscErrorCode Run(void)
       PetscCall(Eval1(czm, g[i], &V, &dV, &d2V));
       SNAP_CHECK(v1[i] == V && dv[i] == dV && d2v[i] == d2V, "vector/NULL-output evaluation differs at g = %g", (double)g[i]);
     }
+  }
+
+  /* ---- many points at once (the vector loop of four, src/czm/wang.c) give
+   * the bits of one point at a time (the scalar form, checked above), every
+   * output alone and together, at the branch edges (0, -0, gc, the last
+   * double below gc), far outside and at NaN (zeros); n = 1003: the vector
+   * part and a tail of 3 */
+  {
+    enum { NP = 1003 };
+    PetscReal g[NP], v[NP], d1[NP], d2[NP], w[NP];
+    for (int i = 0; i < NP; i++) g[i] = -1.5 * gc + 3.0 * gc * (PetscReal)i / (PetscReal)(NP - 1);
+    g[5]      = 0.0;
+    g[6]      = -0.0;
+    g[7]      = gc;
+    g[8]      = nextafter(gc, 0.0);
+    g[9]      = 0.5 * gc;
+    g[10]     = PETSC_SMALL * gc;
+    g[11]     = -1e3;
+    g[12]     = 1e3;
+    g[13]     = NAN;
+    g[NP - 1] = nextafter(0.0, 1.0); /* in the tail */
+    SnapCZMEval(czm, NP, g, v, d1, d2);
+    for (int i = 0; i < NP; i++) {
+      PetscCall(Eval1(czm, g[i], &V, &dV, &d2V));
+      SNAP_CHECK(!memcmp(&v[i], &V, sizeof(V)) && !memcmp(&d1[i], &dV, sizeof(dV)) && !memcmp(&d2[i], &d2V, sizeof(d2V)),
+                 "g = %.17g: n = %d evaluation (%.17g, %.17g, %.17g) differs from one point's (%.17g, %.17g, %.17g)", (double)g[i], NP, (double)v[i],
+                 (double)d1[i], (double)d2[i], (double)V, (double)dV, (double)d2V);
+    }
+    SNAP_CHECK(v[13] == 0 && d1[13] == 0 && d2[13] == 0, "a NaN gap gives %g %g %g, not zeros", (double)v[13], (double)d1[13], (double)d2[13]);
+    SnapCZMEval(czm, NP, g, NULL, w, NULL);
+    SNAP_CHECK(!memcmp(w, d1, sizeof(w)), "V' alone differs from V' with V and V''");
+    SnapCZMEval(czm, NP, g, NULL, NULL, w);
+    SNAP_CHECK(!memcmp(w, d2, sizeof(w)), "V'' alone differs");
+    SnapCZMEval(czm, NP, g, w, NULL, NULL);
+    SNAP_CHECK(!memcmp(w, v, sizeof(w)), "V alone differs");
   }
 
   /* ---- continuity at g = 0 (the "/4" branch); delta small, bounds: |V'| <= kmax delta, |V''| ~ kmax, |V'''| <= (dgamma/2) k^3 delta */

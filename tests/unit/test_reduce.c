@@ -3,15 +3,22 @@
  * the same reduction of a one-rank copy of it (the same grid registered on
  * PETSC_COMM_SELF, the whole field on every rank) - which is what makes 1 and
  * n ranks take the same steps. Also correct: within 1e-13 relative of a long
- * double sum. Fields of mixed magnitudes (1e-3 .. 1e3, both signs), so that
- * another summation order would change the last bits. Grids N = 1000 (a short
+ * double sum. Fields of magnitudes 1e-3 .. 1e3 with both signs (Value's
+ * magnitude depends on the field k, not on the point; CheckOrder's fields
+ * vary from point to point, so that another summation order would change the
+ * last bits: checked by reordering the kernel's lane sum). Grids N = 1000 (a short
  * last chunk) and 4096; Vecs of one grid block and of two (the DAE state: each
  * rank holds its u block, then its w block); VecDuplicate keeps the
- * reductions; the split-phase forms; nvecpetsc's WRMS and weighted L2 norms. */
+ * reductions; the split-phase forms; nvecpetsc's WRMS and weighted L2 norms;
+ * VecDot and NORM_2 against the documented summation order written out as
+ * scalar code (RefChunkDot: the vectorised kernel must keep it); the weighted
+ * max norm of -ida_error_norm max against a plain loop (CheckMaxNorm). */
 #include <snapoff/reduce.h>
 #include <nvector/nvector_petsc.h>
 #include <sundials/sundials_context.h>
 #include "snaptest.h"
+#include <math.h>
+#include "../../src/integrator/error_norm.h"
 
 static PetscReal Value(PetscInt j, PetscInt k)
 {
@@ -163,12 +170,157 @@ static PetscErrorCode TestGrid(PetscInt N)
   PetscFunctionReturn(0);
 }
 
+/* The documented order (src/reduce.c), written out here as plain scalar
+ * code: chunks of B points; in each, eight lanes, lane k taking the points
+ * i0 + 8m + k of block 0 in order, then those of block 1, ... (the tail's
+ * points lanes 0, 1, ...), the lanes added as ((0+1)+(2+3))+((4+5)+(6+7));
+ * the chunk sums added in order from 0. b == NULL: the squares of a. The
+ * grid Vecs' VecDot and NORM_2 (the vectorised ChunkDots) must give these
+ * bits; another order would change the last ones on these fields. */
+static PetscReal RefChunkDot(PetscInt N, PetscInt nb, const PetscScalar *a, const PetscScalar *b)
+{
+  const PetscInt B   = SnapReduceChunkSize(N, 0);
+  PetscReal      tot = 0;
+  for (PetscInt i0 = 0; i0 < N; i0 += B) {
+    const PetscInt i1   = PetscMin(i0 + B, N);
+    PetscReal      l[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (PetscInt j = 0; j < nb; j++)
+      for (PetscInt i = i0; i < i1; i++) {
+        const PetscInt q = j * N + i;
+        l[(i - i0) % 8] += PetscRealPart(a[q] * (b ? b[q] : a[q]));
+      }
+    tot += ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+  }
+  return tot;
+}
+
+static PetscErrorCode CheckOrder(PetscInt N)
+{
+  Vec                ls, x, y, b2, c2;
+  const PetscScalar *xa, *ya, *ba, *ca;
+  PetscScalar        d, d2;
+  PetscReal          n2;
+
+  PetscFunctionBegin;
+  PetscCall(VecCreateMPI(PETSC_COMM_SELF, N, N, &ls));
+  PetscCall(SnapReduceRegister(ls));
+  PetscCall(MakeVec(PETSC_COMM_SELF, N, 1, 0, &x));
+  PetscCall(MakeVec(PETSC_COMM_SELF, N, 1, 1, &y));
+  PetscCall(MakeVec(PETSC_COMM_SELF, N, 2, 5, &b2));
+  PetscCall(MakeVec(PETSC_COMM_SELF, N, 2, 6, &c2));
+  { /* magnitudes that vary from point to point (Value's depend on k only), so that the order shows in the last bits */
+    Vec          v[4] = {x, y, b2, c2};
+    PetscScalar *a;
+    PetscInt     n;
+    for (int k = 0; k < 4; k++) {
+      PetscCall(VecGetLocalSize(v[k], &n));
+      PetscCall(VecGetArray(v[k], &a));
+      for (PetscInt i = 0; i < n; i++) a[i] = PetscSinReal(0.37 * (PetscReal)i + k) * PetscPowReal(10.0, (PetscReal)((3 * i + k) % 7) - 3.0);
+      PetscCall(VecRestoreArray(v[k], &a));
+    }
+  }
+  PetscCall(VecDot(x, y, &d));
+  PetscCall(VecNorm(x, NORM_2, &n2));
+  PetscCall(VecDot(b2, c2, &d2));
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(VecGetArrayRead(y, &ya));
+  PetscCall(VecGetArrayRead(b2, &ba));
+  PetscCall(VecGetArrayRead(c2, &ca));
+  {
+    const PetscReal rd = RefChunkDot(N, 1, ya, xa), rn = PetscSqrtReal(RefChunkDot(N, 1, xa, NULL)), rd2 = RefChunkDot(N, 2, ca, ba);
+    SNAP_CHECK(PetscRealPart(d) == rd, "N = %d: VecDot %.17g, the documented order %.17g", (int)N, (double)PetscRealPart(d), (double)rd);
+    SNAP_CHECK(n2 == rn, "N = %d: NORM_2 %.17g, the documented order %.17g", (int)N, (double)n2, (double)rn);
+    SNAP_CHECK(PetscRealPart(d2) == rd2, "N = %d: VecDot of 2-block Vecs %.17g, the documented order %.17g", (int)N, (double)PetscRealPart(d2),
+               (double)rd2);
+  }
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  PetscCall(VecRestoreArrayRead(y, &ya));
+  PetscCall(VecRestoreArrayRead(b2, &ba));
+  PetscCall(VecRestoreArrayRead(c2, &ca));
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecDestroy(&y));
+  PetscCall(VecDestroy(&b2));
+  PetscCall(VecDestroy(&c2));
+  PetscCall(SnapReduceUnregister(ls));
+  PetscCall(VecDestroy(&ls));
+  PetscFunctionReturn(0);
+}
+
+/* The weighted max norm of -ida_error_norm max (src/integrator/error_norm.c,
+ * a vector loop of four lanes and a scalar tail): max_i |x_i w_i| over the
+ * points (masked: where id_i > 0), against a plain loop, on every rank's
+ * share; a NaN in x is skipped as PetscMax skips it (the norm of the other
+ * points), wherever it falls (in a lane, in the tail). n = 1003 points. */
+static PetscErrorCode CheckMaxNorm(void)
+{
+  const PetscInt N = 1003;
+  SUNContext     ctx;
+  MPI_Comm       comm = PETSC_COMM_WORLD;
+  Vec            x, w, id;
+  PetscScalar   *xa, *wa, *ia;
+  PetscInt       n, lo;
+
+  PetscFunctionBegin;
+  PetscCheck(SUNContext_Create((void *)&comm, &ctx) == 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNContext_Create");
+  PetscCall(VecCreateMPI(comm, PETSC_DECIDE, N, &x));
+  PetscCall(VecDuplicate(x, &w));
+  PetscCall(VecDuplicate(x, &id));
+  PetscCall(VecGetLocalSize(x, &n));
+  PetscCall(VecGetOwnershipRange(x, &lo, NULL));
+  for (int nan_at = -1; nan_at < 3; nan_at++) { /* no NaN; at the maximum's point; later in the maximum's lane; in the tail */
+    const PetscInt imax = 1, inan = nan_at == 0 ? imax : nan_at == 1 ? 5 : N - 2;
+    PetscReal      ref = 0, refm = 0, got, gotm;
+    PetscCall(VecGetArray(x, &xa));
+    PetscCall(VecGetArray(w, &wa));
+    PetscCall(VecGetArray(id, &ia));
+    for (PetscInt i = 0; i < n; i++) {
+      const PetscInt g = lo + i;
+      xa[i]            = PetscSinReal(0.37 * g) * (g == imax ? 50.0 : 1.0);
+      wa[i]            = 1.0 + 0.5 * PetscCosReal(0.11 * g);
+      ia[i]            = (g % 3) ? 1.0 : 0.0;
+      if (nan_at >= 0 && g == inan) xa[i] = NAN;
+    }
+    for (PetscInt i = 0; i < n; i++) {
+      const PetscReal t = PetscAbsScalar(xa[i] * wa[i]);
+      if (t == t) {
+        ref = PetscMax(ref, t);
+        if (PetscRealPart(ia[i]) > 0) refm = PetscMax(refm, t);
+      }
+    }
+    PetscCall(VecRestoreArray(x, &xa));
+    PetscCall(VecRestoreArray(w, &wa));
+    PetscCall(VecRestoreArray(id, &ia));
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ref, 1, MPIU_REAL, MPIU_MAX, comm));
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &refm, 1, MPIU_REAL, MPIU_MAX, comm));
+    {
+      N_Vector nx = N_VMake_Petsc(x, ctx), nw = N_VMake_Petsc(w, ctx), ni = N_VMake_Petsc(id, ctx);
+      PetscCall(SnapNVecMaxNorm(nx));
+      got  = N_VWrmsNorm(nx, nw);
+      gotm = N_VWrmsNormMask(nx, nw, ni);
+      N_VDestroy(nx);
+      N_VDestroy(nw);
+      N_VDestroy(ni);
+    }
+    SNAP_CHECK(got == ref, "max norm (NaN case %d) %.17g, a plain loop %.17g", nan_at, (double)got, (double)ref);
+    SNAP_CHECK(gotm == refm, "masked max norm (NaN case %d) %.17g, a plain loop %.17g", nan_at, (double)gotm, (double)refm);
+  }
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecDestroy(&w));
+  PetscCall(VecDestroy(&id));
+  SUNContext_Free(&ctx);
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   int rc;
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   PetscCall(TestGrid(1000));
   PetscCall(TestGrid(4096));
+  PetscCall(CheckOrder(1000)); /* chunks of 64, a short last one (40) */
+  PetscCall(CheckOrder(4096));
+  PetscCall(CheckOrder(1003)); /* a last chunk of 43: a tail of 3 points in each block */
+  PetscCall(CheckMaxNorm());
   rc = SnapTestFinish("test_reduce");
   PetscCall(PetscFinalize());
   return rc;
