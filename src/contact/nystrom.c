@@ -195,6 +195,60 @@ static PetscErrorCode BasisRank(SnapContact ct, Nystrom *ny, const PetscInt nax[
   PetscFunctionReturn(0);
 }
 
+/* M = A^T B for A (k x m) given row major (Ar: row l the m entries
+ * A(l, 0..m-1)) and B (k x n) column major, M (m x n, leading dimension m):
+ * the reference BLAS's dgemm("T", "N") of the column-major A with alpha = 1,
+ * beta = 0, bit for bit (each M_ij summed from 0 over l = 0 .. k-1 in that
+ * order, a product and an add per term: no FMA on the baseline or in the
+ * AVX2 clone). Sixteen M_ij of a column at a time, in four vector registers
+ * over the rows of Ar, then four, then one; session 13's kernel ran four scalar chains along the
+ * columns of the column-major A (3.3 instructions per term, the reduced
+ * matrix's blocks: 8 % of an R0 = 64 pull, most of a per-iterate refresh at
+ * R0 = 8, 12 % of a static R0 = 1 solve with the nystrom surrogate). */
+typedef PetscReal NyV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
+
+SNAP_SIMD_CLONES static void GramTNRows(PetscInt k, PetscInt m, PetscInt n, const PetscReal *Ar, const PetscReal *B, PetscReal *M)
+{
+  for (PetscInt j = 0; j < n; j++) {
+    const PetscReal *b = B + (size_t)j * (size_t)k;
+    PetscInt         i = 0;
+    for (; i + 16 <= m; i += 16) {
+      NyV4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0;
+      for (PetscInt l = 0; l < k; l++) {
+        const PetscReal *u  = Ar + (size_t)l * (size_t)m + i;
+        const PetscReal  bl = b[l];
+        NyV4             u0, u1, u2, u3;
+        __builtin_memcpy(&u0, u, sizeof(u0));
+        __builtin_memcpy(&u1, u + 4, sizeof(u1));
+        __builtin_memcpy(&u2, u + 8, sizeof(u2));
+        __builtin_memcpy(&u3, u + 12, sizeof(u3));
+        a0 = a0 + u0 * bl;
+        a1 = a1 + u1 * bl;
+        a2 = a2 + u2 * bl;
+        a3 = a3 + u3 * bl;
+      }
+      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
+      __builtin_memcpy(M + i + 4 + (size_t)j * (size_t)m, &a1, sizeof(a1));
+      __builtin_memcpy(M + i + 8 + (size_t)j * (size_t)m, &a2, sizeof(a2));
+      __builtin_memcpy(M + i + 12 + (size_t)j * (size_t)m, &a3, sizeof(a3));
+    }
+    for (; i + 4 <= m; i += 4) {
+      NyV4 a0 = {0, 0, 0, 0};
+      for (PetscInt l = 0; l < k; l++) {
+        NyV4 u0;
+        __builtin_memcpy(&u0, Ar + (size_t)l * (size_t)m + i, sizeof(u0));
+        a0 = a0 + u0 * b[l];
+      }
+      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
+    }
+    for (; i < m; i++) {
+      PetscReal s0 = 0;
+      for (PetscInt l = 0; l < k; l++) s0 = s0 + Ar[(size_t)l * (size_t)m + i] * b[l];
+      M[i + (size_t)j * (size_t)m] = s0;
+    }
+  }
+}
+
 /* The block cache of Factorise for the current basis (nb, r): blocks of at
  * least 64 box rows, at most 128 of them (memory 128 r^2 doubles: 41 MB at
  * r = 200); nothing cached. */
@@ -218,7 +272,6 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
   PetscReal       qstar = 0;
   PetscReal      *W, *nrmc;
   PetscInt       *dctc; /* column c's coefficient in the box's DCT (ky nax[0] + kx) */
-  PetscBLASInt    bn, br;
   SnapBoxConv     bc = NULL;
 
   PetscFunctionBegin;
@@ -260,8 +313,6 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     r = col;
   }
   ny->r = r;
-  PetscCall(PetscBLASIntCast(nb, &bn));
-  PetscCall(PetscBLASIntCast(r, &br));
   /* Orthonormal already up to the norms: the cosines cos(pi k (i + 1/2)/n),
    * k = 0 .. n-1, are the DCT-II basis, mutually orthogonal over the n box
    * points with sum cos^2 = n (k = 0) or n/2, and so are their products on a
@@ -324,9 +375,13 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
       for (PetscInt k = 0; k < r; k++) ny->S[k + c * r] = nrmc[k] * scale * Y[dctc[k]];
     }
     PetscCall(PetscFree(Y));
-  } else {
-    const PetscScalar one = 1.0, zero = 0.0;
-    PetscCallBLAS("BLASgemm", BLASgemm_("T", "N", &br, &br, &bn, &one, W, &bn, ny->UB, &bn, &zero, ny->S, &br));
+  } else { /* dgemm("T", "N") by GramTNRows, the same bits, from a row-major copy of W */
+    PetscReal *Wr;
+    PetscCall(PetscMalloc1((size_t)nb * (size_t)r, &Wr));
+    for (PetscInt c = 0; c < r; c++)
+      for (PetscInt b = 0; b < nb; b++) Wr[(size_t)b * (size_t)r + c] = W[b + c * nb];
+    GramTNRows(nb, r, r, Wr, ny->UB, ny->S);
+    PetscCall(PetscFree(Wr));
   }
   PetscCall(PetscFree3(W, nrmc, dctc));
   ny->delta = 0;
@@ -341,42 +396,6 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
 }
 
 /* T = S + U^T C U for the current zone, LU-factorised; U and C U kept. */
-/* M = A^T B for A (k x m) and B (k x n), column major, M (m x n, leading
- * dimension m): the reference BLAS's dgemm("T", "N") with alpha = 1, beta
- * = 0, bit for bit (each M_ij summed from 0 over l = 0 .. k-1 in that
- * order, a product and an add per term: no FMA on the baseline or in the
- * AVX2 clone), but with eight independent sums at a time where dgemm's one
- * chain of dependent adds runs at the adder's latency (the reduced matrix's
- * blocks: 8 % of an R0 = 64 pull, most of a per-iterate refresh at R0 = 8). */
-SNAP_SIMD_CLONES static void GramTN(PetscInt k, PetscInt m, PetscInt n, const PetscReal *A, const PetscReal *B, PetscReal *M)
-{
-  for (PetscInt j = 0; j < n; j++) {
-    const PetscReal *b = B + (size_t)j * (size_t)k;
-    PetscInt         i = 0;
-    for (; i + 4 <= m; i += 4) {
-      const PetscReal *a0 = A + (size_t)i * (size_t)k, *a1 = a0 + k, *a2 = a1 + k, *a3 = a2 + k;
-      PetscReal        s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-      for (PetscInt l = 0; l < k; l++) {
-        const PetscReal bl = b[l];
-        s0                 = s0 + a0[l] * bl;
-        s1                 = s1 + a1[l] * bl;
-        s2                 = s2 + a2[l] * bl;
-        s3                 = s3 + a3[l] * bl;
-      }
-      M[i + j * m]     = s0;
-      M[i + 1 + j * m] = s1;
-      M[i + 2 + j * m] = s2;
-      M[i + 3 + j * m] = s3;
-    }
-    for (; i < m; i++) {
-      const PetscReal *a0 = A + (size_t)i * (size_t)k;
-      PetscReal        s0 = 0;
-      for (PetscInt l = 0; l < k; l++) s0 = s0 + a0[l] * b[l];
-      M[i + j * m] = s0;
-    }
-  }
-}
-
 /* The row-major copy of the nz x r column-major U (ZoneProductT's layout) */
 static void RowMajor(PetscInt nz, PetscInt r, const float *U, float *Ur)
 {
@@ -436,10 +455,11 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
     if (!same) {
       for (PetscInt c = 0; c < r; c++)
         for (PetscInt j = 0; j < nj; j++) {
-          Ub[j + c * nj]  = ny->UB[ny->zrow[j0 + j] + c * nb];
-          CUb[j + c * nj] = ny->cz[j0 + j] * Ub[j + c * nj];
+          const PetscReal u = ny->UB[ny->zrow[j0 + j] + c * nb];
+          Ub[j * r + c]     = u; /* row major (GramTNRows) */
+          CUb[j + c * nj]   = ny->cz[j0 + j] * u;
         }
-      GramTN(nj, r, r, Ub, CUb, M);
+      GramTNRows(nj, r, r, Ub, CUb, M);
       ct->st.blocks_recomputed++;
     } else ct->st.blocks_reused++;
     for (PetscInt k = 0; k < r * r; k++) ny->T[k] += M[k];
