@@ -683,14 +683,63 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
  * the column-by-column dot products it replaces, but the loop over k is a
  * vector loop (the dot products were chains of scalar adds: R0 = 8 static,
  * 18 % of the run in ZoneSolve) */
-SNAP_SIMD_CLONES static void ZoneProductT(PetscInt nz, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
+static void ZoneProductTRows(PetscInt nz, PetscInt k0, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
 {
-  for (PetscInt k = 0; k < r; k++) v[k] = 0;
-  for (PetscInt j = 0; j < nz; j++) {
+  for (PetscInt k = k0; k < r; k++) v[k] = 0;
+  for (PetscInt j = 0; j < nz && k0 < r; j++) {
     const float    *u  = Ur + (size_t)j * (size_t)r;
     const PetscReal tj = t[j];
-    for (PetscInt k = 0; k < r; k++) v[k] = v[k] + u[k] * tj;
+    for (PetscInt k = k0; k < r; k++) v[k] = v[k] + u[k] * tj;
   }
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#include <immintrin.h>
+/* The AVX2 form: sixteen entries of v in four registers over every point (v
+ * no longer loaded and stored per point), then four, then the rest as
+ * above. v_k + u_jk t_j per term (an add of the product: AVX2 without FMA),
+ * in point order from 0: the same numbers. GCC's vector extensions split
+ * the float-to-double conversions here, hence the intrinsics. */
+__attribute__((target("avx2"))) static void ZoneProductTAVX2(PetscInt nz, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
+{
+  PetscInt k0 = 0;
+  for (; k0 + 16 <= r; k0 += 16) {
+    __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+    for (PetscInt j = 0; j < nz; j++) {
+      const float  *u  = Ur + (size_t)j * (size_t)r + k0;
+      const __m256d tj = _mm256_set1_pd(t[j]);
+      a0               = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(u)), tj));
+      a1               = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(u + 4)), tj));
+      a2               = _mm256_add_pd(a2, _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(u + 8)), tj));
+      a3               = _mm256_add_pd(a3, _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(u + 12)), tj));
+    }
+    _mm256_storeu_pd(v + k0, a0);
+    _mm256_storeu_pd(v + k0 + 4, a1);
+    _mm256_storeu_pd(v + k0 + 8, a2);
+    _mm256_storeu_pd(v + k0 + 12, a3);
+  }
+  for (; k0 + 4 <= r; k0 += 4) {
+    __m256d a0 = _mm256_setzero_pd();
+    for (PetscInt j = 0; j < nz; j++)
+      a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(Ur + (size_t)j * (size_t)r + k0)), _mm256_set1_pd(t[j])));
+    _mm256_storeu_pd(v + k0, a0);
+  }
+  ZoneProductTRows(nz, k0, r, Ur, t, v);
+}
+#define NY_HAVE_AVX2_KERNEL 1
+#endif
+
+static void ZoneProductT(PetscInt nz, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
+{
+#ifdef NY_HAVE_AVX2_KERNEL
+  static int avx2 = -1;
+  if (avx2 < 0) avx2 = __builtin_cpu_supports("avx2") ? 1 : 0;
+  if (avx2) {
+    ZoneProductTAVX2(nz, r, Ur, t, v);
+    return;
+  }
+#endif
+  ZoneProductTRows(nz, 0, r, Ur, t, v);
 }
 
 /* t -= C (U v): w = U v by four columns at a time (w, nz doubles, in cache),
