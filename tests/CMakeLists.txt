@@ -81,6 +81,7 @@ endfunction()
 
 # ---------------------------------------------------------------- unit tests
 snapoff_unit_test(test_czm)        # Wang CZM: FD of V, V'; continuity at 0; closed-form values
+snapoff_unit_test(test_dense)      # dense zone kernels: Gram product in dgemm's order (bit for bit vs a plain loop), LU solve vs getrs
 snapoff_unit_test(test_spectral)   # spectral operator on single modes, linearity, counter; model stress
 snapoff_unit_test(test_spectral NP 2) # the same on 2 ranks (distributed Vec, gathered transform)
 snapoff_unit_test(test_spectral2d)        # 2-D operator (sphere) on single modes cos/sin(q.r): sigma = |q| E/2 u; sphere grid, h, total force

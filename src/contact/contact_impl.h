@@ -78,8 +78,12 @@ PetscErrorCode                 SnapBoxConvDCT(SnapBoxConv bc, const PetscReal *x
 PetscErrorCode                 SnapBoxConvDestroy(SnapBoxConv *bc);
 
 /* b <- A^-1 b for the LU factors (n x n, column major) and pivots of
- * LAPACK's getrf: the same bits as the reference getrs (src/contact/lu_solve.c) */
+ * LAPACK's getrf: the same bits as the reference getrs (src/contact/dense.c) */
 PetscErrorCode SnapLUSolve(PetscInt n, const PetscReal *LU, const PetscBLASInt *piv, PetscReal *b);
+/* M = A^T B, A (k x m) given row major, B (k x n) column major, M (m x n,
+ * leading dimension m): the sums of the reference dgemm("T", "N") in its
+ * order (src/contact/dense.c) */
+void SnapGramTNRows(PetscInt k, PetscInt m, PetscInt n, const PetscReal *Ar, const PetscReal *B, PetscReal *M);
 
 /* Constructors of the registered types (src/contact/fourier.c, woodbury.c, deflation.c). */
 PetscErrorCode SnapContactPCCreate_Fourier(SnapContact ct);

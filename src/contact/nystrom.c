@@ -195,60 +195,6 @@ static PetscErrorCode BasisRank(SnapContact ct, Nystrom *ny, const PetscInt nax[
   PetscFunctionReturn(0);
 }
 
-/* M = A^T B for A (k x m) given row major (Ar: row l the m entries
- * A(l, 0..m-1)) and B (k x n) column major, M (m x n, leading dimension m):
- * the reference BLAS's dgemm("T", "N") of the column-major A with alpha = 1,
- * beta = 0, bit for bit (each M_ij summed from 0 over l = 0 .. k-1 in that
- * order, a product and an add per term: no FMA on the baseline or in the
- * AVX2 clone). Sixteen M_ij of a column at a time, in four vector registers
- * over the rows of Ar, then four, then one; session 13's kernel ran four scalar chains along the
- * columns of the column-major A (3.3 instructions per term, the reduced
- * matrix's blocks: 8 % of an R0 = 64 pull, most of a per-iterate refresh at
- * R0 = 8, 12 % of a static R0 = 1 solve with the nystrom surrogate). */
-typedef PetscReal NyV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
-
-SNAP_SIMD_CLONES static void GramTNRows(PetscInt k, PetscInt m, PetscInt n, const PetscReal *Ar, const PetscReal *B, PetscReal *M)
-{
-  for (PetscInt j = 0; j < n; j++) {
-    const PetscReal *b = B + (size_t)j * (size_t)k;
-    PetscInt         i = 0;
-    for (; i + 16 <= m; i += 16) {
-      NyV4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0;
-      for (PetscInt l = 0; l < k; l++) {
-        const PetscReal *u  = Ar + (size_t)l * (size_t)m + i;
-        const PetscReal  bl = b[l];
-        NyV4             u0, u1, u2, u3;
-        __builtin_memcpy(&u0, u, sizeof(u0));
-        __builtin_memcpy(&u1, u + 4, sizeof(u1));
-        __builtin_memcpy(&u2, u + 8, sizeof(u2));
-        __builtin_memcpy(&u3, u + 12, sizeof(u3));
-        a0 = a0 + u0 * bl;
-        a1 = a1 + u1 * bl;
-        a2 = a2 + u2 * bl;
-        a3 = a3 + u3 * bl;
-      }
-      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
-      __builtin_memcpy(M + i + 4 + (size_t)j * (size_t)m, &a1, sizeof(a1));
-      __builtin_memcpy(M + i + 8 + (size_t)j * (size_t)m, &a2, sizeof(a2));
-      __builtin_memcpy(M + i + 12 + (size_t)j * (size_t)m, &a3, sizeof(a3));
-    }
-    for (; i + 4 <= m; i += 4) {
-      NyV4 a0 = {0, 0, 0, 0};
-      for (PetscInt l = 0; l < k; l++) {
-        NyV4 u0;
-        __builtin_memcpy(&u0, Ar + (size_t)l * (size_t)m + i, sizeof(u0));
-        a0 = a0 + u0 * b[l];
-      }
-      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
-    }
-    for (; i < m; i++) {
-      PetscReal s0 = 0;
-      for (PetscInt l = 0; l < k; l++) s0 = s0 + Ar[(size_t)l * (size_t)m + i] * b[l];
-      M[i + (size_t)j * (size_t)m] = s0;
-    }
-  }
-}
-
 /* The block cache of Factorise for the current basis (nb, r): blocks of at
  * least 64 box rows, at most 128 of them (memory 128 r^2 doubles: 41 MB at
  * r = 200); nothing cached. */
@@ -380,7 +326,7 @@ static PetscErrorCode BuildBasis(SnapContact ct, Nystrom *ny)
     PetscCall(PetscMalloc1((size_t)nb * (size_t)r, &Wr));
     for (PetscInt c = 0; c < r; c++)
       for (PetscInt b = 0; b < nb; b++) Wr[(size_t)b * (size_t)r + c] = W[b + c * nb];
-    GramTNRows(nb, r, r, Wr, ny->UB, ny->S);
+    SnapGramTNRows(nb, r, r, Wr, ny->UB, ny->S);
     PetscCall(PetscFree(Wr));
   }
   PetscCall(PetscFree3(W, nrmc, dctc));
@@ -459,7 +405,7 @@ static PetscErrorCode Factorise(SnapContact ct, Nystrom *ny)
           Ub[j * r + c]     = u; /* row major (GramTNRows) */
           CUb[j + c * nj]   = ny->cz[j0 + j] * u;
         }
-      GramTNRows(nj, r, r, Ub, CUb, M);
+      SnapGramTNRows(nj, r, r, Ub, CUb, M);
       ct->st.blocks_recomputed++;
     } else ct->st.blocks_reused++;
     for (PetscInt k = 0; k < r * r; k++) ny->T[k] += M[k];
