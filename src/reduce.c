@@ -112,20 +112,14 @@ typedef enum {
  * the AVX2 clone enables no FMA), where CHUNK_SUM's indexed array kept them in
  * memory: that loop cost 3.5 instructions per point and was 18 % of a static
  * R0 = 1 solve (five dot products per trust-region CG iteration at N = 4096). */
-typedef PetscReal SnapV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
-
-/* four doubles from x (any alignment) into the vector v; a macro, not a
- * function returning a vector (that would change the ABI by target) */
-#define SNAP_LOADV4(v, x) __builtin_memcpy(&(v), (x), sizeof(SnapV4))
-
 /* lanes k = 0..3 (lo) and 4..7 (hi) += x_k y_k: eight points */
 static inline __attribute__((always_inline)) void Dot8(const PetscReal *x, const PetscReal *y, SnapV4 *lo, SnapV4 *hi)
 {
   SnapV4 x0, x1, y0, y1;
-  SNAP_LOADV4(x0, x);
-  SNAP_LOADV4(x1, x + 4);
-  SNAP_LOADV4(y0, y);
-  SNAP_LOADV4(y1, y + 4);
+  SNAP_V4_LOAD(x0, x);
+  SNAP_V4_LOAD(x1, x + 4);
+  SNAP_V4_LOAD(y0, y);
+  SNAP_V4_LOAD(y1, y + 4);
   *lo = *lo + x0 * y0;
   *hi = *hi + x1 * y1;
 }

@@ -58,7 +58,6 @@ PetscErrorCode SnapLUSolve(PetscInt n, const PetscReal *LU, const PetscBLASInt *
  * columns of the column-major A (3.3 instructions per term, the reduced
  * matrix's blocks: 8 % of an R0 = 64 pull, most of a per-iterate refresh at
  * R0 = 8, 12 % of a static R0 = 1 solve with the nystrom surrogate). */
-typedef PetscReal DenseV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
 
 SNAP_SIMD_CLONES void SnapGramTNRows(PetscInt k, PetscInt m, PetscInt n, const PetscReal *Ar, const PetscReal *B, PetscReal *M)
 {
@@ -66,33 +65,33 @@ SNAP_SIMD_CLONES void SnapGramTNRows(PetscInt k, PetscInt m, PetscInt n, const P
     const PetscReal *b = B + (size_t)j * (size_t)k;
     PetscInt         i = 0;
     for (; i + 16 <= m; i += 16) {
-      DenseV4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0;
+      SnapV4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0;
       for (PetscInt l = 0; l < k; l++) {
         const PetscReal *u  = Ar + (size_t)l * (size_t)m + i;
         const PetscReal  bl = b[l];
-        DenseV4          u0, u1, u2, u3;
-        __builtin_memcpy(&u0, u, sizeof(u0));
-        __builtin_memcpy(&u1, u + 4, sizeof(u1));
-        __builtin_memcpy(&u2, u + 8, sizeof(u2));
-        __builtin_memcpy(&u3, u + 12, sizeof(u3));
+        SnapV4           u0, u1, u2, u3;
+        SNAP_V4_LOAD(u0, u);
+        SNAP_V4_LOAD(u1, u + 4);
+        SNAP_V4_LOAD(u2, u + 8);
+        SNAP_V4_LOAD(u3, u + 12);
         a0 = a0 + u0 * bl;
         a1 = a1 + u1 * bl;
         a2 = a2 + u2 * bl;
         a3 = a3 + u3 * bl;
       }
-      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
-      __builtin_memcpy(M + i + 4 + (size_t)j * (size_t)m, &a1, sizeof(a1));
-      __builtin_memcpy(M + i + 8 + (size_t)j * (size_t)m, &a2, sizeof(a2));
-      __builtin_memcpy(M + i + 12 + (size_t)j * (size_t)m, &a3, sizeof(a3));
+      SNAP_V4_STORE(M + i + (size_t)j * (size_t)m, a0);
+      SNAP_V4_STORE(M + i + 4 + (size_t)j * (size_t)m, a1);
+      SNAP_V4_STORE(M + i + 8 + (size_t)j * (size_t)m, a2);
+      SNAP_V4_STORE(M + i + 12 + (size_t)j * (size_t)m, a3);
     }
     for (; i + 4 <= m; i += 4) {
-      DenseV4 a0 = {0, 0, 0, 0};
+      SnapV4 a0 = {0, 0, 0, 0};
       for (PetscInt l = 0; l < k; l++) {
-        DenseV4 u0;
-        __builtin_memcpy(&u0, Ar + (size_t)l * (size_t)m + i, sizeof(u0));
+        SnapV4 u0;
+        SNAP_V4_LOAD(u0, Ar + (size_t)l * (size_t)m + i);
         a0 = a0 + u0 * b[l];
       }
-      __builtin_memcpy(M + i + (size_t)j * (size_t)m, &a0, sizeof(a0));
+      SNAP_V4_STORE(M + i + (size_t)j * (size_t)m, a0);
     }
     for (; i < m; i++) {
       PetscReal s0 = 0;

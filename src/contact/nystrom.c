@@ -622,13 +622,13 @@ static PetscErrorCode SetUp_Nystrom(SnapContact ct)
   PetscFunctionReturn(0);
 }
 
-/* v = U^T t for the float basis, accumulated in double, from the row-major
- * copy: for each zone point j, v += t_j U_j (U_j its row of r floats). Each
- * v_k is still the sum over j in point order, a product and an add per
- * term (no FMA: the AVX2 clone enables none), so the numbers are those of
- * the column-by-column dot products it replaces, but the loop over k is a
- * vector loop (the dot products were chains of scalar adds: R0 = 8 static,
- * 18 % of the run in ZoneSolve) */
+/* v_k = (U^T t)_k for k0 <= k < r, the float basis accumulated in double,
+ * from the row-major copy: for each zone point j, v += t_j U_j (U_j its row
+ * of r floats). Each v_k is the sum over j in point order, a product and an
+ * add per term, so the numbers are those of the column-by-column dot
+ * products of session 12 (chains of scalar adds: R0 = 8 static, 18 % of the
+ * run in ZoneSolve), but the loop over k is a vector loop. The baseline form
+ * and the tail of the AVX2 one below. */
 static void ZoneProductTRows(PetscInt nz, PetscInt k0, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
 {
   for (PetscInt k = k0; k < r; k++) v[k] = 0;
@@ -639,7 +639,7 @@ static void ZoneProductTRows(PetscInt nz, PetscInt k0, PetscInt r, const float *
   }
 }
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#ifdef SNAP_SIMD_X86
 #include <immintrin.h>
 /* The AVX2 form: sixteen entries of v in four registers over every point (v
  * no longer loaded and stored per point), then four, then the rest as
@@ -672,12 +672,11 @@ __attribute__((target("avx2"))) static void ZoneProductTAVX2(PetscInt nz, PetscI
   }
   ZoneProductTRows(nz, k0, r, Ur, t, v);
 }
-#define NY_HAVE_AVX2_KERNEL 1
 #endif
 
 static void ZoneProductT(PetscInt nz, PetscInt r, const float *Ur, const PetscReal *t, PetscReal *v)
 {
-#ifdef NY_HAVE_AVX2_KERNEL
+#ifdef SNAP_SIMD_X86
   static int avx2 = -1;
   if (avx2 < 0) avx2 = __builtin_cpu_supports("avx2") ? 1 : 0;
   if (avx2) {

@@ -34,28 +34,26 @@ static inline void WangPoint(PetscReal dg, PetscReal k, PetscReal gc, PetscReal 
  * the cohesive branch (0 <= g < gc, the cells of the two cohesive zones)
  * point by point with libm's sin and cos, as before. A NaN gap falls in neither test: zeros, as
  * in the scalar form. */
-typedef PetscReal WangV4 __attribute__((vector_size(4 * sizeof(PetscReal))));
-typedef long long WangI4 __attribute__((vector_size(4 * sizeof(long long))));
 
 SNAP_SIMD_CLONES static void WangEval(SnapCZM c, PetscInt n, const PetscReal *g, PetscReal *V, PetscReal *dV, PetscReal *d2V)
 {
   const PetscReal dg = c->dgamma, k = PETSC_PI / c->gc, gc = c->gc, k2 = 0.5 * dg * k * k; /* V'' of the repulsive branch */
-  const WangV4    k2v = {k2, k2, k2, k2};
+  const SnapV4    k2v = {k2, k2, k2, k2};
   PetscInt        i   = 0;
   for (; i + 4 <= n; i += 4) {
-    WangV4 gv, v, v1, v2;
-    WangI4 neg;
-    __builtin_memcpy(&gv, g + i, sizeof(gv));
+    SnapV4  gv, v, v1, v2;
+    SnapV4i neg;
+    SNAP_V4_LOAD(gv, g + i);
     neg = gv < 0;
     v   = -dg * (1.0 - 0.25 * k * k * gv * gv);
     v1  = 0.5 * dg * k * k * gv;
     v2  = k2v;
-    v   = (WangV4)((WangI4)v & neg);
-    v1  = (WangV4)((WangI4)v1 & neg);
-    v2  = (WangV4)((WangI4)v2 & neg);
-    if (V) __builtin_memcpy(V + i, &v, sizeof(v));
-    if (dV) __builtin_memcpy(dV + i, &v1, sizeof(v1));
-    if (d2V) __builtin_memcpy(d2V + i, &v2, sizeof(v2));
+    v   = (SnapV4)((SnapV4i)v & neg);
+    v1  = (SnapV4)((SnapV4i)v1 & neg);
+    v2  = (SnapV4)((SnapV4i)v2 & neg);
+    if (V) SNAP_V4_STORE(V + i, v);
+    if (dV) SNAP_V4_STORE(dV + i, v1);
+    if (d2V) SNAP_V4_STORE(d2V + i, v2);
   }
   for (; i < n; i++) {
     PetscReal v, v1, v2;

@@ -348,6 +348,17 @@ static void SchurMultiplier(SnapDAE d, PetscReal alpha)
   d->pc_alpha = alpha;
 }
 
+/* The preconditioner is (about to be) set up at the linearisation just made
+ * (Curvature) and alpha: recorded for SnapDAEPCRefresh, and the Schur
+ * multiplier for alpha. */
+static void PreconditionedAt(SnapDAE d, PetscReal alpha)
+{
+  d->pcl_Y     = d->lin_Y;
+  d->pcl_state = d->lin_state;
+  d->pcl_t     = d->lin_t;
+  SchurMultiplier(d, alpha);
+}
+
 PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
 {
   PetscReal p0 = SnapSpectralPairs(d->m->sp);
@@ -363,10 +374,7 @@ PetscErrorCode SnapDAEPCSetup(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha)
     d->ps_mark = d->cnt.pc_solves;
   }
   PetscCall(Curvature(d, t, Y, PETSC_FALSE));
-  d->pcl_Y     = d->lin_Y;
-  d->pcl_state = d->lin_state;
-  d->pcl_t     = d->lin_t;
-  SchurMultiplier(d, alpha);
+  PreconditionedAt(d, alpha);
   PetscCall(SnapContactPCSetUp(d->ct, d->amult));
   d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
   d->cnt.pc_setups++;
@@ -395,10 +403,7 @@ PetscErrorCode SnapDAEPCRefresh(SnapDAE d, PetscReal t, Vec Y, PetscReal alpha, 
   if (!(cost <= maxcost * (PetscReal)klast)) PetscFunctionReturn(0);
   p0 = SnapSpectralPairs(d->m->sp);
   PetscCall(Curvature(d, t, Y, PETSC_TRUE)); /* the J v of this iterate will reuse it */
-  d->pcl_Y     = d->lin_Y;
-  d->pcl_state = d->lin_state;
-  d->pcl_t     = d->lin_t;
-  SchurMultiplier(d, alpha);
+  PreconditionedAt(d, alpha);
   PetscCall(SnapContactPCRefresh(d->ct, d->amult));
   d->cnt.fft_pairs += SnapSpectralPairs(d->m->sp) - p0;
   d->cnt.pc_refreshes++;

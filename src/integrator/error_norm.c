@@ -38,25 +38,23 @@ SNAP_SIMD_CLONES static realtype WMax(N_Vector x, N_Vector w, N_Vector id)
    * point): |a b| by clearing the sign bit, as fabs does, and m = x where
    * m < x (false for a NaN x: m is kept, as by PetscMax). */
   {
-    typedef PetscReal V4 __attribute__((vector_size(4 * sizeof(PetscReal))));
-    typedef long long I4 __attribute__((vector_size(4 * sizeof(long long))));
-    const I4          sign = {LLONG_MAX, LLONG_MAX, LLONG_MAX, LLONG_MAX};
-    V4                mv   = {0, 0, 0, 0};
-    PetscReal         m[4];
-    PetscInt          i = 0;
+    const SnapV4i sign = {LLONG_MAX, LLONG_MAX, LLONG_MAX, LLONG_MAX};
+    SnapV4        mv   = {0, 0, 0, 0};
+    PetscReal     m[4];
+    PetscInt      i = 0;
     for (; i + 4 <= n; i += 4) {
-      V4 x, y;
-      I4 take;
-      __builtin_memcpy(&x, a + i, sizeof(V4));
-      __builtin_memcpy(&y, b + i, sizeof(V4));
-      x    = (V4)((I4)(x * y) & sign);
+      SnapV4  x, y;
+      SnapV4i take;
+      SNAP_V4_LOAD(x, a + i);
+      SNAP_V4_LOAD(y, b + i);
+      x    = (SnapV4)((SnapV4i)(x * y) & sign);
       take = mv < x;
       if (c) {
-        V4 cv;
-        __builtin_memcpy(&cv, c + i, sizeof(V4));
+        SnapV4 cv;
+        SNAP_V4_LOAD(cv, c + i);
         take = take & (cv > 0);
       }
-      mv = (V4)(((I4)x & take) | ((I4)mv & ~take));
+      mv = (SnapV4)(((SnapV4i)x & take) | ((SnapV4i)mv & ~take));
     }
     for (int k = 0; k < 4; k++) m[k] = mv[k];
     for (; i < n; i++)
