@@ -84,9 +84,13 @@ static const char *const DistChoices[] = {"auto", "yes", "no"};
  * default location is $XDG_CACHE_HOME/snapoff/fftw-wisdom, or
  * ~/.cache/snapoff/fftw-wisdom without XDG_CACHE_HOME; none when neither
  * variable is set. wisdom[0] = 0: no file. dist: 0 auto, 1 yes, 2 no. */
-static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wisdom[], size_t len, PetscInt *dist)
+static const char *const PlannerChoices[] = {"measure", "patient", "SnapFFTWPlanner", "SNAP_FFTW_", NULL};
+
+static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, unsigned *effort, char wisdom[], size_t len, PetscInt *dist)
 {
-  char opt[PETSC_MAX_PATH_LEN] = "default";
+  char      opt[PETSC_MAX_PATH_LEN] = "default";
+  PetscEnum planner                 = (PetscEnum)0;
+  PetscBool planner_set             = PETSC_FALSE;
 
   PetscFunctionBegin;
   *measure = PETSC_TRUE;
@@ -94,6 +98,12 @@ static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wi
   PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
   PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)",
                              NULL, *measure, measure, NULL));
+  PetscCall(PetscOptionsEnum("-fftw_planner",
+                             "Planner effort of the timing-based plans (with -fftw_measure true): measure (FFTW_MEASURE, a fraction of a second "
+                             "to plan) or patient (FFTW_PATIENT: minutes to plan at N = 262144, once per machine and size when a wisdom file "
+                             "keeps the plans; later measure runs reuse them; docs/performance.md: pairs at N = 262144 5 % faster in an R0 = 64 "
+                             "pull, 10-25 % in a loop of pairs alone) [choice]",
+                             NULL, PlannerChoices, planner, &planner, &planner_set));
   PetscCall(PetscOptionsString("-fftw_wisdom",
                                "FFTW wisdom file [path] read before and updated after MEASURE planning (not used with -fftw_measure false); "
                                "default: $XDG_CACHE_HOME/snapoff/fftw-wisdom or ~/.cache/snapoff/fftw-wisdom; none: no file",
@@ -104,6 +114,10 @@ static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, char wi
                               "crossover) [choice]. Line contacts always gather (no distributed 1-D r2c in FFTW-MPI)",
                               NULL, DistChoices, 3, DistChoices[0], dist, NULL));
   PetscOptionsEnd();
+  PetscCheck(*measure || !planner_set, comm, PETSC_ERR_USER,
+             "option -fftw_planner %s is given with -fftw_measure false (FFTW_ESTIMATE plans, no planner effort to choose): drop one of them",
+             PlannerChoices[planner]);
+  *effort   = *measure ? (planner == 1 ? FFTW_PATIENT : FFTW_MEASURE) : FFTW_ESTIMATE;
   wisdom[0] = 0;
   if (!strcmp(opt, "none")) PetscFunctionReturn(0);
   if (strcmp(opt, "default")) {
@@ -122,9 +136,10 @@ PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
 {
   char     wisdom[PETSC_MAX_PATH_LEN];
   PetscInt dist;
+  unsigned effort;
 
   PetscFunctionBegin;
-  PetscCall(SpectralOptions(comm, measure, wisdom, sizeof(wisdom), &dist));
+  PetscCall(SpectralOptions(comm, measure, &effort, wisdom, sizeof(wisdom), &dist));
   PetscFunctionReturn(0);
 }
 
@@ -268,12 +283,13 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
   PetscClassId cid;
   PetscInt     N, dist, B;
   PetscBool    measure;
+  unsigned     effort; /* FFTW_ESTIMATE, FFTW_MEASURE or FFTW_PATIENT (-fftw_measure, -fftw_planner) */
   char         wisdom[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBegin;
   PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "spectral operator: interface dimension %" PetscInt_FMT " not supported (1 or 2)", dim);
   PetscCheck(n >= 4 && n % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", n);
-  PetscCall(SpectralOptions(comm, &measure, wisdom, sizeof(wisdom), &dist));
+  PetscCall(SpectralOptions(comm, &measure, &effort, wisdom, sizeof(wisdom), &dist));
   PetscCheck(dim == 2 || dist != 1, comm, PETSC_ERR_USER,
              "option -spectral_distributed: value yes is not allowed with a line contact (1-D interface); FFTW-MPI has no distributed 1-D "
              "r2c transform (use auto or no)");
@@ -341,9 +357,14 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
    * deterministic across runs; MEASURE may pick another algorithm on another
    * run (last-bit differences only), unless the plans come from the same
    * wisdom file (-fftw_wisdom, kept by default in the user's cache: planned
-   * once per machine and size, the same plans on every later run). */
+   * once per machine and size, the same plans on every later run).
+   * -fftw_planner patient plans with FFTW_PATIENT (minutes at N = 262144,
+   * pairs 5 % faster in a pull there, docs/performance.md session 15); its
+   * wisdom serves the later MEASURE requests too (FFTW takes the wisdom of
+   * a more patient planner), so one patient run per machine and size is
+   * enough. */
   {
-    unsigned  flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+    unsigned  flags = effort;
     fftw_plan p[4];
     if (measure) {
       /* Wisdom file (-fftw_wisdom): rank 0 reads it, plans (instantly for the
@@ -382,7 +403,7 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
         if (sp->rank) {
           PetscCheck(fftw_import_wisdom_from_string(wis), PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW could not import the wisdom of rank 0");
           PetscCall(PetscFree(wis));
-          flags = FFTW_WISDOM_ONLY | FFTW_MEASURE;
+          flags = FFTW_WISDOM_ONLY | effort;
         }
       }
       if (!sp->rank) free(wis);

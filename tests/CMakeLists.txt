@@ -168,6 +168,7 @@ snapoff_integration_test(pull_lean_vec pull_lean_vec.sh LABELS pull)  # -ida_lea
 snapoff_integration_test(pull_gmres_lean pull_gmres_lean.sh LABELS pull fast)  # -ida_linsol gmres = spgmr: every summary value and CSV row identical, 3 scenes (converged, reduced-residual, zero-iteration and failure paths)
 snapoff_integration_test(pull_pc_refresh pull_pc_refresh.sh LABELS pull)  # preconditioner refresh at Newton iterates vs IDA's set-ups only: as accurate (R0 = 1 against stored references, R0 = 8 on/off 1e-4), fewer Krylov per Newton
 snapoff_integration_test(pull_relative_cap pull_relative_cap.sh LABELS pull fast)  # -ida_relative_cap: a cap that never binds = IDA's weights bit for bit; one that binds changes the steps and meets 1e-3; negative refused
+snapoff_integration_test(pull_eta_fixed pull_eta_fixed.sh LABELS pull fast)  # -ida_eta_fixed_max 1.2: at least 5 % fewer steps than IDA's 2 (measured -9.5 %), both within 1e-3 of the stored rtol 1e-11 reference
 # issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
 # -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,
 # 1e-3, 1e-4 at v_p = 1e-3 and 1 (~31 s CPU) is long, two rungs of it (~11 s) are fast

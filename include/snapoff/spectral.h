@@ -43,7 +43,7 @@
 
 typedef struct _p_SnapSpectral *SnapSpectral;
 
-/* Reads -fftw_measure (planner effort), -fftw_wisdom (wisdom file) and
+/* Reads -fftw_measure and -fftw_planner (planner effort), -fftw_wisdom (wisdom file) and
  * -spectral_distributed (src/spectral.c). */
 PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure);
 /* 1-D operator on N points (the line-contact scenes). */

@@ -44,7 +44,7 @@ int IDAInitialSetup(IDAMem IDA_mem);
 
 typedef struct {
   /* options */
-  PetscReal rtol, atol, init_step, max_step, eplifac;
+  PetscReal rtol, atol, init_step, max_step, eplifac, eta_fixed_max;
   PetscReal atol_used, tstop; /* in use after the set-up (absolute tolerance [length], stop time [time]) */
   PetscReal rel_cap;          /* -ida_relative_cap [units of the state scale g_c]; 0: none */
   PetscReal ycap;             /* rel_cap g_c [length] after the set-up (0: none) */
@@ -244,6 +244,7 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   SnapIDACall(IDASetMaxNonlinIters(d->mem, (int)d->max_nonlin_iters));
   SnapIDACall(IDASetMaxErrTestFails(d->mem, (int)d->max_err_test_fails));
   SnapIDACall(IDASetMaxConvFails(d->mem, (int)d->max_conv_fails));
+  SnapIDACall(IDASetEtaFixedStepBounds(d->mem, 1.0, d->eta_fixed_max)); /* 1: IDA's lower bound (a step is kept unless it must shrink) */
   SnapIDACall(IDASetStopTime(d->mem, tstop));
   if (!strcmp(d->linsol, "spfgmr")) d->LS = SUNLinSol_SPFGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
   else if (!strcmp(d->linsol, "spgmr")) d->LS = SUNLinSol_SPGMR(d->y, SUN_PREC_LEFT, (int)d->maxl, d->ctx);
@@ -480,7 +481,7 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
 #if SNAP_IDA_EXACT
 /* The options the continuation depends on: an exact restart needs them equal. */
 typedef struct {
-  PetscReal rtol, atol, max_step, eplifac, tstop, ycap;
+  PetscReal rtol, atol, max_step, eplifac, tstop, ycap, eta_fixed_max;
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg;
   char      linsol[16];
@@ -495,6 +496,7 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   c->ycap               = d->ycap;
   c->max_step           = d->max_step;
   c->eplifac            = d->eplifac;
+  c->eta_fixed_max      = d->eta_fixed_max;
   c->tstop              = d->tstop;
   c->maxord             = d->maxord;
   c->maxl               = d->maxl;
@@ -511,7 +513,8 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
   memcpy(c->norm, d->norm, sizeof(c->norm));
 }
 
-#define SNAP_IDA_HISTORY_LAYOUT 640103 /* 6.4.1 field set, version 3 of this record (the error norm, then the weights' cap in IDAConfig) */
+/* 6.4.1 field set, version 4 of this record (the error norm, the weights' cap, then the fixed-step bound in IDAConfig) */
+#define SNAP_IDA_HISTORY_LAYOUT 640104
 
 typedef struct {
   int       layout, maxcol;
@@ -733,6 +736,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->max_nonlin_iters   = 4;
   d->max_err_test_fails = 20;
   d->max_conv_fails     = 20;
+  d->eta_fixed_max      = 2.0;
   d->suppress_alg       = PETSC_FALSE;
   d->lean_vec           = PETSC_TRUE;
   d->refresh_krylov     = 1;
@@ -757,6 +761,10 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                             d->max_err_test_fails, &d->max_err_test_fails, NULL));
   PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails",
                             d->max_conv_fails, &d->max_conv_fails, NULL));
+  PetscCall(PetscOptionsReal("-ida_eta_fixed_max",
+                             "Growth of the step size below which IDA keeps the step unchanged: a step grows only when the error estimate "
+                             "allows at least this factor (then up to 2x); 2 is IDA's default [dimensionless, 1 to 2]",
+                             "IDASetEtaFixedStepBounds", d->eta_fixed_max, &d->eta_fixed_max, NULL));
   PetscCall(PetscOptionsString("-ida_linsol",
                                "Krylov solver of the Newton systems: gmres (snapoff's: SPGMR's algorithm and arithmetic, left preconditioning, "
                                "modified Gram-Schmidt, without SPGMR's vector copies; src/integrator/gmres_lean.c), spgmr or spfgmr (SUNDIALS')",
@@ -805,6 +813,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              (double)d->refresh_cost);
   PetscCheck(d->rel_cap >= 0, comm, PETSC_ERR_USER, "option -ida_relative_cap: value %g is not allowed; must be >= 0 (0 = no cap)",
              (double)d->rel_cap);
+  PetscCheck(d->eta_fixed_max >= 1 && d->eta_fixed_max <= 2, comm, PETSC_ERR_USER,
+             "option -ida_eta_fixed_max: value %g is not allowed; must be in [1, 2] (IDA grows a step by 2 at most)", (double)d->eta_fixed_max);
   PetscCheck(d->eplifac > 0 && d->eplifac <= 1, comm, PETSC_ERR_USER, "option -ida_eplifac: value %g is not allowed; must be in (0, 1]",
              (double)d->eplifac);
   PetscCheck(d->max_nonlin_iters >= 1, comm, PETSC_ERR_USER, "option -ida_max_nonlin_iters: value %" PetscInt_FMT " is not allowed; must be >= 1",

@@ -31,6 +31,13 @@
 #     process refused the other's file and replaced it by its own (measured
 #     with the old binary: the 2-D run logs "not valid wisdom" and FILE loses
 #     the 1-D plans).
+#  7. -fftw_planner patient: a run plans with FFTW_PATIENT and writes FILE; a
+#     later run with the default (FFTW_MEASURE) finds those plans there (FFTW
+#     takes wisdom of a more patient planner for a less patient request), so
+#     it leaves FILE unchanged and its F_p equals the patient run's to 1e-9;
+#     a run that asks for patient plans where FILE holds only measure plans
+#     plans again and adds to FILE; -fftw_planner with -fftw_measure false is
+#     refused with a message naming both options.
 # Usage: fftw_wisdom.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1 src=$2
@@ -85,4 +92,21 @@ check 'grep -q "FFTW wisdom read from" m2.info && ! grep -q "not valid wisdom" m
 cp wm wm.both
 "$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/wm" -summary m3.json
 check 'cmp -s wm wm.both' "after the 2-D run the 1-D run found all its plans in the file ($(wc -c < wm.both) bytes)"
+"$exe" "${scene[@]}" -fftw_planner patient -fftw_wisdom "$tmp/wp" -summary p1.json
+cp wp wp.patient
+"$exe" "${scene[@]}" -fftw_wisdom "$tmp/wp" -summary p2.json
+check 'cmp -s wp wp.patient' "a measure run found the patient plans in the file ($(wc -c < wp.patient) bytes), added nothing"
+check 'python3 - <<PY
+import json
+a, b = json.load(open("p1.json"))["Fp"], json.load(open("p2.json"))["Fp"]
+rel = abs(a - b) / abs(a)
+print(f"     Fp patient {a!r}, measure on its wisdom {b!r}, rel. diff {rel:.3g} (tol 1e-9)")
+raise SystemExit(0 if rel <= 1e-9 else 1)
+PY' "measure on patient wisdom, same F_p"
+cp w.first wq
+"$exe" "${scene[@]}" -fftw_planner patient -fftw_wisdom "$tmp/wq" -summary p3.json
+check '! cmp -s wq w.first' "patient plans asked for where the file holds measure plans: planned and added"
+rc=0
+"$exe" "${scene[@]}" -fftw_measure false -fftw_planner patient -summary p4.json > p4.out 2>&1 || rc=$?
+check '[[ $rc -ne 0 ]] && grep -q -- "-fftw_planner" p4.out && grep -q -- "-fftw_measure false" p4.out' "-fftw_planner with -fftw_measure false refused (exit $rc)"
 exit $fail
