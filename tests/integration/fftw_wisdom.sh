@@ -48,18 +48,22 @@ export XDG_CACHE_HOME=$tmp/cache
 scene=(-mode pull -dx 0.00390625 -gc_lattice_rule -vp 0.1 -quiet)
 fail=0
 check() { if eval "$1"; then echo "ok   $2"; else echo "FAIL $2"; fail=1; fi; }
+# F_p of two summaries equal to 1e-9 relative (expected: bit for bit)
+same_fp() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(f))["Fp"] for f in sys.argv[1:3])
+rel = abs(a - b) / abs(a)
+print(f"     Fp {sys.argv[1]} {a!r}, {sys.argv[2]} {b!r}, rel. diff {rel:.3g} (tol 1e-9)")
+raise SystemExit(0 if rel <= 1e-9 else 1)
+PY
+}
 "$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/w" -summary a.json
 check '[[ -s w ]] && head -c 15 w | grep -q "(fftw-"' "first run created the wisdom file w ($(wc -c < w 2>/dev/null || echo 0) bytes)"
 cp w w.first
 "$exe" "${scene[@]}" -fftw_measure true -fftw_wisdom "$tmp/w" -summary b.json
 check 'cmp -s w w.first' "second run left w unchanged (no new plans)"
-check 'python3 - <<PY
-import json
-a, b = json.load(open("a.json"))["Fp"], json.load(open("b.json"))["Fp"]
-rel = abs(a - b) / abs(a)
-print(f"     Fp run 1 {a!r}, run 2 {b!r}, rel. diff {rel:.3g} (tol 1e-9)")
-raise SystemExit(0 if rel <= 1e-9 else 1)
-PY' "same wisdom, same F_p"
+check 'same_fp a.json b.json' "same wisdom, same F_p"
 check '[[ ! -e cache ]]' "an explicit -fftw_wisdom leaves the default location alone"
 "$exe" "${scene[@]}" -summary d.json
 check '[[ -s cache/snapoff/fftw-wisdom ]]' "default location \$XDG_CACHE_HOME/snapoff/fftw-wisdom written"
@@ -96,13 +100,7 @@ check 'cmp -s wm wm.both' "after the 2-D run the 1-D run found all its plans in 
 cp wp wp.patient
 "$exe" "${scene[@]}" -fftw_wisdom "$tmp/wp" -summary p2.json
 check 'cmp -s wp wp.patient' "a measure run found the patient plans in the file ($(wc -c < wp.patient) bytes), added nothing"
-check 'python3 - <<PY
-import json
-a, b = json.load(open("p1.json"))["Fp"], json.load(open("p2.json"))["Fp"]
-rel = abs(a - b) / abs(a)
-print(f"     Fp patient {a!r}, measure on its wisdom {b!r}, rel. diff {rel:.3g} (tol 1e-9)")
-raise SystemExit(0 if rel <= 1e-9 else 1)
-PY' "measure on patient wisdom, same F_p"
+check 'same_fp p1.json p2.json' "measure on patient wisdom, same F_p"
 cp w.first wq
 "$exe" "${scene[@]}" -fftw_planner patient -fftw_wisdom "$tmp/wq" -summary p3.json
 check '! cmp -s wq w.first' "patient plans asked for where the file holds measure plans: planned and added"
