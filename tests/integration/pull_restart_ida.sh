@@ -16,6 +16,8 @@
 #     -contact_pc_type woodbury (factors reused between set-ups);
 #  3. two interruptions: stopped at k = 300, restarted into the same
 #     checkpoint file and stopped again at k = 800, restarted again;
+#  1b. the same at R0 = 1 with -ida_eta_fixed_max 1.2 (the controller's
+#     bound is part of the checkpoint's IDA record), stopped at k = 500;
 #  4. on 2 ranks (if mpiexec runs): case 2 stopped at k = 500, restarted on 2
 #     ranks, equal to the uninterrupted 2-rank run (and to the 1-rank run:
 #     1 and 2 ranks take the same steps, docs/robustness.md section 10).
@@ -37,7 +39,17 @@ import csv, json, sys
 fa, fb, ca, cb, label = sys.argv[1:6]
 a, b = json.load(open(fa)), json.load(open(fb))
 timing = {"wall_s", "cpu_s", "wall_static_s", "forcefree_wall_s", "forcefree_cpu_s", "forcefree_solve_wall_s", "forcefree_solve_cpu_s", "program"}
+# nystrom's block cache is not in the checkpoint: the restarted run recomputes
+# blocks the uninterrupted one reused (each block is a function of the basis
+# and its zone list alone: the same numbers, docs/robustness.md section 6), so
+# the split of its work counters may differ, their sum may not
+cache = {"pc_blocks_recomputed", "pc_blocks_reused"}
 fail = []
+if all(k in a and k in b for k in cache):
+    if sum(a[k] for k in cache) != sum(b[k] for k in cache) or b["pc_blocks_recomputed"] < a["pc_blocks_recomputed"]:
+        fail.append(f"nystrom blocks recomputed + reused {b['pc_blocks_recomputed']} + {b['pc_blocks_reused']}, "
+                    f"uninterrupted {a['pc_blocks_recomputed']} + {a['pc_blocks_reused']} (same sum, no fewer recomputed)")
+    timing |= cache
 if set(a) != set(b):
     fail.append(f"summary keys differ: {set(a) ^ set(b)}")
 worst, wk = 0.0, None
@@ -93,6 +105,14 @@ done
 stopped r1_spgmr 700 "$exe" "${r1[@]}" -ida_linsol spgmr
 "$exe" "${r1[@]}" -summary r1_spgmr.rs.json -output r1_spgmr.rs.csv -pull_restart r1_spgmr.ck
 same r1_full.json r1_spgmr.rs.json r1_full.csv r1_spgmr.rs.csv "R0 = 1, v_p = 1e-2, checkpoint of -ida_linsol spgmr restarted with gmres"
+
+# a non-default step-size controller (-ida_eta_fixed_max, in the checkpoint's record) restarts step for step
+"$exe" "${r1[@]}" -ida_eta_fixed_max 1.2 -summary r1_etafull.json -output r1_etafull.csv
+stopped r1_eta 500 "$exe" "${r1[@]}" -ida_eta_fixed_max 1.2
+"$exe" "${r1[@]}" -ida_eta_fixed_max 1.2 -summary r1_eta.rs.json -output r1_eta.rs.csv -pull_restart r1_eta.ck
+same r1_etafull.json r1_eta.rs.json r1_etafull.csv r1_eta.rs.csv "R0 = 1, v_p = 1e-2, -ida_eta_fixed_max 1.2, restarted after 500 steps"
+python3 -c "import json,sys; a=json.load(open('r1_full.json')); b=json.load(open('r1_etafull.json')); sys.exit(0 if b['steps'] < a['steps'] else 1)" ||
+  { echo "FAIL -ida_eta_fixed_max 1.2 took no fewer steps than the default (the case would not test a controller of its own)"; exit 1; }
 
 # 2. R0 = 8: nystrom (the DAE's default; its real path) and woodbury (the
 # static solver keeps its fourier default unless -contact_pc_type is given)
