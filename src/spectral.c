@@ -80,32 +80,34 @@ struct _p_SnapSpectral {
 
 static const char *const DistChoices[] = {"auto", "yes", "no"};
 
-/* -fftw_measure, -fftw_wisdom and -spectral_distributed. The wisdom file's
+/* -fftw_measure, -fftw_planner, -fftw_wisdom and -spectral_distributed; effort:
+ * FFTW_ESTIMATE, FFTW_MEASURE or FFTW_PATIENT. The wisdom file's
  * default location is $XDG_CACHE_HOME/snapoff/fftw-wisdom, or
  * ~/.cache/snapoff/fftw-wisdom without XDG_CACHE_HOME; none when neither
  * variable is set. wisdom[0] = 0: no file. dist: 0 auto, 1 yes, 2 no. */
 static const char *const PlannerChoices[] = {"measure", "patient", "SnapFFTWPlanner", "SNAP_FFTW_", NULL};
 
-static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, unsigned *effort, char wisdom[], size_t len, PetscInt *dist)
+static PetscErrorCode SpectralOptions(MPI_Comm comm, unsigned *effort, char wisdom[], size_t len, PetscInt *dist)
 {
+  PetscBool measure                 = PETSC_TRUE;
   char      opt[PETSC_MAX_PATH_LEN] = "default";
   PetscEnum planner                 = (PetscEnum)0;
   PetscBool planner_set             = PETSC_FALSE;
 
   PetscFunctionBegin;
-  *measure = PETSC_TRUE;
-  *dist    = 0;
+  *dist = 0;
   PetscOptionsBegin(comm, NULL, "Spectral operator (FFTW)", NULL);
   PetscCall(PetscOptionsBool("-fftw_measure", "Plan the transforms with FFTW_MEASURE (faster, timing-based) instead of FFTW_ESTIMATE (deterministic)",
-                             NULL, *measure, measure, NULL));
+                             NULL, measure, &measure, NULL));
   PetscCall(PetscOptionsEnum("-fftw_planner",
                              "Planner effort of the timing-based plans (with -fftw_measure true): measure (FFTW_MEASURE, a fraction of a second "
                              "to plan) or patient (FFTW_PATIENT: minutes to plan at N = 262144, once per machine and size when a wisdom file "
                              "keeps the plans; later measure runs reuse them; docs/performance.md: pairs at N = 262144 5 % faster in an R0 = 64 "
-                             "pull, 10-25 % in a loop of pairs alone) [choice]",
+                             "pull, 18-26 % in a loop of pairs alone) [choice]",
                              NULL, PlannerChoices, planner, &planner, &planner_set));
   PetscCall(PetscOptionsString("-fftw_wisdom",
-                               "FFTW wisdom file [path] read before and updated after MEASURE planning (not used with -fftw_measure false); "
+                               "FFTW wisdom file [path] read before and updated after timing-based planning (-fftw_planner measure or patient; not "
+                               "used with -fftw_measure false); "
                                "default: $XDG_CACHE_HOME/snapoff/fftw-wisdom or ~/.cache/snapoff/fftw-wisdom; none: no file",
                                NULL, opt, opt, sizeof(opt), NULL));
   PetscCall(PetscOptionsEList("-spectral_distributed",
@@ -114,10 +116,10 @@ static PetscErrorCode SpectralOptions(MPI_Comm comm, PetscBool *measure, unsigne
                               "crossover) [choice]. Line contacts always gather (no distributed 1-D r2c in FFTW-MPI)",
                               NULL, DistChoices, 3, DistChoices[0], dist, NULL));
   PetscOptionsEnd();
-  PetscCheck(*measure || !planner_set, comm, PETSC_ERR_USER,
+  PetscCheck(measure || !planner_set, comm, PETSC_ERR_USER,
              "option -fftw_planner %s is given with -fftw_measure false (FFTW_ESTIMATE plans, no planner effort to choose): drop one of them",
              PlannerChoices[planner]);
-  *effort   = *measure ? (planner == 1 ? FFTW_PATIENT : FFTW_MEASURE) : FFTW_ESTIMATE;
+  *effort   = measure ? (planner == 1 ? FFTW_PATIENT : FFTW_MEASURE) : FFTW_ESTIMATE;
   wisdom[0] = 0;
   if (!strcmp(opt, "none")) PetscFunctionReturn(0);
   if (strcmp(opt, "default")) {
@@ -139,7 +141,8 @@ PetscErrorCode SnapSpectralOptions(MPI_Comm comm, PetscBool *measure)
   unsigned effort;
 
   PetscFunctionBegin;
-  PetscCall(SpectralOptions(comm, measure, &effort, wisdom, sizeof(wisdom), &dist));
+  PetscCall(SpectralOptions(comm, &effort, wisdom, sizeof(wisdom), &dist));
+  *measure = effort != FFTW_ESTIMATE ? PETSC_TRUE : PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -282,14 +285,15 @@ PetscErrorCode SnapSpectralCreateDim(MPI_Comm comm, PetscInt dim, PetscInt n, Pe
   SnapSpectral sp;
   PetscClassId cid;
   PetscInt     N, dist, B;
-  PetscBool    measure;
-  unsigned     effort; /* FFTW_ESTIMATE, FFTW_MEASURE or FFTW_PATIENT (-fftw_measure, -fftw_planner) */
+  PetscBool    measure; /* timing-based plans: effort != FFTW_ESTIMATE */
+  unsigned     effort;  /* FFTW_ESTIMATE, FFTW_MEASURE or FFTW_PATIENT (-fftw_measure, -fftw_planner) */
   char         wisdom[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBegin;
   PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "spectral operator: interface dimension %" PetscInt_FMT " not supported (1 or 2)", dim);
   PetscCheck(n >= 4 && n % 2 == 0, comm, PETSC_ERR_USER, "grid size N = %" PetscInt_FMT " must be even and >= 4", n);
-  PetscCall(SpectralOptions(comm, &measure, &effort, wisdom, sizeof(wisdom), &dist));
+  PetscCall(SpectralOptions(comm, &effort, wisdom, sizeof(wisdom), &dist));
+  measure = effort != FFTW_ESTIMATE ? PETSC_TRUE : PETSC_FALSE;
   PetscCheck(dim == 2 || dist != 1, comm, PETSC_ERR_USER,
              "option -spectral_distributed: value yes is not allowed with a line contact (1-D interface); FFTW-MPI has no distributed 1-D "
              "r2c transform (use auto or no)");
