@@ -194,6 +194,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryInt(sum, "tao_iters", r.tao_its));
   if (!near) PetscCall(SnapSummaryString(sum, "final_snap", r.separated_shortcut ? "separated_shortcut" : "minimiser"));
   PetscCall(SnapSummaryInt(sum, "tao_krylov_iters", r.tao_krylov));
+  PetscCall(SnapSummaryInt(sum, "scan_predictions", r.scan_predictions));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));
   {
     SnapContactStats cs;

@@ -26,6 +26,7 @@ struct _p_SnapStatic {
   PetscReal    *kmult_lc, *amult_lc; /* kmult with 0 at q = 0; the same + shift */
   PetscInt      newton, krylov, ptc_steps;
   PetscInt      newton_failed, krylov_failed, tao_its, tao_krylov; /* of newton/krylov: in failed Newton solves (folds), in the minimiser */
+  PetscInt      scan_predictions;                                  /* fine-scan points started from the edge-shift prediction */
   PetscBool     ff_loaded;                                         /* last force-free state came from -static_state */
   PetscInt      maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
   PetscReal     fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
@@ -50,6 +51,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->tao_modes     = PETSC_TRUE;
   p->shift_predict = PETSC_TRUE;
   p->shift_margin  = 1;
+  p->scan_predict  = PETSC_TRUE;
   p->sep_shortcut  = PETSC_TRUE;
   p->fine_n        = 64;
   p->newton_stall  = 0; /* off: see NewtonConverged */
@@ -89,6 +91,11 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                              "of cells it moved in the last step (less -static_shift_margin), instead of the secant alone, which leaves the edges "
                              "where they were and lets the minimiser slide them across every lattice well",
                              NULL, p->shift_predict, &p->shift_predict, NULL));
+  PetscCall(PetscOptionsBool("-static_scan_predict",
+                             "-static_shift_predict in the fine scan of the maximum too: start a scan point from the edge-shift prediction where "
+                             "both edges moved by more than -static_shift_margin cells over the last scan interval (R0 = 64: about 3 cells per "
+                             "interval); false: from the last scan state",
+                             NULL, p->scan_predict, &p->scan_predict, NULL));
   PetscCall(PetscOptionsInt("-static_shift_margin",
                             "-static_shift_predict: move the edges this many cells less than in the last step, so that the prediction keeps "
                             "more contact than the branch and the solve ends on the branch's outermost trapped state [cells]",
@@ -1064,22 +1071,62 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
  * and a least-squares parabola through it: its maximum is the saw-tooth
  * average F_p (the smooth envelope a continuum would give), the residuals'
  * range is the tooth height. */
+static PetscErrorCode ShiftPredictor(SnapStatic st, const PetscReal *gk, PetscReal znew, PetscReal xmid, PetscInt nl, PetscInt nr, Vec u);
+
 static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, Vec u, SnapStaticResult *res)
 {
   const PetscInt n    = st->p.fine_n;
   PetscReal      S[5] = {0, 0, 0, 0, 0}, T[3] = {0, 0, 0}, zc = 0.5 * (a + c), hw = 0.5 * (c - a), *zs, *Fs, c0, c1, c2, det, lo = PETSC_MAX_REAL,
             hi = -PETSC_MAX_REAL;
-  PetscBool ok;
+  PetscBool       ok;
+  SnapModel       m          = st->m;
+  const PetscBool scan_shift = (st->p.scan_predict && st->p.shift_predict && m->dim == 1 && !m->geo->flat_face) ? PETSC_TRUE : PETSC_FALSE;
+  Vec             ulast = NULL, ulast2 = NULL; /* the last two scan states */
+  PetscReal      *gk = NULL, xl = 0, xr = 0, xl_prev = 0, xr_prev = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc2(n, &zs, n, &Fs));
+  if (scan_shift) {
+    PetscCall(VecDuplicate(u, &ulast));
+    PetscCall(VecDuplicate(u, &ulast2));
+    PetscCall(PetscMalloc1(m->N, &gk));
+  }
   for (PetscInt k = 0; k < n; k++) {
     PetscReal x;
-    zs[k] = a + (c - a) * (PetscReal)k / (PetscReal)(n - 1);
+    PetscBool predicted = PETSC_FALSE;
+    zs[k]               = a + (c - a) * (PetscReal)k / (PetscReal)(n - 1);
+    /* edge-shift prediction between scan points (ShiftPredictor), only
+     * where both edges moved by more than the margin over the last interval */
+    if (scan_shift && k >= 2) {
+      const PetscInt nl = (PetscInt)PetscFloorReal((xl - xl_prev) / m->dx + 0.5) - st->p.shift_margin;
+      const PetscInt nr = (PetscInt)PetscFloorReal((xr - xr_prev) / m->dx + 0.5) + st->p.shift_margin;
+      if (nl > 0 && nr < 0) {
+        PetscCall(SnapModelGap(m, zs[k - 1], u, m->g));
+        PetscCall(SnapSpectralGather(m->sp, m->g, gk));
+        PetscCall(VecAXPBYPCZ(u, -1.0, 0.0, 2.0, ulast2, ulast)); /* the secant u_{k-1} + (u_{k-1} - u_{k-2}); u = u_{k-1} on entry */
+        PetscCall(ShiftPredictor(st, gk, zs[k], 0.5 * (xl + xr), nl, nr, u));
+        predicted = PETSC_TRUE;
+        st->scan_predictions++;
+      }
+    }
     PetscCall(SnapStaticSolve(st, zs[k], u, &ok));
+    if (!ok && predicted) { /* as in the continuation: from the last state instead */
+      PetscCall(VecCopy(ulast, u));
+      PetscCall(SnapStaticSolve(st, zs[k], u, &ok));
+    }
     PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g in the fine scan of the maximum",
                (double)zs[k]);
     PetscCall(SnapModelForce(st->m, zs[k], u, &Fs[k]));
+    if (scan_shift) {
+      SnapObservables o;
+      PetscCall(SnapModelObserve(m, zs[k], u, &o));
+      xl_prev = xl;
+      xr_prev = xr;
+      xl      = o.contact ? o.x_lc : 0;
+      xr      = o.contact ? o.x_rc : 0;
+      PetscCall(VecCopy(ulast, ulast2));
+      PetscCall(VecCopy(u, ulast));
+    }
     x = (zs[k] - zc) / hw; /* scaled to [-1, 1] for a well-conditioned fit */
     for (PetscInt j = 0; j < 5; j++) S[j] += PetscPowRealInt(x, j);
     for (PetscInt j = 0; j < 3; j++) T[j] += Fs[k] * PetscPowRealInt(x, j);
@@ -1105,6 +1152,9 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
   }
   res->tooth_height = hi - lo;
   PetscCall(PetscFree2(zs, Fs));
+  PetscCall(PetscFree(gk));
+  PetscCall(VecDestroy(&ulast));
+  PetscCall(VecDestroy(&ulast2));
   PetscFunctionReturn(0);
 }
 
@@ -1426,12 +1476,13 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   res->z0      = z0;
   res->W       = W;
 done:
-  res->newton_its    = st->newton;
-  res->krylov_its    = st->krylov;
-  res->newton_failed = st->newton_failed;
-  res->krylov_failed = st->krylov_failed;
-  res->tao_its       = st->tao_its;
-  res->tao_krylov    = st->tao_krylov;
+  res->newton_its       = st->newton;
+  res->krylov_its       = st->krylov;
+  res->newton_failed    = st->newton_failed;
+  res->krylov_failed    = st->krylov_failed;
+  res->tao_its          = st->tao_its;
+  res->tao_krylov       = st->tao_krylov;
+  res->scan_predictions = st->scan_predictions;
   PetscCall(PetscFree(gk));
   PetscCall(VecDestroy(&uold));
   PetscCall(VecDestroy(&uold2));
