@@ -126,7 +126,8 @@ typedef struct {
    * minimiser follows), and in the trust-region minimiser itself */
   PetscInt  newton_failed, krylov_failed, tao_its, tao_krylov;
   PetscInt  scan_predictions;   /* fine-scan points started from the edge-shift prediction */
-  PetscBool separated_shortcut; /* the final snap was taken to the separated state at once (SeparatedShortcut) */
+  PetscBool separated_shortcut; /* the final snap was taken to the separated state at once (SeparatedShortcut or the in-solve test) */
+  PetscBool slide_stopped;      /* ... by the in-solve test (TaoConvergedSlide), not at an iteration cap */
   PetscBool separated;
   PetscBool start_past_max; /* near_max: F did not rise after the start (the start may lie past the maximum) */
   PetscReal F_start;        /* force at the start of the continuation */

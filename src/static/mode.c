@@ -192,7 +192,9 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
   PetscCall(SnapSummaryInt(sum, "newton_failed_iters", r.newton_failed));
   PetscCall(SnapSummaryInt(sum, "krylov_failed_iters", r.krylov_failed));
   PetscCall(SnapSummaryInt(sum, "tao_iters", r.tao_its));
-  if (!near) PetscCall(SnapSummaryString(sum, "final_snap", r.separated_shortcut ? "separated_shortcut" : "minimiser"));
+  if (!near)
+    PetscCall(SnapSummaryString(sum, "final_snap",
+                                r.separated_shortcut ? (r.slide_stopped ? "separated_shortcut_in_solve" : "separated_shortcut") : "minimiser"));
   PetscCall(SnapSummaryInt(sum, "tao_krylov_iters", r.tao_krylov));
   PetscCall(SnapSummaryInt(sum, "scan_predictions", r.scan_predictions));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));

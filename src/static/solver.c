@@ -22,18 +22,25 @@ struct _p_SnapStatic {
   /* Load control at F = 0 (the force-free search, ForceFreeLoadControl):
    * the unknown is w = u - z, g = h - w, with no mean-mode stiffness, so the
    * mean row of the force balance is <V'(g)> = 0, i.e. F = 0, and <w> = -z. */
-  PetscBool     lc;
-  PetscReal    *kmult_lc, *amult_lc; /* kmult with 0 at q = 0; the same + shift */
-  PetscInt      newton, krylov, ptc_steps;
-  PetscInt      newton_failed, krylov_failed, tao_its, tao_krylov; /* of newton/krylov: in failed Newton solves (folds), in the minimiser */
-  PetscInt      scan_predictions;                                  /* fine-scan points started from the edge-shift prediction */
-  PetscBool     ff_loaded;                                         /* last force-free state came from -static_state */
-  PetscInt      maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
-  PetscReal     fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
-  PetscInt      stalled;                                           /* consecutive non-contracting Newton iterations */
-  PetscInt      tao_cap, tao_maxit; /* iteration cap of the next minimisation (0: -static_tao_max_it), that option's value */
-  PetscBool     tao_capped;         /* the last minimisation stopped at tao_cap */
-  PetscBool     snapped;            /* the last solve needed the minimiser (it crossed a fold) */
+  PetscBool  lc;
+  PetscReal *kmult_lc, *amult_lc; /* kmult with 0 at q = 0; the same + shift */
+  PetscInt   newton, krylov, ptc_steps;
+  PetscInt   newton_failed, krylov_failed, tao_its, tao_krylov; /* of newton/krylov: in failed Newton solves (folds), in the minimiser */
+  PetscInt   scan_predictions;                                  /* fine-scan points started from the edge-shift prediction */
+  PetscBool  ff_loaded;                                         /* last force-free state came from -static_state */
+  PetscInt   maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
+  PetscReal  fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
+  PetscInt   stalled;                                           /* consecutive non-contracting Newton iterations */
+  PetscInt   tao_cap, tao_maxit; /* iteration cap of the next minimisation (0: -static_tao_max_it), that option's value */
+  PetscBool  tao_capped;         /* the last minimisation stopped at tao_cap */
+  PetscBool  snapped;            /* the last solve needed the minimiser (it crossed a fold) */
+  /* the final snap's in-solve test (TaoConvergedSlide): armed for one
+   * continuation step with the contact length of the last state and its
+   * last narrowing; fired: the minimiser stopped mid-slide */
+  PetscBool     sc_armed, sc_fired;
+  PetscReal     sc_w_k, sc_dw, sc_w_check; /* [length]; sc_w_check < 0: no check yet */
+  PetscInt      sc_last_it;
+  Vec           sc_u, sc_g; /* scratch: the iterate as a field, its gap */
   PetscLogEvent ev_solve;
 };
 
@@ -453,12 +460,56 @@ static PetscErrorCode PCApplyContactModes(PC pc, Vec rh, Vec yh)
   PetscFunctionReturn(0);
 }
 
+/* The final snap, tested inside the minimiser (-static_separated_shortcut).
+ * TAO's own test first; then, every 10 accepted iterations of an armed
+ * solve, the contact length A of the iterate (cells with g < g_peak, times
+ * dx). Past the end of the branch the minimiser slides both edges inward,
+ * well by well, down to separation (R0 = 64: 762 iterations from A = 4);
+ * a step that ends on the branch narrows the contact by less than
+ * 1/(sqrt 2 - 1) = 2.41 times the last step's narrowing dw (on a fold
+ * w = w_f + c sqrt(z_f - z), equal steps: the largest ratio of successive
+ * narrowings is that of the last step before the fold to the one before).
+ * So once the iterate has narrowed by more than 3 dw from the last state
+ * and is still narrowing (by more than 2 cells since the previous check),
+ * it has left the branch, and the minimiser stops with TAO_CONVERGED_USER
+ * and sc_fired: the caller takes the separated state (u = 0, an exact
+ * equilibrium where h + z >= g_c everywhere, checked before arming). */
+static PetscErrorCode TaoConvergedSlide(Tao tao, void *ctx)
+{
+  SnapStatic         st = (SnapStatic)ctx;
+  SnapModel          m  = st->m;
+  TaoConvergedReason reason;
+  PetscInt           it;
+  Vec                x;
+  PetscReal          A;
+
+  PetscFunctionBegin;
+  PetscCall(TaoDefaultConvergenceTest(tao, NULL));
+  if (!st->sc_armed) PetscFunctionReturn(0);
+  PetscCall(TaoGetConvergedReason(tao, &reason));
+  PetscCall(TaoGetIterationNumber(tao, &it));
+  if (reason != TAO_CONTINUE_ITERATING || it == 0 || it % 10 || it == st->sc_last_it) PetscFunctionReturn(0); /* a rejected step keeps the count */
+  st->sc_last_it = it;
+  PetscCall(TaoGetSolution(tao, &x));
+  if (st->p.tao_modes) PetscCall(FieldOfModes(st, x, st->sc_u));
+  else PetscCall(VecCopy(x, st->sc_u));
+  PetscCall(SnapModelGap(m, st->z, st->sc_u, st->sc_g));
+  PetscCall(SnapModelContactArea(m, st->sc_g, m->czm->g_peak, &A));
+  if (st->sc_w_check >= 0 && st->sc_w_k - A > 3.0 * st->sc_dw && st->sc_w_check - A > 2.0 * m->dx) {
+    st->sc_fired = PETSC_TRUE;
+    PetscCall(TaoSetConvergedReason(tao, TAO_CONVERGED_USER));
+  }
+  st->sc_w_check = A;
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
 {
   TaoConvergedReason reason;
   PetscInt           its, lits;
 
   PetscFunctionBegin;
+  st->sc_last_it = -1;
   if (st->p.tao_modes) {
     PetscCall(SnapSpectralToModes(st->m->sp, u, st->uh));
     PetscCall(TaoSetSolution(st->tao, st->uh));
@@ -466,6 +517,7 @@ static PetscErrorCode TaoMinimise(SnapStatic st, Vec u, PetscBool *ok)
   PetscCall(TaoSetMaximumIterations(st->tao, st->tao_cap > 0 ? PetscMin(st->tao_cap, st->tao_maxit) : st->tao_maxit));
   PetscCall(TaoSolve(st->tao));
   if (st->p.tao_modes) PetscCall(SnapSpectralFromModes(st->m->sp, st->uh, u));
+  if (st->sc_fired) PetscCall(VecSet(u, 0.0)); /* the separated state; the caller's Newton polish confirms it */
   PetscCall(TaoGetConvergedReason(st->tao, &reason));
   PetscCall(TaoGetIterationNumber(st->tao, &its));
   PetscCall(TaoGetLinearSolveIterations(st->tao, &lits));
@@ -518,6 +570,8 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   PetscCall(SnapModelCreateVec(m, &st->mask));
   PetscCall(SnapModelCreateVec(m, &st->ubak));
   PetscCall(SnapModelCreateVec(m, &st->ubak_ptc));
+  PetscCall(SnapModelCreateVec(m, &st->sc_u));
+  PetscCall(SnapModelCreateVec(m, &st->sc_g));
   PetscCall(MatCreateShell(PETSC_COMM_WORLD, m->nlocal, m->nlocal, m->N, m->N, st, &st->J));
   PetscCall(MatShellSetOperation(st->J, MATOP_MULT, (void (*)(void))JacobianMult));
   PetscCall(SNESCreate(PETSC_COMM_WORLD, &st->snes));
@@ -583,6 +637,7 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
     PetscCall(PCShellSetApply(tpc, p->tao_modes ? PCApplyContactModes : PCApplyContact));
     PetscCall(PCShellSetName(tpc, "snapoff contact preconditioner, SPD surrogate (-contact_pc_type)"));
     PetscCall(TaoSetFromOptions(st->tao));
+    PetscCall(TaoSetConvergenceTest(st->tao, TaoConvergedSlide, st));
     PetscCall(TaoGetMaximumIterations(st->tao, &st->tao_maxit));
   }
   PetscCall(PetscClassIdRegister("SnapStatic", &cid));
@@ -608,6 +663,8 @@ PetscErrorCode SnapStaticDestroy(SnapStatic *st)
   PetscCall(VecDestroy(&(*st)->mask));
   PetscCall(VecDestroy(&(*st)->ubak));
   PetscCall(VecDestroy(&(*st)->ubak_ptc));
+  PetscCall(VecDestroy(&(*st)->sc_u));
+  PetscCall(VecDestroy(&(*st)->sc_g));
   PetscCall(SnapContactDestroy(&(*st)->ct));
   PetscCall(PetscFree3((*st)->kmult, (*st)->amult, (*st)->kinv));
   PetscCall(PetscFree2((*st)->kmult_lc, (*st)->amult_lc));
@@ -1299,6 +1356,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc, shift;
   PetscInt        tao_step_max = 0, tao0;
   PetscReal       w_prev       = 0, w_cap;                             /* contact width of the state before the last one; at the last cap */
+  PetscReal       A_prev       = 0;                                    /* contact length (area) of the state before the last one */
   PetscReal      *gk = NULL, xl = 0, xr = 0, xl_prev = 0, xr_prev = 0; /* -static_shift_predict: gap and edges of the last state, edges before */
   PetscInt        snaps0;
 
@@ -1353,6 +1411,15 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
      * the most any earlier step needed, and at least 40 */
     st->tao_cap = (st->p.sep_shortcut && res->steps > 1) ? PetscMax(40, 2 * tao_step_max) : 0;
     tao0        = st->tao_its;
+    { /* arm the final snap's in-solve test (TaoConvergedSlide) for this step */
+      PetscReal hmin;
+      PetscCall(VecMin(m->h, NULL, &hmin));
+      st->sc_armed   = (st->p.sep_shortcut && res->steps > 1 && o.contact && !m->geo->flat_face && hmin + z >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
+      st->sc_fired   = PETSC_FALSE;
+      st->sc_w_k     = o.area;
+      st->sc_dw      = PetscMax(A_prev - o.area, m->dA);
+      st->sc_w_check = -1;
+    }
     PetscCall(SnapStaticSolve(st, z, u, &ok));
     w_cap = -1;
     while (!ok && st->tao_capped && st->tao_its - tao0 < st->tao_maxit) { /* in all at most -static_tao_max_it, as without the cap */
@@ -1363,6 +1430,12 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
         res->separated_shortcut = PETSC_TRUE;
       } else PetscCall(SnapStaticSolve(st, z, u, &ok)); /* on from where the minimiser stopped, with the same cap */
     }
+    if (st->sc_fired && ok) {
+      res->separated_shortcut = PETSC_TRUE;
+      res->slide_stopped      = PETSC_TRUE;
+    }
+    st->sc_armed = PETSC_FALSE;
+    st->sc_fired = PETSC_FALSE;
     st->tao_cap  = 0;
     tao_step_max = PetscMax(tao_step_max, st->tao_its - tao0);
     if (!ok) { /* the predictor may have overshot a snap: restart from the last state */
@@ -1373,6 +1446,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
                (double)(z - z0));
     if (st->ptc_steps > ptc) res->snaps++;
     w_prev = o.w;
+    A_prev = o.area;
     PetscCall(Row(st, monitor, z, z0, u, &o));
     if (shift) {
       PetscCall(SnapModelGap(m, z, u, m->g));

@@ -15,13 +15,14 @@
 # W_static -2.7e-5, F_p unchanged; docs/numerics.md.)
 # Cost: the trust-region iterations must fall to < 0.85 of the old run's
 # (measured 0.80).
-# The final-snap shortcut needs a slide longer than two caps (R0 = 1's is
-# shorter: not taken there, so the 'new' run equals 'shift' but for the
-# capped restarts): with a second argument 'R8' the test also runs the
+# At R0 = 1 the in-solve test stops the final slide too (8 iterations
+# fewer); with a second argument 'R8' the test also runs the
 # R0 = 8 scene (2 x ~20 s) with and without it: the same F_p, Fp_tooth,
 # W_static, d_sep (the separated state is the slide's end either way;
-# tolerances as above), final_snap 'separated_shortcut', and >= 50
-# trust-region iterations fewer (measured 3 caps of 78, 1823 against 1958).
+# tolerances as above), final_snap 'separated_shortcut_in_solve' (the
+# minimiser's in-solve test stopped the slide, before any iteration cap),
+# and >= 50 trust-region iterations fewer (measured 1805 against 1958; with
+# the caps alone, before session 16, 1823 after 3 caps of 78).
 # Usage: static_shift.sh SNAPOFF SOURCE_DIR [R8]
 set -euo pipefail
 exe=$1 src=$2
@@ -57,7 +58,7 @@ if sys.argv[2] == "R8":
     for key, tol in (("Fp", 1e-12), ("Fp_tooth", 1e-12), ("W_static", 1e-12), ("d_sep", 1e-12)):
         rel = abs(a[key] - b[key]) / abs(b[key])
         check(f"R0 = 8 shortcut {key}", rel <= tol, f"{a[key]:.15g} against {b[key]:.15g} without it: rel. diff {rel:.2g} (tol {tol:g})")
-    check("R0 = 8 final snap", a["final_snap"] == "separated_shortcut" and b["final_snap"] == "minimiser",
+    check("R0 = 8 final snap", a["final_snap"] == "separated_shortcut_in_solve" and b["final_snap"] == "minimiser",
           f"{a['final_snap']}, {b['final_snap']} without the shortcut")
     check("R0 = 8 shortcut saves iterations", a["tao_iters"] <= b["tao_iters"] - 50, f"{a['tao_iters']} against {b['tao_iters']} without it")
 sys.exit(1 if fail else 0)
