@@ -185,7 +185,7 @@ snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)
 snapoff_integration_test(static_tao_modes static_tao_modes.sh LABELS static fast TIMEOUT 300)  # trust region on the Fourier coefficients = on the field; one pair per CG iteration
 snapoff_integration_test(static_shift static_shift.sh LABELS static fast TIMEOUT 300)  # edge-shift predictor = the old continuation (R0 = 1), fewer trust-region iterations
 snapoff_integration_test(static_shortcut_R8 static_shift.sh ARGS R8 LABELS static TIMEOUT 600)  # the same and the final-snap shortcut at R0 = 8 (~45 s)
-snapoff_integration_test(static_scan_predict static_scan_predict.sh LABELS static fast TIMEOUT 300)  # the fine scan with the edge-shift predictor = without it: Fp_tooth 1e-9, Fp within h/2 (measured 0.04 h), fewer trust-region iterations (R0 = 8, 8 points)
+snapoff_integration_test(static_scan_predict static_scan_predict.sh LABELS static fast TIMEOUT 300)  # the fine scan and golden section with the edge-shift predictor against without: Fp_tooth 1e-9 / h, Fp within h/2, fewer trust-region iterations (R0 = 8, near_max, 8 points)
 snapoff_integration_test(static_forcefree static_forcefree.sh LABELS static TIMEOUT 300)  # force-free state by load control = by the bracket in z where both find the same state; F(0) = 0
 snapoff_integration_test(pull_cohesive_limit pull_cohesive_limit.sh LABELS pull TIMEOUT 300)  # v_p -> inf, E1 -> inf: F_p -> rigid frozen limit from the t0 gap; F_p/(sigma_c w) -> 1.43
 snapoff_integration_test(sweep_resume sweep_resume.sh LABELS sweep NP 2 TIMEOUT 600)  # scripts/sweep.sh: collection = direct run, resume, shared folder, kill -9 mid-run + resume = uninterrupted

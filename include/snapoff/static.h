@@ -34,6 +34,7 @@ typedef struct {
   PetscBool fold_predict;              /* after a snap, the next solve starts with the minimiser */
   PetscBool tao_modes;                 /* the minimiser works on the Fourier coefficients (no transform for the fourier preconditioner) */
   PetscBool shift_predict;             /* line contacts: predictor that moves each contact edge by whole cells (ShiftPredictor) */
+  PetscBool golden_predict;            /* the same predictor for the golden section's trials (-static_golden_predict) */
   PetscBool scan_predict;              /* the same predictor between the fine scan's points (-static_scan_predict) */
   PetscInt  shift_margin;              /* cells fewer than the edges' last move, so that the prediction keeps more contact than the branch */
   PetscBool sep_shortcut;              /* the final snap: take the separated state once the slide has left the branch (SeparatedShortcut) */
@@ -125,6 +126,7 @@ typedef struct {
   /* parts of newton_its/krylov_its: in Newton solves that failed (a fold: the
    * minimiser follows), and in the trust-region minimiser itself */
   PetscInt  newton_failed, krylov_failed, tao_its, tao_krylov;
+  PetscInt  golden_predictions; /* golden-section trials started from the edge-shift prediction */
   PetscInt  scan_predictions;   /* fine-scan points started from the edge-shift prediction */
   PetscBool separated_shortcut; /* the final snap was taken to the separated state at once (SeparatedShortcut or the in-solve test) */
   PetscBool slide_stopped;      /* ... by the in-solve test (TaoConvergedSlide), not at an iteration cap */

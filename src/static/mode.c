@@ -197,6 +197,7 @@ PetscErrorCode SnapModeRun_Static(const SnapScene *scene)
                                 r.separated_shortcut ? (r.slide_stopped ? "separated_shortcut_in_solve" : "separated_shortcut") : "minimiser"));
   PetscCall(SnapSummaryInt(sum, "tao_krylov_iters", r.tao_krylov));
   PetscCall(SnapSummaryInt(sum, "scan_predictions", r.scan_predictions));
+  PetscCall(SnapSummaryInt(sum, "golden_predictions", r.golden_predictions));
   PetscCall(SnapSummaryReal(sum, "fft_pairs", SnapSpectralPairs(m->sp)));
   {
     SnapContactStats cs;

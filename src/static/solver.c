@@ -27,6 +27,7 @@ struct _p_SnapStatic {
   PetscInt   newton, krylov, ptc_steps;
   PetscInt   newton_failed, krylov_failed, tao_its, tao_krylov; /* of newton/krylov: in failed Newton solves (folds), in the minimiser */
   PetscInt   scan_predictions;                                  /* fine-scan points started from the edge-shift prediction */
+  PetscInt   golden_predictions;                                /* golden-section trials started from it */
   PetscBool  ff_loaded;                                         /* last force-free state came from -static_state */
   PetscInt   maxit, maxit_probe;                                /* Newton iterations at most: a solve, a probe inside the pseudo-transient loop */
   PetscReal  fnorm_prev;                                        /* residual norm of the previous Newton iteration (stall test) */
@@ -47,27 +48,28 @@ struct _p_SnapStatic {
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
 {
   PetscFunctionBegin;
-  p->dz            = 0;
-  p->ztol          = 0;
-  p->dmax          = 0;
-  p->maxsteps      = 100000;
-  p->rtol          = 1e-10;
-  p->ptc_shift0    = 0.1;
-  p->snap_tao      = PETSC_TRUE;
-  p->fold_predict  = PETSC_TRUE;
-  p->tao_modes     = PETSC_TRUE;
-  p->shift_predict = PETSC_TRUE;
-  p->shift_margin  = 1;
-  p->scan_predict  = PETSC_TRUE;
-  p->sep_shortcut  = PETSC_TRUE;
-  p->fine_n        = 64;
-  p->newton_stall  = 0; /* off: see NewtonConverged */
-  p->state[0]      = 0;
-  p->start         = SNAP_STATIC_START_FORCEFREE;
-  p->start_b       = 1.1;
-  p->stop_drop     = 0.005;
-  p->forcefree     = SNAP_STATIC_FORCEFREE_AUTO;
-  p->ff_conforming = PETSC_FALSE;
+  p->dz             = 0;
+  p->ztol           = 0;
+  p->dmax           = 0;
+  p->maxsteps       = 100000;
+  p->rtol           = 1e-10;
+  p->ptc_shift0     = 0.1;
+  p->snap_tao       = PETSC_TRUE;
+  p->fold_predict   = PETSC_TRUE;
+  p->tao_modes      = PETSC_TRUE;
+  p->shift_predict  = PETSC_TRUE;
+  p->shift_margin   = 1;
+  p->scan_predict   = PETSC_TRUE;
+  p->golden_predict = PETSC_TRUE;
+  p->sep_shortcut   = PETSC_TRUE;
+  p->fine_n         = 64;
+  p->newton_stall   = 0; /* off: see NewtonConverged */
+  p->state[0]       = 0;
+  p->start          = SNAP_STATIC_START_FORCEFREE;
+  p->start_b        = 1.1;
+  p->stop_drop      = 0.005;
+  p->forcefree      = SNAP_STATIC_FORCEFREE_AUTO;
+  p->ff_conforming  = PETSC_FALSE;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz",
                              "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c; flat punches: "
@@ -98,6 +100,10 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                              "of cells it moved in the last step (less -static_shift_margin), instead of the secant alone, which leaves the edges "
                              "where they were and lets the minimiser slide them across every lattice well",
                              NULL, p->shift_predict, &p->shift_predict, NULL));
+  PetscCall(PetscOptionsBool("-static_golden_predict",
+                             "-static_shift_predict in the golden section of the maximum too: start a trial from the edge-shift prediction, the "
+                             "edges moved at their rate between the bracket's states times the distance in z, less -static_shift_margin",
+                             NULL, p->golden_predict, &p->golden_predict, NULL));
   PetscCall(PetscOptionsBool("-static_scan_predict",
                              "-static_shift_predict in the fine scan of the maximum too: start a scan point from the edge-shift prediction where "
                              "both edges moved by more than -static_shift_margin cells over the last scan interval (R0 = 64: about 3 cells per "
@@ -1080,6 +1086,8 @@ static PetscErrorCode Row(SnapStatic st, const SnapStaticMonitor *mon, PetscReal
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode ShiftPredictor(SnapStatic st, const PetscReal *gk, PetscReal znew, PetscReal xmid, PetscInt nl, PetscInt nr, Vec u);
+
 /* Golden-section search for the maximum of F(z) on the continuation branch
  * inside the bracket a < b < c with F(b) >= F(a), F(c). Each solve starts from
  * the solution at the nearest bracket point on its left, as a slow pull would
@@ -1088,16 +1096,49 @@ static PetscErrorCode Row(SnapStatic st, const SnapStaticMonitor *mon, PetscReal
 static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscReal c, PetscReal Fb, Vec ua, Vec ub, Vec ux, PetscReal ztol,
                                 PetscReal *zmax, PetscReal *Fmax)
 {
-  const PetscReal gr = 0.3819660112501051;
+  const PetscReal gr      = 0.3819660112501051;
+  SnapModel       m       = st->m;
+  const PetscBool predict = (st->p.golden_predict && st->p.shift_predict && m->dim == 1 && !m->geo->flat_face) ? PETSC_TRUE : PETSC_FALSE;
   PetscBool       ok;
-  PetscReal       x, Fx;
+  PetscReal       x, Fx, *gk = NULL;
 
   PetscFunctionBegin;
+  if (predict) PetscCall(PetscMalloc1(m->N, &gk));
   while (c - a > ztol) {
-    PetscBool right = (c - b > b - a) ? PETSC_TRUE : PETSC_FALSE;
-    x               = right ? b + gr * (c - b) : b - gr * (b - a);
+    PetscBool right = (c - b > b - a) ? PETSC_TRUE : PETSC_FALSE, predicted = PETSC_FALSE;
+    x = right ? b + gr * (c - b) : b - gr * (b - a);
     PetscCall(VecCopy(right ? ub : ua, ux));
+    if (predict) {
+      /* edge-shift prediction from the start state (at zs = b or a): each
+       * edge moved at the rate it moved between the bracket's states a and
+       * b, times x - zs, less the margin; with the bracket's secant for the
+       * far field (ShiftPredictor). The first trials lie ~1/3 of a
+       * continuation step from their start (R0 = 64: ~30 cells per edge,
+       * a 100-iteration slide without this). */
+      const PetscReal zs = right ? b : a;
+      SnapObservables oa, ob;
+      PetscCall(SnapModelObserve(m, a, ua, &oa));
+      PetscCall(SnapModelObserve(m, b, ub, &ob));
+      if (oa.contact && ob.contact && b > a) {
+        const PetscReal t  = (x - zs) / (b - a);
+        const PetscInt  nl = (PetscInt)PetscFloorReal(t * (ob.x_lc - oa.x_lc) / m->dx + 0.5) - st->p.shift_margin;
+        const PetscInt  nr = (PetscInt)PetscFloorReal(t * (ob.x_rc - oa.x_rc) / m->dx + 0.5) + st->p.shift_margin;
+        if (nl > 0 && nr < 0) {
+          const SnapObservables *os = right ? &ob : &oa;
+          PetscCall(SnapModelGap(m, zs, ux, m->g));
+          PetscCall(SnapSpectralGather(m->sp, m->g, gk));
+          PetscCall(VecAXPBYPCZ(ux, t, -t, 1.0, ub, ua)); /* the secant u_s + t (u_b - u_a) */
+          PetscCall(ShiftPredictor(st, gk, x, 0.5 * (os->x_lc + os->x_rc), nl, nr, ux));
+          predicted = PETSC_TRUE;
+          st->golden_predictions++;
+        }
+      }
+    }
     PetscCall(SnapStaticSolve(st, x, ux, &ok));
+    if (!ok && predicted) { /* from the start state instead */
+      PetscCall(VecCopy(right ? ub : ua, ux));
+      PetscCall(SnapStaticSolve(st, x, ux, &ok));
+    }
     PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g while locating the force maximum", (double)x);
     PetscCall(SnapModelForce(st->m, x, ux, &Fx));
     if (Fx > Fb) {
@@ -1118,6 +1159,7 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
   }
   *zmax = b;
   *Fmax = Fb;
+  PetscCall(PetscFree(gk));
   PetscFunctionReturn(0);
 }
 
@@ -1128,8 +1170,6 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
  * and a least-squares parabola through it: its maximum is the saw-tooth
  * average F_p (the smooth envelope a continuum would give), the residuals'
  * range is the tooth height. */
-static PetscErrorCode ShiftPredictor(SnapStatic st, const PetscReal *gk, PetscReal znew, PetscReal xmid, PetscInt nl, PetscInt nr, Vec u);
-
 static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, Vec u, SnapStaticResult *res)
 {
   const PetscInt n    = st->p.fine_n;
@@ -1550,13 +1590,14 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   res->z0      = z0;
   res->W       = W;
 done:
-  res->newton_its       = st->newton;
-  res->krylov_its       = st->krylov;
-  res->newton_failed    = st->newton_failed;
-  res->krylov_failed    = st->krylov_failed;
-  res->tao_its          = st->tao_its;
-  res->tao_krylov       = st->tao_krylov;
-  res->scan_predictions = st->scan_predictions;
+  res->newton_its         = st->newton;
+  res->krylov_its         = st->krylov;
+  res->newton_failed      = st->newton_failed;
+  res->krylov_failed      = st->krylov_failed;
+  res->tao_its            = st->tao_its;
+  res->tao_krylov         = st->tao_krylov;
+  res->scan_predictions   = st->scan_predictions;
+  res->golden_predictions = st->golden_predictions;
   PetscCall(PetscFree(gk));
   PetscCall(VecDestroy(&uold));
   PetscCall(VecDestroy(&uold2));
