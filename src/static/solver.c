@@ -1445,6 +1445,22 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
       const PetscInt nl = (PetscInt)PetscFloorReal((xl - xl_prev) / m->dx + 0.5) - st->p.shift_margin;
       const PetscInt nr = (PetscInt)PetscFloorReal((xr - xr_prev) / m->dx + 0.5) + st->p.shift_margin;
       if (nl > 0 && nr < 0) PetscCall(ShiftPredictor(st, gk, z + dz, 0.5 * (xl + xr), nl, nr, u));
+    } else if (shift && near && res->steps == 0 && o.contact && JKRStart(st)) {
+      /* near_max, step 0: no motion to go by yet; the continuum JKR branch's
+       * db/dz (two JKR states, half-widths b and 0.95 b), 0.7 of it, so that
+       * the prediction stays outside the branch's edges (measured at the
+       * start: JKR 19.6 cells against 16.3 at R0 = 8). Not from the
+       * force-free state (-static_start forcefree), whose first step is
+       * not on the receding branch yet: there it ends on another trapped
+       * state (R0 = 1: W_static -4.4e-5). */
+      PetscReal b = 0.5 * o.w, za, zb, dzdb;
+      PetscCall(JKRGuess(st, b, st->sc_u, &za));
+      PetscCall(JKRGuess(st, 0.95 * b, st->sc_u, &zb));
+      dzdb = (za - zb) / (0.05 * b);
+      if (dzdb < 0) {
+        const PetscInt n = (PetscInt)PetscFloorReal(0.7 * (dz / -dzdb) / m->dx) - st->p.shift_margin;
+        if (n > 0) PetscCall(ShiftPredictor(st, gk, z + dz, 0.5 * (xl + xr), n, -n, u));
+      }
     }
     z += dz;
     /* a cap on the minimiser, for the final snap (SeparatedShortcut): twice
