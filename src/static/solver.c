@@ -469,7 +469,7 @@ static PetscErrorCode PCApplyContactModes(PC pc, Vec rh, Vec yh)
 /* The final snap, tested inside the minimiser (-static_separated_shortcut).
  * TAO's own test first; then, every 10 accepted iterations of an armed
  * solve, the contact length A of the iterate (cells with g < g_peak, times
- * dx). Past the end of the branch the minimiser slides both edges inward,
+ * dx; the contact area, cells times dA, for the sphere). Past the end of the branch the minimiser slides both edges inward,
  * well by well, down to separation (R0 = 64: 762 iterations from A = 4);
  * a step that ends on the branch narrows the contact by less than
  * 1/(sqrt 2 - 1) = 2.41 times the last step's narrowing dw (on a fold
@@ -501,7 +501,7 @@ static PetscErrorCode TaoConvergedSlide(Tao tao, void *ctx)
   else PetscCall(VecCopy(x, st->sc_u));
   PetscCall(SnapModelGap(m, st->z, st->sc_u, st->sc_g));
   PetscCall(SnapModelContactArea(m, st->sc_g, m->czm->g_peak, &A));
-  if (st->sc_w_check >= 0 && st->sc_w_k - A > 3.0 * st->sc_dw && st->sc_w_check - A > 2.0 * m->dx) {
+  if (st->sc_w_check >= 0 && st->sc_w_k - A > 3.0 * st->sc_dw && st->sc_w_check - A > 2.0 * m->dA) { /* dA: a cell of contact, in 1-D dx */
     st->sc_fired = PETSC_TRUE;
     PetscCall(TaoSetConvergedReason(tao, TAO_CONVERGED_USER));
   }
