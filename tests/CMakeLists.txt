@@ -129,7 +129,9 @@ snapoff_integration_test(sphere_mpi sphere_mpi.sh LABELS mpi NP 2 TIMEOUT 900)
 # of dx (docs/static-pulloff.md section 4, docs/validation.md section 1).
 snapoff_integration_test(static_R1 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 1 0.005)
 # R0 = 8, dx = 1/2048 (N = 65536), started near the maximum: about 80 s CPU
-snapoff_integration_test(static_R8 static_pulloff.sh LABELS static long TIMEOUT 3600 ARGS 8 0.0015 -dx 0.00048828125 -static_start near_max)
+# once, 9 s since session 16 (the predictors of the golden section, the scan
+# and the first step): in the default suite now
+snapoff_integration_test(static_R8 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 8 0.0015 -dx 0.00048828125 -static_start near_max)
 # R0 = 64, dx = 1/2048 (N = 524288), near the maximum, a 16-point fine scan
 # (the saw-tooth is below 0.02 % there), Newton handed to the trust-region
 # minimiser after 3 stalled iterations: 2406 s CPU measured (+0.043 %)
