@@ -1441,7 +1441,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
     PetscCall(VecCopy(u, uold));
     if (res->steps > 1 || (res->steps == 1 && !m->geo->flat_face)) PetscCall(VecAXPY(u, 1.0, du));
     else if (m->geo->flat_face) PetscCall(FacePredictor(st, dz, u)); /* steps 0, 1: the secant has no history yet (du = 0 at step 1) */
-    if (shift && res->steps > 1 && o.contact) {
+    if (shift && res->steps >= 1 && o.contact) {                     /* step 1: the motion of step 0, on no secant (it has no history yet) */
       const PetscInt nl = (PetscInt)PetscFloorReal((xl - xl_prev) / m->dx + 0.5) - st->p.shift_margin;
       const PetscInt nr = (PetscInt)PetscFloorReal((xr - xr_prev) / m->dx + 0.5) + st->p.shift_margin;
       if (nl > 0 && nr < 0) PetscCall(ShiftPredictor(st, gk, z + dz, 0.5 * (xl + xr), nl, nr, u));
