@@ -134,10 +134,11 @@ snapoff_integration_test(static_R1 static_pulloff.sh LABELS static TIMEOUT 600 A
 snapoff_integration_test(static_R8 static_pulloff.sh LABELS static TIMEOUT 600 ARGS 8 0.0015 -dx 0.00048828125 -static_start near_max)
 # R0 = 64, dx = 1/2048 (N = 524288), near the maximum, a 16-point fine scan
 # (the saw-tooth is below 0.02 % there), Newton handed to the trust-region
-# minimiser after 3 stalled iterations: 2406 s CPU measured (+0.043 %)
-snapoff_integration_test(static_R64 static_pulloff.sh LABELS static long TIMEOUT 14400 ARGS 64 0.001 -dx 0.00048828125 -static_start near_max -static_start_b 1.04 -static_dz 0.004 -static_stop_drop 0.001 -static_fine_n 16 -static_newton_stall 3)
+# minimiser after 3 stalled iterations: 2406 s CPU measured once (+0.043 %),
+# 148 s since session 16 (+0.042 %): in the default suite now
+snapoff_integration_test(static_R64 static_pulloff.sh LABELS static TIMEOUT 3600 ARGS 64 0.001 -dx 0.00048828125 -static_start near_max -static_start_b 1.04 -static_dz 0.004 -static_stop_drop 0.001 -static_fine_n 16 -static_newton_stall 3)
 snapoff_integration_test(static_nearmax static_nearmax.sh LABELS static TIMEOUT 600 ARGS 1)       # near_max start = full continuation within h/4 (h the tooth height), R0 = 1
-snapoff_integration_test(static_nearmax_R8 static_nearmax.sh LABELS static long TIMEOUT 3600 ARGS 8)
+snapoff_integration_test(static_nearmax_R8 static_nearmax.sh LABELS static TIMEOUT 600 ARGS 8)  # the same at R0 = 8 (~26 s; long before session 16)
 # Flat punches (docs/punch.md): -mode theory against the closed forms; the
 # line punch's static F_p, d_max, W against the periodic-cell continuum at two
 # lattice-rule grids (deviation ~ l_cz/rho0, falls ~4x, Richardson within
