@@ -1088,6 +1088,23 @@ static PetscErrorCode Row(SnapStatic st, const SnapStaticMonitor *mon, PetscReal
 
 static PetscErrorCode ShiftPredictor(SnapStatic st, const PetscReal *gk, PetscReal znew, PetscReal xmid, PetscInt nl, PetscInt nr, Vec u);
 
+/* The contact edges of state u at z (line contacts), as SnapModelObserve
+ * finds them (the crack tips of the gap), without its energies' transform:
+ * what the predictors of the golden section and the fine scan need. */
+static PetscErrorCode ContactEdges(SnapModel m, PetscReal z, Vec u, PetscBool *contact, PetscReal *xl, PetscReal *xr)
+{
+  SnapCrackTipInfo tips;
+
+  PetscFunctionBegin;
+  PetscCall(SnapModelGap(m, z, u, m->g));
+  PetscCall(SnapSpectralGatherRow(m->sp, m->g, SnapModelCutRow(m), m->full));
+  SnapCrackTips(m->full, NULL, m->Nside, m->dx, m->L, m->czm->g_peak, &tips);
+  *contact = tips.contact;
+  *xl      = tips.xl;
+  *xr      = tips.xr;
+  PetscFunctionReturn(0);
+}
+
 /* Golden-section search for the maximum of F(z) on the continuation branch
  * inside the bracket a < b < c with F(b) >= F(a), F(c). Each solve starts from
  * the solution at the nearest bracket point on its left, as a slow pull would
@@ -1116,19 +1133,19 @@ static PetscErrorCode GoldenMax(SnapStatic st, PetscReal a, PetscReal b, PetscRe
        * continuation step from their start (R0 = 64: ~30 cells per edge,
        * a 100-iteration slide without this). */
       const PetscReal zs = right ? b : a;
-      SnapObservables oa, ob;
-      PetscCall(SnapModelObserve(m, a, ua, &oa));
-      PetscCall(SnapModelObserve(m, b, ub, &ob));
-      if (oa.contact && ob.contact && b > a) {
+      PetscBool       ca, cb;
+      PetscReal       xla, xra, xlb, xrb;
+      PetscCall(ContactEdges(m, a, ua, &ca, &xla, &xra));
+      PetscCall(ContactEdges(m, b, ub, &cb, &xlb, &xrb));
+      if (ca && cb && b > a) {
         const PetscReal t  = (x - zs) / (b - a);
-        const PetscInt  nl = (PetscInt)PetscFloorReal(t * (ob.x_lc - oa.x_lc) / m->dx + 0.5) - st->p.shift_margin;
-        const PetscInt  nr = (PetscInt)PetscFloorReal(t * (ob.x_rc - oa.x_rc) / m->dx + 0.5) + st->p.shift_margin;
+        const PetscInt  nl = (PetscInt)PetscFloorReal(t * (xlb - xla) / m->dx + 0.5) - st->p.shift_margin;
+        const PetscInt  nr = (PetscInt)PetscFloorReal(t * (xrb - xra) / m->dx + 0.5) + st->p.shift_margin;
         if (nl > 0 && nr < 0) {
-          const SnapObservables *os = right ? &ob : &oa;
           PetscCall(SnapModelGap(m, zs, ux, m->g));
           PetscCall(SnapSpectralGather(m->sp, m->g, gk));
           PetscCall(VecAXPBYPCZ(ux, t, -t, 1.0, ub, ua)); /* the secant u_s + t (u_b - u_a) */
-          PetscCall(ShiftPredictor(st, gk, x, 0.5 * (os->x_lc + os->x_rc), nl, nr, ux));
+          PetscCall(ShiftPredictor(st, gk, x, right ? 0.5 * (xlb + xrb) : 0.5 * (xla + xra), nl, nr, ux));
           predicted = PETSC_TRUE;
           st->golden_predictions++;
         }
@@ -1200,7 +1217,7 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
       if (nl > 0 && nr < 0) {
         PetscCall(SnapModelGap(m, zs[k - 1], u, m->g));
         PetscCall(SnapSpectralGather(m->sp, m->g, gk));
-        PetscCall(VecAXPBYPCZ(u, -1.0, 0.0, 2.0, ulast2, ulast)); /* the secant u_{k-1} + (u_{k-1} - u_{k-2}); u = u_{k-1} on entry */
+        PetscCall(VecAXPBY(u, -1.0, 2.0, ulast2)); /* the secant u_{k-1} + (u_{k-1} - u_{k-2}); u = u_{k-1} on entry */
         PetscCall(ShiftPredictor(st, gk, zs[k], 0.5 * (xl + xr), nl, nr, u));
         predicted = PETSC_TRUE;
         st->scan_predictions++;
@@ -1215,13 +1232,14 @@ static PetscErrorCode SawtoothEnvelope(SnapStatic st, PetscReal a, PetscReal c, 
                (double)zs[k]);
     PetscCall(SnapModelForce(st->m, zs[k], u, &Fs[k]));
     if (scan_shift) {
-      SnapObservables o;
-      PetscCall(SnapModelObserve(m, zs[k], u, &o));
-      xl_prev = xl;
-      xr_prev = xr;
-      xl      = o.contact ? o.x_lc : 0;
-      xr      = o.contact ? o.x_rc : 0;
-      PetscCall(VecCopy(ulast, ulast2));
+      PetscBool contact;
+      Vec       t = ulast2;
+      xl_prev     = xl;
+      xr_prev     = xr;
+      PetscCall(ContactEdges(m, zs[k], u, &contact, &xl, &xr));
+      if (!contact) xl = xr = 0;
+      ulast2 = ulast; /* the last two states: rotate the handles, copy u once */
+      ulast  = t;
       PetscCall(VecCopy(u, ulast));
     }
     x = (zs[k] - zc) / hw; /* scaled to [-1, 1] for a well-conditioned fit */
@@ -1395,8 +1413,9 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   Vec             uold, uold2, ua, ub, ux, du;
   PetscBool       ok, have = PETSC_FALSE, near = (st->p.start == SNAP_STATIC_START_NEAR_MAX) ? PETSC_TRUE : PETSC_FALSE, o_sep_at_bc, shift;
   PetscInt        tao_step_max = 0, tao0;
-  PetscReal       w_prev       = 0, w_cap;                             /* contact width of the state before the last one; at the last cap */
-  PetscReal       A_prev       = 0;                                    /* contact length (area) of the state before the last one */
+  PetscReal       w_prev       = 0, w_cap; /* contact width of the state before the last one; at the last cap */
+  PetscReal       A_prev       = 0;        /* contact length (area) of the state before the last one */
+  PetscReal       hmin;                    /* the indenter's lowest point: h + z >= g_c everywhere makes u = 0 an exact equilibrium */
   PetscReal      *gk = NULL, xl = 0, xr = 0, xl_prev = 0, xr_prev = 0; /* -static_shift_predict: gap and edges of the last state, edges before */
   PetscInt        snaps0;
 
@@ -1417,6 +1436,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscCall(VecDuplicate(u, &ux));
   PetscCall(VecDuplicate(u, &du));
   z = z0;
+  PetscCall(VecMin(m->h, NULL, &hmin));
   PetscCall(Row(st, monitor, z, z0, u, &o));
   shift = st->p.shift_predict && m->dim == 1 && !m->geo->flat_face;
   if (shift) {
@@ -1467,15 +1487,12 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
      * the most any earlier step needed, and at least 40 */
     st->tao_cap = (st->p.sep_shortcut && res->steps > 1) ? PetscMax(40, 2 * tao_step_max) : 0;
     tao0        = st->tao_its;
-    { /* arm the final snap's in-solve test (TaoConvergedSlide) for this step */
-      PetscReal hmin;
-      PetscCall(VecMin(m->h, NULL, &hmin));
-      st->sc_armed   = (st->p.sep_shortcut && res->steps > 1 && o.contact && !m->geo->flat_face && hmin + z >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
-      st->sc_fired   = PETSC_FALSE;
-      st->sc_w_k     = o.area;
-      st->sc_dw      = PetscMax(A_prev - o.area, m->dA);
-      st->sc_w_check = -1;
-    }
+    /* arm the final snap's in-solve test (TaoConvergedSlide) for this step */
+    st->sc_armed   = (st->p.sep_shortcut && res->steps > 1 && o.contact && !m->geo->flat_face && hmin + z >= m->czm->gc) ? PETSC_TRUE : PETSC_FALSE;
+    st->sc_fired   = PETSC_FALSE;
+    st->sc_w_k     = o.area;
+    st->sc_dw      = PetscMax(A_prev - o.area, m->dA);
+    st->sc_w_check = -1;
     PetscCall(SnapStaticSolve(st, z, u, &ok));
     w_cap = -1;
     while (!ok && st->tao_capped && st->tao_its - tao0 < st->tao_maxit) { /* in all at most -static_tao_max_it, as without the cap */
