@@ -78,22 +78,22 @@ endif()
 find_library(MATH_LIB m)
 
 # ---------------------------------------------------------------- provenance
+# The commit in every summary, CSV header and snapshot: written at each build
+# (cmake/git_hash.cmake), not once at configure time, which left an
+# incrementally rebuilt binary reporting the commit CMake was configured at.
 find_package(Git QUIET)
-set(SNAPOFF_GIT_HASH "unknown")
-if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _h
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _r)
-  if(_r EQUAL 0 AND _h)
-    set(SNAPOFF_GIT_HASH ${_h})
-  endif()
-endif()
-configure_file(include/snapoff/version.h.in ${CMAKE_BINARY_DIR}/include/snapoff/version.h @ONLY)
+set(SNAPOFF_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_SOURCE_DIR}/include/snapoff/version.h.in
+    -DOUT=${CMAKE_BINARY_DIR}/include/snapoff/version.h -DGIT=${GIT_EXECUTABLE} -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${SNAPOFF_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_hash.cmake)
+add_custom_target(snapoff_version ALL COMMAND ${CMAKE_COMMAND} ${SNAPOFF_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_hash.cmake
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/include/snapoff/version.h
+                  COMMENT "snapoff: commit of this build" VERBATIM)
 
 # ---------------------------------------------------------------- library
 file(GLOB_RECURSE SNAPOFF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 list(REMOVE_ITEM SNAPOFF_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
 add_library(snapoffcore STATIC ${SNAPOFF_LIB_SOURCES})
+add_dependencies(snapoffcore snapoff_version)
 target_include_directories(snapoffcore PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
                            ${SUNDIALS_INCLUDE_DIR} ${FFTW_MPI_INCLUDE_DIR})
 target_compile_options(snapoffcore PRIVATE ${SNAPOFF_WARN})

@@ -103,6 +103,7 @@ snapoff_integration_test(bad_input bad_input.sh)  # refused input: exit != 0, on
 snapoff_integration_test(early_refusal early_refusal.sh TIMEOUT 300)  # issue 13: every refusal before anything is written; earlier CSV/summary byte-identical
 snapoff_integration_test(atomic_output atomic_output.sh TIMEOUT 300)  # issue 13: atomic outputs; full disk, bad paths, SIGTERM leave earlier files intact
 snapoff_integration_test(help help.sh)            # -help lists every option with its unit; -help -mode M lists that mode's PETSc solver options
+snapoff_integration_test(provenance provenance.sh ARGS ${CMAKE_COMMAND})  # the commit a binary reports is the one it was built from (version.h written at every build; -dirty)
 snapoff_integration_test(fuzz fuzz.sh NP 2 TIMEOUT 300)  # issue 13 item 6: 250 seeded random option sets / options files (seed printed), SIGKILL, capabilities
 snapoff_integration_test(fftw_wisdom fftw_wisdom.sh)  # -fftw_wisdom: created, reused (same F_p to 1e-9), none/ESTIMATE write nothing, corrupt/unwritable silent, two runs at once keep both sizes
 snapoff_integration_test(reproducible reproducible.sh TIMEOUT 300)  # issue 13 item 4: the same command twice: summaries equal but for the timing keys, CSVs byte-identical (MEASURE with wisdom, ESTIMATE, checkpoints, progress, static)
