@@ -3,10 +3,14 @@
 # R0 in {1, 8, 64} x {force-free state, -mode static F_p(0), pull at
 # v_p = 0.01, 0.1, 1} and the sphere at 256^2 and 512^2 (pull v_p = 0.01), for
 # each contact preconditioner given (default: "fourier default", i.e. the
-# Fourier-diagonal preconditioner of the earlier code everywhere, and
-# snapoff's defaults without -contact_pc_type: nystrom in the pull's DAE,
-# fourier in the static solver; any registered type can be named too). Every run is a whole process without a cached state; one run
-# at a time (the figures are CPU seconds of one process on one core).
+# Fourier-diagonal preconditioner of the earlier code everywhere, the DAE's
+# and the static solver's SPD surrogate (-contact_pc_type and
+# -contact_spd_pc_type), and snapoff's defaults: nystrom in the pull's DAE;
+# in the static solver fourier for the force-free state and nystrom for the
+# continuation unless the zone exceeds -contact_nystrom_max_fraction of the
+# cell (R0 = 1: fourier); any registered type can be named too). Every run is
+# a whole process without a cached state; one run at a time (the figures are
+# CPU seconds of one process on one core).
 #
 # Columns: scene, pc, cpu_s, newton, krylov, krylov/newton, fft (all transform
 # pairs of the process), fft/step (the DAE's pairs per accepted step), F_p, W
@@ -70,7 +74,9 @@ run() { # name, options...
 for pc in $pcs; do
   for r in $r0s; do
     opts=(-options_file "$src/options/cylinder-R$r.opts")
-    [[ $pc != default ]] && opts+=(-contact_pc_type "$pc")
+    # the DAE's preconditioner and the static solver's SPD surrogate alike (-contact_pc_type alone
+    # leaves the static continuation on its default, nystrom where the zone is small)
+    [[ $pc != default ]] && opts+=(-contact_pc_type "$pc" -contact_spd_pc_type "$pc")
     [[ " $modes " == *" static "* ]] && run "static_R${r}_$pc" "${opts[@]}" -mode static
     if [[ " $modes " == *" pull "* ]]; then
       for vp in $vps; do run "pull_R${r}_vp${vp}_$pc" "${opts[@]}" -mode pull -vp "$vp"; done

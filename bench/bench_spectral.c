@@ -7,7 +7,11 @@
  * per application (the best batch is the least disturbed by other processes). Run on one rank: `make bench` or build/bench/bench_spectral.
  * Columns: N, t_apply_us, t_bare_estimate_us, t_bare_measure_us,
  * ratio = t_apply / t_bare_measure (the price of the wrapper, gather/copy and
- * logging, plus that of not measuring the plan). */
+ * logging, plus that of not measuring the plan), and t_even_measure_us: the
+ * same operator on a field even about x = 0 (a symmetric line contact: the
+ * cylinder's states are even to the solver tolerance), held as its N/2 + 1
+ * points 0..N/2 and transformed by a pair of FFTW REDFT00 (DCT-I) of that size
+ * (MEASURE): the transform time a mirror-symmetric mode would pay. */
 #include <petscsys.h>
 #include <petscvec.h>
 #include <petsctime.h>
@@ -57,12 +61,57 @@ static void BareDestroy(Bare *b)
   fftw_free(b->c);
 }
 
-/* What is timed: 0 SnapSpectralApply, 1 bare ESTIMATE pair, 2 bare MEASURE pair. */
+/* The even field: n = N/2 + 1 points, DCT-I there and back (2(n - 1) = N
+ * times the identity), the multiplier between. */
+typedef struct {
+  fftw_plan     fwd, bwd;
+  double       *r, *c;
+  const double *mult;
+  int           N;
+} Even;
+
+static void EvenPair(Even *e)
+{
+  const double inv = 1.0 / (double)e->N;
+  fftw_execute(e->fwd);
+  for (int k = 0; k <= e->N / 2; k++) e->c[k] *= e->mult[k] * inv;
+  fftw_execute(e->bwd);
+}
+
+static PetscErrorCode EvenCreate(int N, const double *mult, Even *e)
+{
+  const int n = N / 2 + 1;
+
+  PetscFunctionBegin;
+  e->N    = N;
+  e->mult = mult;
+  e->r    = fftw_malloc(sizeof(double) * (size_t)n);
+  e->c    = fftw_malloc(sizeof(double) * (size_t)n);
+  PetscCheck(e->r && e->c, PETSC_COMM_SELF, PETSC_ERR_MEM, "fftw_malloc failed");
+  e->fwd = fftw_plan_r2r_1d(n, e->r, e->c, FFTW_REDFT00, FFTW_MEASURE);
+  e->bwd = fftw_plan_r2r_1d(n, e->c, e->r, FFTW_REDFT00, FFTW_MEASURE);
+  PetscCheck(e->fwd && e->bwd, PETSC_COMM_SELF, PETSC_ERR_LIB, "FFTW planning failed");
+  for (int i = 0; i < n; i++) e->r[i] = (double)((i * 7919) % 1013) / 1013.0 - 0.5;
+  PetscFunctionReturn(0);
+}
+
+static void EvenDestroy(Even *e)
+{
+  fftw_destroy_plan(e->fwd);
+  fftw_destroy_plan(e->bwd);
+  fftw_free(e->r);
+  fftw_free(e->c);
+}
+
+/* What is timed: 0 SnapSpectralApply, 1 bare ESTIMATE pair, 2 bare MEASURE
+ * pair, 3 the even field's DCT-I pair (MEASURE). */
+#define NSUBJ 4
 typedef struct {
   SnapSpectral     sp;
   const PetscReal *mult;
   Vec              x, y;
   Bare             bare[2];
+  Even             even;
 } Subjects;
 
 static PetscErrorCode Once(Subjects *s, int which, long reps)
@@ -70,20 +119,21 @@ static PetscErrorCode Once(Subjects *s, int which, long reps)
   PetscFunctionBegin;
   for (long i = 0; i < reps; i++) {
     if (which == 0) PetscCall(SnapSpectralApply(s->sp, s->mult, s->x, s->y));
+    else if (which == 3) EvenPair(&s->even);
     else BarePair(&s->bare[which - 1]);
   }
   PetscFunctionReturn(0);
 }
 
-/* The three subjects are timed in turn, batch after batch, so that a change
- * of machine load affects all three alike; each time is the best over the
+/* The subjects are timed in turn, batch after batch, so that a change
+ * of machine load affects all alike; each time is the best over the
  * batches of the mean time per call [s]. */
-static PetscErrorCode TimeAll(Subjects *s, double best[3])
+static PetscErrorCode TimeAll(Subjects *s, double best[NSUBJ])
 {
   long reps = 1;
 
   PetscFunctionBegin;
-  for (int w = 0; w < 3; w++) best[w] = 1e300;
+  for (int w = 0; w < NSUBJ; w++) best[w] = 1e300;
   for (;;) { /* calibrate: a batch takes at least MIN_BATCH_S */
     PetscLogDouble t0, t1;
     PetscCall(PetscTime(&t0));
@@ -93,7 +143,7 @@ static PetscErrorCode TimeAll(Subjects *s, double best[3])
     reps *= 2;
   }
   for (int batch = 0; batch < NBATCH; batch++) {
-    for (int w = 0; w < 3; w++) {
+    for (int w = 0; w < NSUBJ; w++) {
       PetscLogDouble t0, t1;
       PetscCall(PetscTime(&t0));
       PetscCall(Once(s, w, reps));
@@ -104,7 +154,7 @@ static PetscErrorCode TimeAll(Subjects *s, double best[3])
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode BenchOne(PetscInt N, double t[3])
+static PetscErrorCode BenchOne(PetscInt N, double t[NSUBJ])
 {
   const PetscReal L = 4.0;
   Subjects        s;
@@ -123,7 +173,9 @@ static PetscErrorCode BenchOne(PetscInt N, double t[3])
   PetscCall(PetscRandomDestroy(&rnd));
   PetscCall(BareCreate((int)N, mult, FFTW_ESTIMATE, &s.bare[0]));
   PetscCall(BareCreate((int)N, mult, FFTW_MEASURE, &s.bare[1]));
+  PetscCall(EvenCreate((int)N, mult, &s.even));
   PetscCall(TimeAll(&s, t));
+  EvenDestroy(&s.even);
   BareDestroy(&s.bare[0]);
   BareDestroy(&s.bare[1]);
   PetscCall(VecDestroy(&s.x));
@@ -147,13 +199,16 @@ int main(int argc, char **argv)
   PetscCall(PetscPrintf(PETSC_COMM_WORLD,
                         "# one SnapSpectralApply (multiplier |q|/2) vs a bare FFTW r2c + multiply + c2r pair; best of %d batches >= %.2g s\n", NBATCH,
                         MIN_BATCH_S));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "# ratio = t_apply / t_bare_measure\n"));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8s %12s %20s %19s %7s\n", "N", "t_apply_us", "t_bare_estimate_us", "t_bare_measure_us", "ratio"));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "# ratio = t_apply / t_bare_measure; t_even_measure_us: the same operator on an even field, N/2 + 1 points, FFTW "
+                                          "REDFT00 pair (MEASURE)\n"));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8s %12s %20s %19s %7s %18s\n", "N", "t_apply_us", "t_bare_estimate_us", "t_bare_measure_us", "ratio",
+                        "t_even_measure_us"));
   for (PetscInt N = 4096; N <= 262144; N *= 2) {
-    double t[3];
+    double t[NSUBJ];
     if (nonly && N != nonly) continue;
     PetscCall(BenchOne(N, t));
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8" PetscInt_FMT " %12.2f %20.2f %19.2f %7.3f\n", N, 1e6 * t[0], 1e6 * t[1], 1e6 * t[2], t[0] / t[2]));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8" PetscInt_FMT " %12.2f %20.2f %19.2f %7.3f %18.2f\n", N, 1e6 * t[0], 1e6 * t[1], 1e6 * t[2], t[0] / t[2],
+                          1e6 * t[3]));
   }
   PetscCall(PetscFinalize());
   return 0;

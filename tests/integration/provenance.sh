@@ -9,9 +9,10 @@
 #     file: not dirty; no change: the header is not rewritten (nothing
 #     recompiles); no .git: "unknown";
 #  2. the binary under test against its source tree (skipped without git or
-#     .git): `git rev-parse --short=12 HEAD`, with "-dirty" iff tracked files
-#     differ from HEAD now (a tree edited after the build fails here: the
-#     binary is stale, rebuild).
+#     .git): its commit is `git rev-parse --short=12 HEAD` (a commit made
+#     after the build fails here: the binary is stale, rebuild). Its "-dirty"
+#     is printed, not compared: an edit after the build (a document, say)
+#     changes the tree's state but not the binary.
 # Usage: provenance.sh SNAPOFF_BINARY SOURCE_DIR CMAKE
 set -euo pipefail
 exe=$1
@@ -69,8 +70,10 @@ fi
 got=$(python3 -c "import json,sys; p=json.load(open(sys.argv[1]))['program']; print(p[p.index('(git ')+5:-1])" "$tmp/s.json")
 if command -v git > /dev/null && [[ -e "$src/.git" ]]; then
   want=$(git -C "$src" rev-parse --short=12 HEAD)
-  [[ -n "$(git -C "$src" status --porcelain --untracked-files=no)" ]] && want="$want-dirty"
-  check "binary's commit (summary 'program')" "$got" "$want"
+  check "binary's commit (summary 'program')" "${got%-dirty}" "$want"
+  tree=clean
+  [[ -n "$(git -C "$src" status --porcelain --untracked-files=no)" ]] && tree="modified tracked files"
+  echo "info binary '$got', source tree now: $tree"
 else
   echo "skip 2: the source tree is not a git checkout (the binary says '$got')"
 fi
