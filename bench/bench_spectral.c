@@ -199,16 +199,17 @@ int main(int argc, char **argv)
   PetscCall(PetscPrintf(PETSC_COMM_WORLD,
                         "# one SnapSpectralApply (multiplier |q|/2) vs a bare FFTW r2c + multiply + c2r pair; best of %d batches >= %.2g s\n", NBATCH,
                         MIN_BATCH_S));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "# ratio = t_apply / t_bare_measure; t_even_measure_us: the same operator on an even field, N/2 + 1 points, FFTW "
-                                          "REDFT00 pair (MEASURE)\n"));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                        "# ratio = t_apply / t_bare_measure; t_even_measure_us: the same operator on an even field, N/2 + 1 points, FFTW "
+                        "REDFT00 pair (MEASURE)\n"));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8s %12s %20s %19s %7s %18s\n", "N", "t_apply_us", "t_bare_estimate_us", "t_bare_measure_us", "ratio",
                         "t_even_measure_us"));
   for (PetscInt N = 4096; N <= 262144; N *= 2) {
     double t[NSUBJ];
     if (nonly && N != nonly) continue;
     PetscCall(BenchOne(N, t));
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8" PetscInt_FMT " %12.2f %20.2f %19.2f %7.3f %18.2f\n", N, 1e6 * t[0], 1e6 * t[1], 1e6 * t[2], t[0] / t[2],
-                          1e6 * t[3]));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%8" PetscInt_FMT " %12.2f %20.2f %19.2f %7.3f %18.2f\n", N, 1e6 * t[0], 1e6 * t[1], 1e6 * t[2],
+                          t[0] / t[2], 1e6 * t[3]));
   }
   PetscCall(PetscFinalize());
   return 0;

@@ -188,6 +188,7 @@ snapoff_integration_test(pull_gfmd pull_gfmd.sh LABELS pull TIMEOUT 300)  # expl
 snapoff_integration_test(static_state static_state.sh LABELS static TIMEOUT 300)  # -static_state cache: loaded = computed bit for bit; other scenes refused
 snapoff_integration_test(static_tao_modes static_tao_modes.sh LABELS static fast TIMEOUT 300)  # trust region on the Fourier coefficients = on the field; one pair per CG iteration
 snapoff_integration_test(static_shift static_shift.sh LABELS static fast TIMEOUT 300)  # edge-shift predictor = the old continuation (R0 = 1), fewer trust-region iterations
+snapoff_integration_test(static_progress static_progress.sh LABELS static fast TIMEOUT 300)  # -static_progress: lines with the phase and the counts, none with -quiet or 0, the same summary; -1 refused
 snapoff_integration_test(static_shortcut_R8 static_shift.sh ARGS R8 LABELS static TIMEOUT 600)  # the same and the final-snap shortcut at R0 = 8 (~45 s)
 snapoff_integration_test(static_scan_predict static_scan_predict.sh LABELS static fast TIMEOUT 300)  # the fine scan and golden section with the edge-shift predictor against without: Fp_tooth 1e-9 / h, Fp within h/2, fewer trust-region iterations (R0 = 8, near_max, 8 points)
 snapoff_integration_test(static_forcefree static_forcefree.sh LABELS static TIMEOUT 300)  # force-free state by load control = by the bracket in z where both find the same state; F(0) = 0

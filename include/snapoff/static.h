@@ -46,6 +46,7 @@ typedef struct {
   PetscReal stop_drop;                 /* near_max: stop the continuation once F < (1 - stop_drop) x best sample */
   PetscInt  forcefree;                 /* SNAP_STATIC_FORCEFREE_AUTO, _LOAD or _BRACKET (-static_forcefree) */
   PetscBool ff_conforming;             /* load: start from the conforming surface even where the JKR field is known */
+  PetscReal progress;                  /* seconds between progress lines on stderr (0: none; -quiet: none) [s] */
 } SnapStaticParams;
 
 /* How the force-free state is found (-static_forcefree):

@@ -43,6 +43,11 @@ struct _p_SnapStatic {
   PetscInt      sc_last_it;
   Vec           sc_u, sc_g; /* scratch: the iterate as a field, its gap */
   PetscLogEvent ev_solve;
+  /* -static_progress: what the solves are for (a phase name), how many so
+   * far, the wall clock at the start and at the last line [s] */
+  const char    *phase;
+  PetscInt       solves;
+  PetscLogDouble t_start, t_line;
 };
 
 PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
@@ -70,6 +75,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->stop_drop      = 0.005;
   p->forcefree      = SNAP_STATIC_FORCEFREE_AUTO;
   p->ff_conforming  = PETSC_FALSE;
+  p->progress       = 5;
   PetscOptionsBegin(comm, NULL, "Quasi-static solver (-mode static); SNES/KSP options take the prefix -static_", NULL);
   PetscCall(PetscOptionsReal("-static_dz",
                              "Continuation step in indenter height [length]; 0: d_scale/40, d_scale = 2.3 b_c^2/R0 (continuum b_c; flat punches: "
@@ -120,6 +126,12 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   PetscCall(PetscOptionsInt("-static_fine_n",
                             "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
                             p->fine_n, &p->fine_n, NULL));
+  PetscCall(PetscOptionsReal("-static_progress",
+                             "Seconds between progress lines on stderr while the static solver works: the force-free state, and in -mode "
+                             "static the continuation, the golden section of the maximum and the fine scan (a line names the phase, z, the "
+                             "equilibria solved, trust-region and CG iterations, FFT pairs and the time so far); 0: none; -quiet silences "
+                             "them too [s]",
+                             NULL, p->progress, &p->progress, NULL));
   PetscCall(PetscOptionsInt("-static_newton_stall",
                             "Hand a solve to the trust-region minimiser after this many consecutive Newton iterations that reduce the residual "
                             "by less than 2x (a fold: no root nearby) [count]; 0: only after -static_snes_max_it. 3 saves 6-13 percent of the work "
@@ -168,6 +180,8 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   if (p->state[0]) PetscCall(SnapCheckWritable("-static_state", p->state));
   PetscCheck(p->shift_margin >= 0, comm, PETSC_ERR_USER, "option -static_shift_margin: value %" PetscInt_FMT " is not allowed; must be >= 0",
              p->shift_margin);
+  PetscCheck(p->progress >= 0 && p->progress < PETSC_MAX_REAL, comm, PETSC_ERR_USER, "option -static_progress: value %g is not allowed; must be >= 0",
+             (double)p->progress);
   PetscCheck(p->fine_n >= 8, comm, PETSC_ERR_USER, "option -static_fine_n: value %" PetscInt_FMT " is not allowed; must be >= 8", p->fine_n);
   PetscCheck(p->newton_stall >= 0, comm, PETSC_ERR_USER, "option -static_newton_stall: value %" PetscInt_FMT " is not allowed; must be >= 0",
              p->newton_stall);
@@ -648,7 +662,10 @@ PetscErrorCode SnapStaticCreate(SnapModel m, const SnapStaticParams *p, SnapStat
   }
   PetscCall(PetscClassIdRegister("SnapStatic", &cid));
   PetscCall(PetscLogEventRegister("SnapStaticSolve", cid, &st->ev_solve));
-  *out = st;
+  st->phase = "force-free state";
+  PetscCall(PetscTime(&st->t_start));
+  st->t_line = st->t_start;
+  *out       = st;
   PetscFunctionReturn(0);
 }
 
@@ -754,6 +771,25 @@ static PetscErrorCode PseudoTransient(SnapStatic st, Vec u, PetscBool *ok)
   PetscFunctionReturn(0);
 }
 
+/* -static_progress: a line on stderr once the last is that many seconds old.
+ * It reads counters only (no transform, no field), so the solves and their
+ * results are the same with and without it (test static_progress). */
+static PetscErrorCode Progress(SnapStatic st)
+{
+  PetscLogDouble now;
+
+  PetscFunctionBegin;
+  if (st->p.progress <= 0 || st->m->scene.quiet) PetscFunctionReturn(0);
+  PetscCall(PetscTime(&now));
+  if (now - st->t_line < st->p.progress) PetscFunctionReturn(0);
+  st->t_line = now;
+  PetscCall(PetscFPrintf(
+      PETSC_COMM_WORLD, stderr,
+      "static: %s  z = %.9g  equilibria %" PetscInt_FMT "  trust-region iterations %" PetscInt_FMT "  CG %" PetscInt_FMT "  FFT pairs %.0f  %.1f s\n",
+      st->phase, (double)st->z, st->solves, st->tao_its, st->tao_krylov, (double)SnapSpectralPairs(st->m->sp), (double)(now - st->t_start)));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *converged)
 {
   Vec ubak = st->ubak; /* work vector owned by st: no allocation per solve */
@@ -780,6 +816,8 @@ PetscErrorCode SnapStaticSolve(SnapStatic st, PetscReal z, Vec u, PetscBool *con
       st->snapped = PETSC_TRUE;
     } else PetscCall(PseudoTransient(st, u, converged));
   }
+  st->solves++;
+  PetscCall(Progress(st));
   PetscCall(PetscLogEventEnd(st->ev_solve, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -792,6 +830,7 @@ PetscErrorCode SnapStaticForceFree(SnapStatic st, Vec u, PetscReal *z0)
   PetscFunctionBegin;
   PetscCall(SnapStaticStateLoad(st->m, st->E, st->p.rtol, st->p.state, u, z0, &st->ff_loaded));
   if (st->ff_loaded) PetscFunctionReturn(0);
+  st->phase = "force-free state";
   PetscCall(ForceFreeSolve(st, u, z0));
   PetscCall(SnapStaticStateSave(st->m, st->E, st->p.rtol, st->p.state, u, *z0));
   PetscFunctionReturn(0);
@@ -1064,6 +1103,7 @@ PetscErrorCode SnapStaticNearMaxStart(SnapStatic st, PetscReal s, Vec u, PetscRe
   PetscFunctionBegin;
   PetscCall(m->geo->ops.pulloff_theory(m->geo, st->E, m->scene.dgamma, &Fb, &bc));
   PetscCall(JKRGuess(st, s * bc, u, &z));
+  st->phase = "near_max start";
   PetscCall(SnapStaticSolve(st, z, u, &conv));
   PetscCheck(conv, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at the near-maximum start z = %g", (double)z);
   PetscCall(SnapModelObserve(m, z, u, &o));
@@ -1435,7 +1475,8 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscCall(VecDuplicate(u, &ub));
   PetscCall(VecDuplicate(u, &ux));
   PetscCall(VecDuplicate(u, &du));
-  z = z0;
+  z         = z0;
+  st->phase = "continuation";
   PetscCall(VecMin(m->h, NULL, &hmin));
   PetscCall(Row(st, monitor, z, z0, u, &o));
   shift = st->p.shift_predict && m->dim == 1 && !m->geo->flat_face;
@@ -1568,6 +1609,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
   PetscCheck(have, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no force maximum found on the pull-off branch; decrease -static_dz");
   (void)snaps0;
   PetscCall(VecCopy(ua, uold)); /* the state at the bracket's left end, for the fine scan */
+  st->phase = "golden section of the maximum";
   PetscCall(GoldenMax(st, ba, bbk, bc, Fbk, ua, ub, ux, ztol, &res->z_at_Fp, &res->Fp_tooth));
   PetscCall(SnapModelObserve(m, res->z_at_Fp, ub, &o));
   if (m->geo->flat_face) {
@@ -1615,6 +1657,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
       PetscCall(SnapStaticSolve(st, zz, uold, &ok2));
       PetscCheck(ok2, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "static solver: no equilibrium at z = %g before the fine scan", (double)zz);
     }
+    st->phase = "fine scan of the maximum";
     PetscCall(SawtoothEnvelope(st, za, za + 2 * hw, uold, res));
   }
   res->w_at_Fp = o.w;

@@ -52,6 +52,7 @@ done <<'LIST'
 -contact_nystrom_eps dimensionless
 -pull_checkpoint
 -pull_checkpoint_interval s
+-static_progress s
 -pull_restart
 LIST
 # the component lists name what is registered
