@@ -74,10 +74,12 @@ run() { # name, options...
 for pc in $pcs; do
   for r in $r0s; do
     opts=(-options_file "$src/options/cylinder-R$r.opts")
-    # the DAE's preconditioner and the static solver's SPD surrogate alike (-contact_pc_type alone
-    # leaves the static continuation on its default, nystrom where the zone is small)
-    [[ $pc != default ]] && opts+=(-contact_pc_type "$pc" -contact_spd_pc_type "$pc")
-    [[ " $modes " == *" static "* ]] && run "static_R${r}_$pc" "${opts[@]}" -mode static
+    [[ $pc != default ]] && opts+=(-contact_pc_type "$pc")
+    # the static rows: the SPD surrogate of the trust-region steps too (-contact_pc_type alone leaves
+    # the continuation on its default, nystrom where the zone is small). Not in the pulls: their
+    # force-free state keeps the default (fourier), whose lattice-trapped minimum the pulls start from
+    [[ $pc != default ]] && sp=(-contact_spd_pc_type "$pc") || sp=()
+    [[ " $modes " == *" static "* ]] && run "static_R${r}_$pc" "${opts[@]}" "${sp[@]}" -mode static
     if [[ " $modes " == *" pull "* ]]; then
       for vp in $vps; do run "pull_R${r}_vp${vp}_$pc" "${opts[@]}" -mode pull -vp "$vp"; done
     fi

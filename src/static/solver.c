@@ -1636,6 +1636,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
        * fold is located to 1e-3 of the bracket (each trial past it is a snap
        * to the separated state, costly in 2-D); the work it misses is below
        * F_p 1e-3 dz, 3e-5 W at the default step. */
+      st->phase = "fold of the flat punch";
       PetscCall(FoldWork(st, zm, bc, res->Fp_tooth, ub, ux, PetscMax(ztol, 1e-3 * (bc - zm)), &W, &res->z_fold));
     } else if (res->separated) {
       /* the branch fell over several steps after the maximum (a zone not
@@ -1643,6 +1644,7 @@ PetscErrorCode SnapStaticPulloff(SnapStatic st, Vec u, PetscReal z0, const SnapS
        * state on the branch (uold, at zprev2 with force Fprev2) to the
        * separated one, by the work up to the fold */
       W -= 0.5 * Fprev2 * dz;
+      st->phase = "fold of the flat punch";
       PetscCall(FoldWork(st, zprev2, z, Fprev2, uold, ux, PetscMax(ztol, 1e-3 * dz), &W, &res->z_fold));
     }
   } else {

@@ -5,7 +5,8 @@
 #  1. -static_progress 0.05: at least three lines, each "static: PHASE  z = ...
 #     equilibria N  trust-region iterations N  CG N  FFT pairs N  T s", the
 #     phases among the solver's (continuation, golden section of the maximum,
-#     fine scan of the maximum, force-free state), the continuation and the
+#     fine scan of the maximum, force-free state, near_max start, fold of the
+#     flat punch), the continuation and the
 #     fine scan among them (each takes > 0.1 s here); the counts never fall
 #     from line to line and end at or below the summary's (tao_iters,
 #     tao_krylov_iters, fft_pairs);
@@ -30,7 +31,7 @@ python3 - <<'PY'
 import json, re, sys
 fail = []
 pat = re.compile(r"^static: (.+?)  z = (\S+)  equilibria (\d+)  trust-region iterations (\d+)  CG (\d+)  FFT pairs (\d+)  (\S+) s$")
-phases = {"continuation", "golden section of the maximum", "fine scan of the maximum", "force-free state", "near_max start"}
+phases = {"continuation", "golden section of the maximum", "fine scan of the maximum", "force-free state", "near_max start", "fold of the flat punch"}
 lines = [l.rstrip("\n") for l in open("on.err") if l.startswith("static:")]
 rows = []
 for l in lines:
