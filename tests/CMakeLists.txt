@@ -173,6 +173,7 @@ snapoff_integration_test(pull_gmres_lean pull_gmres_lean.sh LABELS pull fast)  #
 snapoff_integration_test(pull_pc_refresh pull_pc_refresh.sh LABELS pull)  # preconditioner refresh at Newton iterates vs IDA's set-ups only: as accurate (R0 = 1 against stored references, R0 = 8 on/off 1e-4), fewer Krylov per Newton
 snapoff_integration_test(pull_relative_cap pull_relative_cap.sh LABELS pull fast)  # -ida_relative_cap: a cap that never binds = IDA's weights bit for bit; one that binds changes the steps and meets 1e-3; negative refused
 snapoff_integration_test(pull_eta_fixed pull_eta_fixed.sh LABELS pull fast)  # -ida_eta_fixed_max 1.2: at least 5 % fewer steps than IDA's 2 (measured -9.5 %), both within 1e-3 of the stored rtol 1e-11 reference
+snapoff_integration_test(pull_newton_carry pull_newton_carry.sh LABELS pull fast)  # -ida_newton_test carry (-pull_accuracy's default with eta 1.2): Newton per step <= 0.8x IDA's test (measured 0.61), all runs within 1e-3 of the stored references
 # issue 12 items 5, 6: -pull_accuracy EPS meets EPS in F_p and W against the stored rtol 1e-11 references, and
 # -pull_error_estimate is within a factor 3 of the true error (floored at EPS/100); the full ladder EPS = 1e-2,
 # 1e-3, 1e-4 at v_p = 1e-3 and 1 (~31 s CPU) is long, two rungs of it (~11 s) are fast

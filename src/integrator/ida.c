@@ -16,6 +16,7 @@
  * a failure of IDASolve itself is returned to the caller as a failed step
  * (SnapStepInfo.failed), so that what was reached can still be written. */
 #include <ida/ida.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
 #include <nvector/nvector_petsc.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunlinsol/sunlinsol_spfgmr.h>
@@ -53,21 +54,25 @@ typedef struct {
   PetscReal refresh_cost;   /* -ida_pc_refresh_cost [N log2 N] */
   PetscBool suppress_alg, lean_vec;
   char      linsol[16];
-  char      norm[8]; /* error norm of the local error and Newton tests: rms (IDA's) or max */
+  char      norm[8];        /* error norm of the local error and Newton tests: rms (IDA's) or max */
+  char      newton_test[8]; /* Newton convergence test: ida (IDA's own) or carry (NewtonTestCarry) */
   /* objects */
-  SUNContext      ctx;
-  void           *mem;
-  SUNLinearSolver LS;
-  Vec             Yv, Ypv, idv, dkyv;
-  N_Vector        y, yp, id, dky;
-  Vec             dkyuv; /* u-block-sized wrapper without an array (lean ops only): Interpolate_U_IDA */
-  N_Vector        dkyu;
-  PetscInt        nlu; /* local length of the u block */
-  SnapDAE         dae;
-  PetscReal       tlast; /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
-  PetscBool       have_last;
-  PetscErrorCode  perr;        /* PETSc error raised inside a callback */
-  char            errmsg[768]; /* last error message of IDA's error handler */
+  SUNContext         ctx;
+  void              *mem;
+  SUNLinearSolver    LS;
+  SUNNonlinearSolver NLS;       /* ours only with -ida_newton_test carry (else IDA's own) */
+  PetscReal          nt_ss;     /* carry: the Newton rate factor rate/(1 - rate) last measured (IDA's ss) */
+  PetscReal          nt_oldnrm; /* carry: the first correction's norm of the current solve */
+  Vec                Yv, Ypv, idv, dkyv;
+  N_Vector           y, yp, id, dky;
+  Vec                dkyuv; /* u-block-sized wrapper without an array (lean ops only): Interpolate_U_IDA */
+  N_Vector           dkyu;
+  PetscInt           nlu; /* local length of the u block */
+  SnapDAE            dae;
+  PetscReal          tlast; /* end of the last accepted step whose solution y, yp IDASolve returned (have_last) */
+  PetscBool          have_last;
+  PetscErrorCode     perr;        /* PETSc error raised inside a callback */
+  char               errmsg[768]; /* last error message of IDA's error handler */
 } IDAData;
 
 #define SnapIDACall(call)                                                                                                                            \
@@ -145,6 +150,38 @@ static int PSetup(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, realtype cj
   (void)rr;
   d->perr = SnapDAEPCSetup(d->dae, t, N_VGetVector_Petsc(yy), cj);
   return d->perr ? -1 : 0;
+}
+
+/* -ida_newton_test carry: IDA's convergence test (idaNlsConvTest of SUNDIALS
+ * 6.4: accept when ss |delta| <= tol, ss = rate/(1 - rate) from the ratio of
+ * successive corrections, rate > 0.9 a convergence failure) with one change:
+ * ss is the rate last measured, kept across steps. IDA resets ss to 100
+ * whenever the step size (cj) changed and to 20 at every preconditioner
+ * set-up, which forces a second Newton iteration after every change: right
+ * for its modified Newton, whose iteration matrix is that of an older cj,
+ * but here every Jacobian product is exact at the current cj and iterate
+ * (JacTimes) and only the preconditioner is older, which GMRES absorbs, so a
+ * step change does not slow the convergence (measured: R0 = 1, v_p = 1e-2,
+ * EPS = 1e-3, 1.30 Newton iterations per step with IDA's test, 1.04 with
+ * this one, the same errors; docs/numerics.md). The first solve starts from
+ * IDA's 20. */
+static int NewtonTestCarry(SUNNonlinearSolver NLS, N_Vector ycor, N_Vector del, realtype tol, N_Vector ewt, void *ud)
+{
+  IDAData       *d      = (IDAData *)ud;
+  const realtype delnrm = N_VWrmsNorm(del, ewt); /* the error norm in use (rms or max: the vectors' ops) */
+  int            m;
+
+  (void)ycor;
+  if (SUNNonlinSolGetCurIter(NLS, &m) != SUN_NLS_SUCCESS) return -1;
+  if (m == 0) {
+    d->nt_oldnrm = delnrm;
+    if (delnrm <= 1e-8 * tol) return SUN_NLS_SUCCESS; /* IDA's direct test, 1e-4 toldel = 1e-8 epsNewt */
+  } else {
+    const realtype rate = PetscPowReal(delnrm / d->nt_oldnrm, 1.0 / m);
+    if (!(rate <= 0.9)) return SUN_NLS_CONV_RECVR; /* IDA's RATEMAX; a NaN fails too */
+    d->nt_ss = rate / (1.0 - rate);
+  }
+  return d->nt_ss * delnrm <= tol ? SUN_NLS_SUCCESS : SUN_NLS_CONTINUE;
 }
 
 static int PSolve(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector rvec, N_Vector zvec, realtype cj, realtype delta, void *ud)
@@ -231,6 +268,15 @@ static PetscErrorCode SetUp_IDA(SnapIntegrator in, SnapDAE dae, PetscReal t0, Ve
   SnapIDACall(IDAInit(d->mem, Res, t0, d->y, d->yp));
   PetscCheck(atol > 0 && d->rtol >= 0, comm, PETSC_ERR_USER,
              "IDA tolerances: need -ida_rtol >= 0 and an absolute tolerance > 0 (got rtol %g, atol %g)", (double)d->rtol, (double)atol);
+  if (!strcmp(d->newton_test, "carry")) {
+    /* SUNDIALS' Newton solver, as IDAInit makes it, with our test; before
+     * IDASetMaxNonlinIters, which sets the attached solver's limit */
+    d->NLS = SUNNonlinSol_Newton(d->y, d->ctx);
+    PetscCheck(d->NLS, comm, PETSC_ERR_LIB, "SUNDIALS call SUNNonlinSol_Newton failed (out of memory?)");
+    SnapIDACall(IDASetNonlinearSolver(d->mem, d->NLS));
+    SnapIDACall(SUNNonlinSolSetConvTestFn(d->NLS, NewtonTestCarry, d)); /* after IDASetNonlinearSolver, which installs IDA's */
+    d->nt_ss = 20.0;
+  }
   SnapIDACall(IDASStolerances(d->mem, d->rtol, atol)); /* IDA checks them; the weights are then ours (one pass, same numbers) */
   SnapIDACall(IDAWFtolerances(d->mem, ErrorWeights));
   SnapIDACall(IDASetId(d->mem, d->id));
@@ -402,6 +448,8 @@ static PetscErrorCode GetStats_IDA(SnapIntegrator in, SnapIntegratorStats *s)
  * g = gc, docs/convergence.md 7.1) is the error: the rule is not offered
  * there. The tolerances it chooses must not be given too. */
 #define SNAP_ACCURACY_RELATIVE_CAP 20.0 /* -pull_accuracy's cap of the relative error weights [gc] */
+#define SNAP_ACCURACY_ETA_FIXED_MAX 1.2 /* -pull_accuracy's -ida_eta_fixed_max [dimensionless] ... */
+#define SNAP_ACCURACY_ETA_EPS 3e-3      /* ... for EPS up to this */
 static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
 {
   IDAData           *d      = (IDAData *)in->data;
@@ -429,6 +477,21 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
     if (!set) d->rel_cap = SNAP_ACCURACY_RELATIVE_CAP;
   }
   PetscCall(PetscStrncpy(d->norm, "max", sizeof(d->norm)));
+  {
+    /* unless chosen: the Newton test that keeps its rate across steps, and
+     * for EPS <= 3e-3 a step that follows the error sooner (growth by 1.2
+     * instead of IDA's all-or-2). The two go together: the smaller growth
+     * changes the step at almost every step, and IDA's test then takes a
+     * second Newton iteration each time. docs/convergence.md 7.2: R0 = 64,
+     * v_p = 0.01, EPS = 1e-3 142.6 -> 96.4 s CPU; at EPS = 1e-2 (rtol 1e-3)
+     * the growth of 1.2 let W err 1.3 EPS (v_p = 0.1), so IDA's bound stays
+     * there. */
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-ida_newton_test", &set));
+    if (!set) PetscCall(PetscStrncpy(d->newton_test, "carry", sizeof(d->newton_test)));
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-ida_eta_fixed_max", &set));
+    if (!set && eps <= SNAP_ACCURACY_ETA_EPS) d->eta_fixed_max = SNAP_ACCURACY_ETA_FIXED_MAX;
+  }
   in->rtol = d->rtol;
   PetscFunctionReturn(0);
 }
@@ -451,7 +514,8 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
  *    preconditioner set-up is triggered when cj/cjold leaves
  *    [(1-dcj)/(1+dcj), (1+dcj)/(1-dcj)]), ss (the Newton convergence rate
  *    carried from step to step), oldnrm, epsNewt and toldel (set by the
- *    first call), tolsf;
+ *    first call), tolsf; with -ida_newton_test carry our test's nt_ss in
+ *    place of ss (NewtonTestCarry);
  *  - the counters nst (IDASolve's and IDAStep's "first step" branches test
  *    nst == 0), nre, ncfn, netf, nni, nnf, nsetups, and the linear solver
  *    interface's nje, npe, nli, nps, ncfl, nreDQ, njtsetup, njtimes.
@@ -485,7 +549,8 @@ typedef struct {
   PetscInt  maxord, maxl, max_nonlin_iters, max_err_test_fails, max_conv_fails;
   PetscBool suppress_alg;
   char      linsol[16];
-  char      norm[8]; /* -ida_error_norm: the steps depend on it */
+  char      norm[8];        /* -ida_error_norm: the steps depend on it */
+  char      newton_test[8]; /* -ida_newton_test: so do the Newton iterations */
 } IDAConfig;
 
 static void ConfigOf(IDAData *d, IDAConfig *c)
@@ -511,10 +576,12 @@ static void ConfigOf(IDAData *d, IDAConfig *c)
     memcpy(c->linsol, ls, n);
   }
   memcpy(c->norm, d->norm, sizeof(c->norm));
+  memcpy(c->newton_test, d->newton_test, sizeof(c->newton_test));
 }
 
-/* 6.4.1 field set, version 4 of this record (the error norm, the weights' cap, then the fixed-step bound in IDAConfig) */
-#define SNAP_IDA_HISTORY_LAYOUT 640104
+/* 6.4.1 field set, version 5 of this record (the error norm, the weights' cap, the fixed-step bound, then the Newton test in
+ * IDAConfig and its carried rate nt_ss) */
+#define SNAP_IDA_HISTORY_LAYOUT 640105
 
 typedef struct {
   int       layout, maxcol;
@@ -525,6 +592,7 @@ typedef struct {
   realtype  cj, cjlast, cjold, cjratio, ss, oldnrm, epsNewt, toldel, tolsf;
   long int  nst, nre, ncfn, netf, nni, nnf, nsetups;
   long int  nje, npe, nli, nps, ncfl, nreDQ, njtsetup, njtimes;
+  realtype  nt_ss; /* -ida_newton_test carry: the rate carried from step to step (our test's ss) */
 } IDAHistory;
 
 /* the library loaded at run time is the one the headers describe */
@@ -613,6 +681,7 @@ static PetscErrorCode History(SnapIntegrator in, SnapCheckpoint ck, PetscBool *e
     }
     HFIELDS(HCOPY, &h, im);
     LSFIELDS(LCOPY, &h, lm);
+    h.nt_ss = d->nt_ss;
   }
   PetscCall(SnapCheckpointBytes(ck, "integrator.ida.history", sizeof(h), &h));
   if (SnapCheckpointLoading(ck)) {
@@ -641,7 +710,8 @@ static PetscErrorCode History(SnapIntegrator in, SnapCheckpoint ck, PetscBool *e
     SnapIDACall(IDAInitialSetup(im));
     im->ida_SetupDone = SUNTRUE;
     LSFIELDS(LCOPY, lm, &h);
-    *exact = PETSC_TRUE;
+    d->nt_ss = h.nt_ss;
+    *exact   = PETSC_TRUE;
   }
   PetscFunctionReturn(0);
 }
@@ -679,6 +749,7 @@ static PetscErrorCode Checkpoint_IDA(SnapIntegrator in, SnapCheckpoint ck)
   if (SnapCheckpointLoading(ck) && !exact) { /* the fallback: IDA's own counters restart from 0 */
     SnapIDACall(IDAReInit(d->mem, th[0], d->y, d->yp));
     SnapIDACall(IDASetInitStep(d->mem, th[1]));
+    d->nt_ss = 20.0; /* carry: a fresh start, as IDA's ss after IDAReInit */
   }
   if (SnapCheckpointLoading(ck)) {
     in->counters_restored = exact;
@@ -696,6 +767,11 @@ static PetscErrorCode Destroy_IDA(SnapIntegrator in)
 
   PetscFunctionBegin;
   if (d->mem) IDAFree(&d->mem);
+  if (d->NLS) { /* ours (carry): IDA frees only the solver it made itself */
+    int flag = SUNNonlinSolFree(d->NLS);
+    PetscCheck(flag == 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call SUNNonlinSolFree failed (flag %d)", flag);
+    d->NLS = NULL;
+  }
   if (d->LS) {
     int flag = SUNLinSolFree(d->LS);
     PetscCheck(flag == 0, PETSC_COMM_WORLD, PETSC_ERR_LIB, "SUNDIALS call SUNLinSolFree failed (flag %d)", flag);
@@ -743,6 +819,7 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
   d->refresh_cost       = 10;
   PetscCall(PetscStrncpy(d->linsol, "gmres", sizeof(d->linsol)));
   PetscCall(PetscStrncpy(d->norm, "rms", sizeof(d->norm)));
+  PetscCall(PetscStrncpy(d->newton_test, "ida", sizeof(d->newton_test)));
   PetscOptionsBegin(comm, NULL, "IDA integrator (-integrator ida): variable-order BDF for the pull-off DAE", NULL);
   PetscCall(PetscOptionsReal("-ida_rtol", "Relative tolerance of the local error test [dimensionless]", "IDASStolerances", d->rtol, &d->rtol, NULL));
   PetscCall(PetscOptionsReal(
@@ -761,6 +838,11 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                             d->max_err_test_fails, &d->max_err_test_fails, NULL));
   PetscCall(PetscOptionsInt("-ida_max_conv_fails", "Nonlinear convergence failures per step at most before giving up", "IDASetMaxConvFails",
                             d->max_conv_fails, &d->max_conv_fails, NULL));
+  PetscCall(PetscOptionsString("-ida_newton_test",
+                               "Newton convergence test: ida (IDA's: its rate estimate is reset whenever the step size changes, which "
+                               "forces a second Newton iteration) or carry (the same test with the rate last measured kept across steps: "
+                               "the Jacobian products are exact at every step); default ida, carry with -pull_accuracy",
+                               "SUNNonlinSolSetConvTestFn", d->newton_test, d->newton_test, sizeof(d->newton_test), NULL));
   PetscCall(PetscOptionsReal("-ida_eta_fixed_max",
                              "Growth of the step size below which IDA keeps the step unchanged: a step grows only when the error estimate "
                              "allows at least this factor (then up to 2x); 2 is IDA's default [dimensionless, 1 to 2]",
@@ -823,6 +905,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
              d->max_err_test_fails);
   PetscCheck(d->max_conv_fails >= 1, comm, PETSC_ERR_USER, "option -ida_max_conv_fails: value %" PetscInt_FMT " is not allowed; must be >= 1",
              d->max_conv_fails);
+  PetscCheck(!strcmp(d->newton_test, "ida") || !strcmp(d->newton_test, "carry"), comm, PETSC_ERR_USER,
+             "option -ida_newton_test: value '%s' is not allowed; must be ida or carry", d->newton_test);
   PetscCheck(!strcmp(d->linsol, "gmres") || !strcmp(d->linsol, "spgmr") || !strcmp(d->linsol, "spfgmr"), comm, PETSC_ERR_USER,
              "option -ida_linsol: value '%s' is not allowed; must be gmres, spgmr or spfgmr", d->linsol);
   PetscCheck(!strcmp(d->norm, "rms") || !strcmp(d->norm, "max"), comm, PETSC_ERR_USER,

@@ -61,6 +61,7 @@ check "static rtol below rounding" -static_rtol "1e-300" -mode pull -static_rtol
 check "accuracy range"       -pull_accuracy "1e-05" -mode pull -pull_accuracy 1e-5 "${files[@]}"
 check "accuracy with ts"     -pull_accuracy "ts"    -mode pull -integrator ts -pull_accuracy 1e-3 "${files[@]}"
 check "accuracy and rtol"    -ida_rtol "-pull_accuracy" -mode pull -pull_accuracy 1e-3 -ida_rtol 1e-6 "${files[@]}"
+check "unknown newton test"  -ida_newton_test "nosuch" -mode pull -ida_newton_test nosuch "${files[@]}"
 check "estimate alone"       -pull_error_estimate "-pull_accuracy" -mode pull -pull_error_estimate "${files[@]}"
 check "summary folder"       -summary /nonexistent_dir/x.json -summary /nonexistent_dir/x.json -output series.csv
 # the same refusals when the bad value comes from an options file

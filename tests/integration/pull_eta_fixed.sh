@@ -20,8 +20,10 @@ trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 run=(-options_file "$src/options/cylinder-R1.opts" -mode pull -E1 100 -vp 1e-3 -quiet -pull_energy false -fftw_measure false
   -static_state ff.state -pull_accuracy 1e-3)
-"$exe" "${run[@]}" -summary d.json
-"$exe" "${run[@]}" -ida_eta_fixed_max 1.2 -summary e.json
+# IDA's Newton test in both (-pull_accuracy's default is carry, and with it
+# eta 1.2: tests/integration/pull_newton_carry.sh); the bound given explicitly
+"$exe" "${run[@]}" -ida_newton_test ida -ida_eta_fixed_max 2 -summary d.json
+"$exe" "${run[@]}" -ida_newton_test ida -ida_eta_fixed_max 1.2 -summary e.json
 python3 - <<'PY'
 import json, sys
 ref = {"Fp": 0.09817581578, "W": 0.01462005888}  # pull_accuracy.sh, v_p = 1e-3

@@ -18,6 +18,9 @@
 #     checkpoint file and stopped again at k = 800, restarted again;
 #  1b. the same at R0 = 1 with -ida_eta_fixed_max 1.2 (the controller's
 #     bound is part of the checkpoint's IDA record), stopped at k = 500;
+#  1c. the same with -ida_newton_test carry as well (what -pull_accuracy
+#     chooses): the Newton rate carried from step to step is in the record,
+#     stopped at k = 400;
 #  4. on 2 ranks (if mpiexec runs): case 2 stopped at k = 500, restarted on 2
 #     ranks, equal to the uninterrupted 2-rank run (and to the 1-rank run:
 #     1 and 2 ranks take the same steps, docs/robustness.md section 10).
@@ -113,6 +116,15 @@ stopped r1_eta 500 "$exe" "${r1[@]}" -ida_eta_fixed_max 1.2
 same r1_etafull.json r1_eta.rs.json r1_etafull.csv r1_eta.rs.csv "R0 = 1, v_p = 1e-2, -ida_eta_fixed_max 1.2, restarted after 500 steps"
 python3 -c "import json,sys; a=json.load(open('r1_full.json')); b=json.load(open('r1_etafull.json')); sys.exit(0 if b['steps'] < a['steps'] else 1)" ||
   { echo "FAIL -ida_eta_fixed_max 1.2 took no fewer steps than the default (the case would not test a controller of its own)"; exit 1; }
+
+# the Newton test that carries its rate across steps (its state, nt_ss, is in the record)
+rc=(-ida_eta_fixed_max 1.2 -ida_newton_test carry)
+"$exe" "${r1[@]}" "${rc[@]}" -summary r1_carryfull.json -output r1_carryfull.csv
+stopped r1_carry 400 "$exe" "${r1[@]}" "${rc[@]}"
+"$exe" "${r1[@]}" "${rc[@]}" -summary r1_carry.rs.json -output r1_carry.rs.csv -pull_restart r1_carry.ck
+same r1_carryfull.json r1_carry.rs.json r1_carryfull.csv r1_carry.rs.csv "R0 = 1, v_p = 1e-2, -ida_newton_test carry, restarted after 400 steps"
+python3 -c "import json,sys; a=json.load(open('r1_etafull.json')); b=json.load(open('r1_carryfull.json')); sys.exit(0 if b['newton_iters'] < a['newton_iters'] else 1)" ||
+  { echo "FAIL -ida_newton_test carry took no fewer Newton iterations than IDA's test (the case would not test a state of its own)"; exit 1; }
 
 # 2. R0 = 8: nystrom (the DAE's default; its real path) and woodbury (the
 # static solver keeps its fourier default unless -contact_pc_type is given)
