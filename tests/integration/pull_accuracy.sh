@@ -18,8 +18,10 @@
 # against IDA at rtol 1e-8 in the max error norm (-1.3e-7, -2.7e-7;
 # -1.4e-7, -1.0e-6): a second method to 1.2e-5 at most, 1e-4 below the
 # smallest EPS tested.
-# Measured (docs/convergence.md section 7.3, 15 runs at v_p = 1e-3 ... 10):
-# errors <= 0.53 EPS, floored estimate ratios within a factor 2.3.
+# Measured (docs/convergence.md section 7.4, the rule since session 18 with
+# its Newton test and step growth; 15 runs at v_p = 1e-3 ... 10): errors
+# <= 0.73 EPS; floored estimate ratios within a factor 3 except v_p = 0.1,
+# EPS = 1e-4, W (0.18), not a rung here; at the rungs below 0.57 ... 1.07.
 # Usage: pull_accuracy.sh SNAPOFF_BINARY SOURCE_DIR VP:EPS...
 set -euo pipefail
 exe=$1
