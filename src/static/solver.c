@@ -67,7 +67,7 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
   p->scan_predict   = PETSC_TRUE;
   p->golden_predict = PETSC_TRUE;
   p->sep_shortcut   = PETSC_TRUE;
-  p->fine_n         = 64;
+  p->fine_n         = 16;
   p->newton_stall   = 0; /* off: see NewtonConverged */
   p->state[0]       = 0;
   p->start          = SNAP_STATIC_START_FORCEFREE;
@@ -124,8 +124,9 @@ PetscErrorCode SnapStaticParamsFromOptions(MPI_Comm comm, SnapStaticParams *p)
                              "is out of the cohesive range, take the separated state (u = 0, exact) instead of sliding on across every lattice well",
                              NULL, p->sep_shortcut, &p->sep_shortcut, NULL));
   PetscCall(PetscOptionsInt("-static_fine_n",
-                            "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p) [count]", NULL,
-                            p->fine_n, &p->fine_n, NULL));
+                            "Points of the fine scan across the bracket of the maximum, fitted by a parabola (saw-tooth average F_p; 16, 32 and 64 "
+                            "points agree to 1e-4 relative, docs/model.md) [count]",
+                            NULL, p->fine_n, &p->fine_n, NULL));
   PetscCall(PetscOptionsReal("-static_progress",
                              "Seconds between progress lines on stderr while the static solver works: the force-free state, and in -mode "
                              "static the continuation, the golden section of the maximum and the fine scan (a line names the phase, z, the "
