@@ -845,7 +845,8 @@ PetscErrorCode SnapIntegratorCreate_IDA(SnapIntegrator in)
                                "SUNNonlinSolSetConvTestFn", d->newton_test, d->newton_test, sizeof(d->newton_test), NULL));
   PetscCall(PetscOptionsReal("-ida_eta_fixed_max",
                              "Growth of the step size below which IDA keeps the step unchanged: a step grows only when the error estimate "
-                             "allows at least this factor (then up to 2x); 2 is IDA's default [dimensionless, 1 to 2]",
+                             "allows at least this factor (then up to 2x); 2 is IDA's default, -pull_accuracy EPS <= 3e-3 chooses 1.2 "
+                             "[dimensionless, 1 to 2]",
                              "IDASetEtaFixedStepBounds", d->eta_fixed_max, &d->eta_fixed_max, NULL));
   PetscCall(PetscOptionsString("-ida_linsol",
                                "Krylov solver of the Newton systems: gmres (snapoff's: SPGMR's algorithm and arithmetic, left preconditioning, "
