@@ -482,7 +482,7 @@ static PetscErrorCode Accuracy_IDA(SnapIntegrator in, PetscReal eps)
      * for EPS <= 3e-3 a step that follows the error sooner (growth by 1.2
      * instead of IDA's all-or-2). The two go together: the smaller growth
      * changes the step at almost every step, and IDA's test then takes a
-     * second Newton iteration each time. docs/convergence.md 7.2: R0 = 64,
+     * second Newton iteration each time. docs/convergence.md 7.4: R0 = 64,
      * v_p = 0.01, EPS = 1e-3 142.6 -> 96.4 s CPU; at EPS = 1e-2 (rtol 1e-3)
      * the growth of 1.2 let W err 1.3 EPS (v_p = 0.1), so IDA's bound stays
      * there. */

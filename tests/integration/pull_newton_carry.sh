@@ -22,8 +22,8 @@
 #     attempted step <= 0.8 x B's (measured 1.00 against 1.64-1.66, ratio
 #     0.61);
 #   - the default does less Newton work than IDA's behaviour: C's Newton
-#     iterations <= 0.8 x A's (measured 0.61 at 1e-3, 0.54 at 1e-2), and carry
-#     alone never more: D <= A (measured 0.70, 0.76).
+#     iterations <= 0.8 x A's (measured with these options 0.62 at 1e-3, 0.70
+#     at 1e-2), and carry alone never more: D <= A (measured 0.71, 0.75).
 # Usage: pull_newton_carry.sh SNAPOFF_BINARY SOURCE_DIR
 set -euo pipefail
 exe=$1 src=$2
